@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(quadtune VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(QUADTUNE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(QUADTUNE_BUILD_TESTS "Build the Catch2 tests" ON)
+option(QUADTUNE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+# Every dependency is a Debian package installed by scripts/install-deps; nothing is downloaded.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)          # ceres::Jet for exact Jacobians and gradients
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(QUADTUNE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# No -ffast-math anywhere: failure detection relies on non-finite checks (std::isfinite).
+
+add_subdirectory(lib)
+add_subdirectory(tools)
+if(QUADTUNE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(QUADTUNE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,13 @@
+// The ceres::Jet types quadtune instantiates its templates for.
+#pragma once
+
+#include <ceres/jet.h>
+
+#include "quadtune/model/state.hpp"
+
+namespace quadtune {
+
+// Derivatives with respect to the 16 states and 4 inputs: linearization about a trim.
+using LinearizationJet = ceres::Jet<double, kStateSize + kInputSize>;
+
+}  // namespace quadtune

@@ -1,0 +1,62 @@
+// The thesis's cascade PID (SPEC §4.1, thesis 3.10–3.11, Table 3.3).
+//
+// Outer loop: PD(ID) on x and y gives the thrust-direction components ux, uy (dimensionless),
+// PID on z gives the collective thrust U1 [N]. Desired roll and pitch follow from (3.5)
+// (attitude_command.hpp). Inner loop: PD(ID) on φ, θ, ψ gives U2, U3 [N] and U4 [N m].
+// Derivative terms use measured rates (ξ̇ and η̇ from Ω by 2.11); the inner loops differentiate
+// only the measurement (φd, θd are internal set-points), ψ uses the reference's analytic rate.
+// Every integrator has clamping anti-windup (pid_axis.hpp).
+//
+// Gains are named after Table 3.3's rows: x.kp x.ki x.kd, y.*, U1.* (altitude), U2.* (roll),
+// U3.* (pitch), U4.* (yaw).
+#pragma once
+
+#include "quadtune/control/named_gains.hpp"
+#include "quadtune/control/pid_axis.hpp"
+#include "quadtune/control/rotor_drive.hpp"
+#include "quadtune/reference/scenario.hpp"
+
+namespace quadtune {
+
+enum class GravityFeedforward {
+  kNone,              // U1 = PID(z), as Table 3.3 is written
+  kConstant,          // U1 = m g + PID(z)
+  kTiltCompensated,   // U1 = (m g + PID(z)) / (cφ cθ)   (default)
+};
+
+struct CascadePidOptions {
+  double max_tilt_deg = 35.0;  // limit on the commanded thrust-vector angle from vertical
+  GravityFeedforward feedforward = GravityFeedforward::kTiltCompensated;
+  RotorDriveOptions drive;
+};
+
+class CascadePid {
+ public:
+  // Table 3.3.
+  static NamedGains default_gains();
+
+  CascadePid(const VehicleParams& nominal, const QuadReference& reference, const NamedGains& gains,
+             CascadePidOptions options = {});
+
+  // Resets integrators (call before a run).
+  void reset(double t0, const QuadState<double>& x0);
+  // Plant input (voltages) for state x at time t; dt is the controller period [s].
+  QuadInput<double> update(double t, const QuadState<double>& x, double dt);
+
+  bool allocation_limited() const { return drive_.allocation_limited(); }
+  const VirtualInputs<double>& virtual_inputs() const { return u_; }
+  double desired_roll() const { return phi_d_; }
+  double desired_pitch() const { return theta_d_; }
+  const RotorDrive& drive() const { return drive_; }
+
+ private:
+  VehicleParams v_;
+  const QuadReference& ref_;
+  CascadePidOptions opt_;
+  PidAxis x_, y_, z_, roll_, pitch_, yaw_;
+  RotorDrive drive_;
+  VirtualInputs<double> u_;
+  double phi_d_ = 0.0, theta_d_ = 0.0;
+};
+
+}  // namespace quadtune

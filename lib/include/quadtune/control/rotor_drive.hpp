@@ -1,0 +1,63 @@
+// The stage every quadrotor controller shares after its control law: allocation of the virtual
+// inputs U1..U4 to rotor speeds (2.41 inverted, prioritized or naive) and the rotor speed loop,
+// a dynamic inversion of the rotor model (SPEC §4):
+//   Vi = ( ω̇i,d + kω (ωi,d − ωi) + β0 + β1 ωi + β2 ωi² ) / b,   clamped to [0, Vmax],
+// with ω̇i,d = 0 (the commanded speeds are held between controller ticks; a filtered derivative
+// would anticipate the 91 ms rotor lag but amplifies the allocation's switching). It uses the
+// controller's nominal motor parameters, not the plant's.
+#pragma once
+
+#include <cmath>
+
+#include "quadtune/model/allocation.hpp"
+#include "quadtune/model/rotor.hpp"
+#include "quadtune/model/state.hpp"
+
+namespace quadtune {
+
+struct RotorDriveOptions {
+  AllocationMode allocation = AllocationMode::kPrioritized;
+  double speed_gain_per_s = 50.0;  // kω [1/s]
+  bool ideal_rotors = false;       // output commanded speeds [rad/s] instead of voltages
+};
+
+class RotorDrive {
+ public:
+  RotorDrive(const VehicleParams& nominal, RotorDriveOptions opt)
+      : v_(nominal), opt_(opt), max_speed_(max_rotor_speed(nominal.motor)) {}
+
+  // Plant input for virtual inputs u at state x; records whether the allocation limited.
+  QuadInput<double> command(const VirtualInputs<double>& u, const QuadState<double>& x) {
+    const AllocationResult<double> a =
+        allocate(v_, u, max_speed_ * max_speed_, opt_.allocation);
+    limited_ = a.limited;
+    QuadInput<double> out;
+    for (int i = 0; i < 4; ++i) {
+      const double wd = std::sqrt(a.omega_squared[i]);
+      commanded_[i] = wd;
+      if (opt_.ideal_rotors) {
+        out[i] = wd;
+        continue;
+      }
+      const double w = std::max(x[idx::w1 + i], 0.0);
+      const double v = (opt_.speed_gain_per_s * (wd - w) + v_.motor.beta0 + v_.motor.beta1 * w +
+                        v_.motor.beta2 * w * w) / v_.motor.b;
+      out[i] = std::clamp(v, 0.0, v_.motor.max_voltage);
+    }
+    return out;
+  }
+
+  bool allocation_limited() const { return limited_; }
+  const RotorVector<double>& commanded_speeds() const { return commanded_; }
+  double max_speed() const { return max_speed_; }
+  const RotorDriveOptions& options() const { return opt_; }
+
+ private:
+  VehicleParams v_;
+  RotorDriveOptions opt_;
+  double max_speed_;
+  bool limited_ = false;
+  RotorVector<double> commanded_ = RotorVector<double>::Zero();
+};
+
+}  // namespace quadtune

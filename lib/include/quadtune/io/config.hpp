@@ -1,0 +1,47 @@
+// JSON configuration → Mission (DESIGN "config"): top-level keys `schema`, `vehicle`,
+// `controller`, `gains`, `scenario` or `scenarios`, `simulation`, `tuning`; anything else is an
+// error. A missing key takes the default; bad values throw InputError naming file and path.
+//
+//   {"vehicle": {"mass": 0.5, "motor": {"max_voltage": 11.1}},
+//    "controller": {"type": "pid", "allocation": "naive"},
+//    "gains": {"U3.kd": 0.8},
+//    "scenario": "aerodrome",
+//    "simulation": {"dt_s": 0.001, "controller_period_steps": 2}}
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "quadtune/io/json_object.hpp"
+#include "quadtune/sim/mission.hpp"
+
+namespace quadtune {
+
+struct Config {
+  Mission mission;                  // the first (or only) scenario in mission.scenario
+  std::vector<Scenario> scenarios;  // every scenario, in order (at least one)
+  nlohmann::json tuning;            // the `tuning` object, for quadtune-tune (null if absent)
+  nlohmann::json gains_json;        // the raw `gains` object (re-read if --controller changes)
+};
+
+// The embedded default: thesis vehicle, thesis PID gains, `aerodrome`.
+Config default_config();
+
+Config parse_config(const nlohmann::json& doc, const std::string& file);
+
+VehicleParams parse_vehicle(JsonObject& obj, const VehicleParams& base);
+Signal parse_signal(const nlohmann::json& value, const std::string& file, const std::string& path);
+// A scenario: a built-in name (string) or a user scenario object.
+Scenario parse_scenario(const nlohmann::json& value, const std::string& file,
+                        const std::string& path);
+
+// Gains for `kind` from a gains object {"x.kp": 0.1, ...}, a config fragment {"gains": {...}}
+// or a tune report (its best.gains). Unknown names, negative or non-finite values throw.
+std::vector<std::pair<std::string, double>> parse_gains(const nlohmann::json& doc,
+                                                        const std::string& file,
+                                                        ControllerKind kind,
+                                                        const std::string& base_path = "");
+
+}  // namespace quadtune

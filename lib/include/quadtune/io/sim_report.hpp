@@ -1,0 +1,30 @@
+// The sim report (DESIGN "sim"): schema quadtune.sim/1.
+//   {"schema", "controller", "scenario", "failed", "failure_time_s", "failure_reason",
+//    "metrics": {"position": {"ise","iae","itae","rms","max"}, "axes": {"x": {...}, ...},
+//                "yaw": {...}, "final_position_error_m", "effort_voltage", "effort_speed",
+//                "saturation_fraction", "allocation_limited_fraction", "max_tilt_deg",
+//                "steps": [{"axis","time_s","from","to","overshoot_pct","rise_time_s",
+//                           "settling_time_s","steady_state_error"}]},
+//    "estimates": {name: {"final", "true"}}, "gains": {...}, "simulation": {...}}
+// Quantities that do not exist (a rise time never reached) are null.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "quadtune/metrics/quadrotor_metrics.hpp"
+#include "quadtune/sim/mission.hpp"
+#include "quadtune/sim/trajectory.hpp"
+
+namespace quadtune {
+
+inline constexpr const char* kSimSchema = "quadtune.sim/1";
+
+nlohmann::ordered_json metrics_to_json(const QuadrotorMetrics& m);
+nlohmann::ordered_json gains_to_json(const NamedGains& g);
+nlohmann::ordered_json sim_report(const Mission& mission, const QuadrotorRun& run);
+
+// CSV with a header row; numbers with 10 significant digits.
+std::string trajectory_csv(const Trajectory& t);
+
+}  // namespace quadtune

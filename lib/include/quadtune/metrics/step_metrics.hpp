@@ -1,0 +1,51 @@
+// Step-response metrics of one step of a piecewise reference, accumulated sample by sample over
+// the segment that follows the step (SPEC §6): overshoot [%], 10–90 % rise time [s], 2 % settling
+// time [s] and steady-state error (at the end of the segment).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "quadtune/reference/signal.hpp"
+
+namespace quadtune {
+
+struct StepMetrics {
+  std::string axis;           // "x", "y", "z", "psi"
+  double time_s = 0.0;        // when the reference stepped
+  double from = 0.0;          // reference before the step
+  double to = 0.0;            // reference after the step
+  double segment_end_s = 0.0;  // next step or end of the run
+  double overshoot_pct = 0.0;
+  double rise_time_s = -1.0;      // < 0: never reached 90 %
+  double settling_time_s = -1.0;  // < 0: did not settle within the segment
+  double steady_state_error = 0.0;  // output − reference at the end of the segment
+
+  // Internal accumulators.
+  double t10_ = -1.0, t90_ = -1.0, last_outside_ = 0.0, start_value_ = 0.0;
+  bool started_ = false, outside_at_end_ = true;
+
+  // Feed the output y at time t (only t in [time_s, segment_end_s) counts).
+  void add(double t, double y, double dt) {
+    if (t < time_s || t >= segment_end_s) return;
+    if (!started_) {
+      started_ = true;
+      start_value_ = y;
+    }
+    const double h = to - from;
+    if (h == 0.0) return;
+    const double frac = (y - from) / h;  // 0 before the step, 1 on target
+    if (t10_ < 0.0 && frac >= 0.1) t10_ = t;
+    if (t90_ < 0.0 && frac >= 0.9) t90_ = t;
+    overshoot_pct = std::max(overshoot_pct, 100.0 * (frac - 1.0));
+    const bool outside = std::abs(y - to) > 0.02 * std::abs(h);
+    if (outside) last_outside_ = t + dt;
+    outside_at_end_ = outside;
+    steady_state_error = y - to;
+    rise_time_s = (t10_ >= 0.0 && t90_ >= 0.0) ? t90_ - t10_ : -1.0;
+    settling_time_s = outside_at_end_ ? -1.0 : last_outside_ - time_s;
+  }
+};
+
+}  // namespace quadtune

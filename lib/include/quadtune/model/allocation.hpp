@@ -1,0 +1,91 @@
+// Control allocation for the "+" layout (SPEC §2, thesis 2.41).
+//
+//   U1 = Kp Σ ωi²           collective thrust [N]
+//   U2 = Kp (ω3² − ω1²)     roll force [N]  (roll torque d·U2)
+//   U3 = Kp (ω4² − ω2²)     pitch force [N] (pitch torque d·U3)
+//   U4 = C_D (ω1² − ω2² + ω3² − ω4²)   yaw torque [N m]
+//
+// `virtual_inputs` is the forward map; `allocate` inverts it to squared rotor speeds within
+// [0, ωmax²]. The prioritized inverse (default) keeps roll/pitch first, then collective thrust,
+// and reduces yaw first, as PX4's and ArduPilot's mixers do; the naive inverse clamps each rotor
+// on its own and reproduces the thesis.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "quadtune/model/state.hpp"
+#include "quadtune/model/vehicle.hpp"
+#include "quadtune/scalar.hpp"
+
+namespace quadtune {
+
+template <typename T>
+struct VirtualInputs {
+  T U1{0.0};  // [N]
+  T U2{0.0};  // [N]
+  T U3{0.0};  // [N]
+  T U4{0.0};  // [N m]
+};
+
+enum class AllocationMode { kPrioritized, kNaiveClamp };
+
+template <typename T>
+struct AllocationResult {
+  RotorVector<T> omega_squared;  // [rad^2/s^2], each in [0, ωmax²]
+  bool limited = false;          // true when the rotors could not deliver the demand
+};
+
+template <typename T>
+VirtualInputs<T> virtual_inputs(const VehicleParams& v, const RotorVector<T>& omega) {
+  const RotorVector<T> s = omega.cwiseProduct(omega);
+  const T kp(v.lift_coefficient), cd(v.drag_coefficient);
+  return {kp * (s[0] + s[1] + s[2] + s[3]), kp * (s[2] - s[0]), kp * (s[3] - s[1]),
+          cd * (s[0] - s[1] + s[2] - s[3])};
+}
+
+// Inverse of (2.41) with rotor limits. max_omega_sq is ωmax² [rad^2/s^2].
+template <typename T>
+AllocationResult<T> allocate(const VehicleParams& v, const VirtualInputs<T>& u, double max_omega_sq,
+                             AllocationMode mode) {
+  using std::max;
+  using std::min;
+  const T kp(v.lift_coefficient), cd(v.drag_coefficient);
+  const T smax(max_omega_sq);
+  // Per-rotor parts of the demand, in ω² units: collective c, roll r, pitch p, yaw y.
+  T c = u.U1 / (T(4.0) * kp);
+  T r = u.U2 / (T(2.0) * kp);
+  T p = u.U3 / (T(2.0) * kp);
+  T y = u.U4 / (T(4.0) * cd);
+  AllocationResult<T> out;
+  if (mode == AllocationMode::kNaiveClamp) {
+    RotorVector<T> s(c - r + y, c - p - y, c + r + y, c + p - y);
+    for (int i = 0; i < 4; ++i) {
+      if (s[i] < T(0.0) || s[i] > smax) out.limited = true;
+      s[i] = min(max(s[i], T(0.0)), smax);
+    }
+    out.omega_squared = s;
+    return out;
+  }
+  // 1. Roll and pitch: at most half the rotor range each way.
+  const T half = smax / T(2.0);
+  auto clamp_abs = [&](T& a, const T& lim) {
+    if (a > lim) { a = lim; out.limited = true; }
+    if (a < -lim) { a = -lim; out.limited = true; }
+  };
+  clamp_abs(r, half);
+  clamp_abs(p, half);
+  // 2. Collective: move it so that every rotor stays in range with the roll/pitch demand.
+  const T rp = max(abs_value(r), abs_value(p));
+  if (c < rp) { c = rp; out.limited = true; }
+  if (c > smax - rp) { c = smax - rp; out.limited = true; }
+  // 3. Yaw: whatever headroom is left. y adds to rotors 1, 3 and subtracts from 2, 4.
+  const T s1 = c - r, s3 = c + r, s2 = c - p, s4 = c + p;
+  const T up = min(smax - max(s1, s3), min(s2, s4));    // largest positive y
+  const T down = min(min(s1, s3), smax - max(s2, s4));  // largest negative |y|
+  if (y > up) { y = up; out.limited = true; }
+  if (y < -down) { y = -down; out.limited = true; }
+  out.omega_squared = RotorVector<T>(s1 + y, s2 - y, s3 + y, s4 - y);
+  return out;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,38 @@
+// Attitude kinematics, SPEC §1: Z-Y-X Euler angles, R = Rz(ψ) Ry(θ) Rx(φ).
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+
+namespace quadtune {
+
+// Third column of R: the thrust direction in the inertial frame (used in 2.24 / 2.39).
+template <typename T>
+Eigen::Matrix<T, 3, 1> thrust_direction(const T& phi, const T& theta, const T& psi) {
+  using std::cos;
+  using std::sin;
+  const T cphi = cos(phi), sphi = sin(phi), cth = cos(theta), sth = sin(theta);
+  const T cpsi = cos(psi), spsi = sin(psi);
+  return {cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi, cphi * cth};
+}
+
+// Euler-angle rates from body rates (thesis 2.11):
+//   φ̇ = p + sφ tθ q + cφ tθ r,  θ̇ = cφ q − sφ r,  ψ̇ = (sφ q + cφ r)/cθ.
+template <typename T>
+Eigen::Matrix<T, 3, 1> euler_rates(const T& phi, const T& theta, const T& p, const T& q,
+                                   const T& r) {
+  using std::cos;
+  using std::sin;
+  const T cphi = cos(phi), sphi = sin(phi), cth = cos(theta), tth = sin(theta) / cth;
+  return {p + sphi * tth * q + cphi * tth * r, cphi * q - sphi * r, (sphi * q + cphi * r) / cth};
+}
+
+// Angle difference a − b wrapped to (−π, π].
+inline double wrap_angle(double a) {
+  constexpr double kPi = 3.14159265358979323846;
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a <= 0.0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+}  // namespace quadtune

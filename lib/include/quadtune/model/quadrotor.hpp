@@ -1,0 +1,89 @@
+// The full nonlinear quadrotor model of SPEC §2 (thesis 2.35–2.41), written once for any scalar.
+//
+//   QuadrotorPlant plant{thesis_vehicle()};
+//   QuadState<double> xdot = plant.derivative(t, x, voltages);
+//
+// The plant owns its true parameters; a scenario may perturb them (mass profile, Ix != Iy, drag)
+// while a controller keeps its nominal VehicleParams (DESIGN principle 3).
+#pragma once
+
+#include "quadtune/model/kinematics.hpp"
+#include "quadtune/model/mass_profile.hpp"
+#include "quadtune/model/rotor.hpp"
+#include "quadtune/model/state.hpp"
+#include "quadtune/model/vehicle.hpp"
+#include "quadtune/scalar.hpp"
+
+namespace quadtune {
+
+// State derivative of the rigid body plus rotors for rotor speeds `omega` [rad/s] and mass [kg].
+// The rotor-speed rows are left zero: the caller fills them (rotor model or ideal rotors).
+template <typename T>
+QuadState<T> rigid_body_derivative(const VehicleParams& v, double mass, const QuadState<T>& s,
+                                   const RotorVector<T>& omega) {
+  const T phi = s[idx::phi], theta = s[idx::theta], psi = s[idx::psi];
+  const T p = s[idx::p], q = s[idx::q], r = s[idx::r];
+  const T kp(v.lift_coefficient), cd(v.drag_coefficient);
+  const RotorVector<T> w2 = omega.cwiseProduct(omega);
+  const T U1 = kp * (w2[0] + w2[1] + w2[2] + w2[3]);  // (2.41)
+  const T U2 = kp * (w2[2] - w2[0]);
+  const T U3 = kp * (w2[3] - w2[1]);
+  const T U4 = cd * (w2[0] - w2[1] + w2[2] - w2[3]);
+  const T omega_bar = omega[0] - omega[1] + omega[2] - omega[3];  // (2.35)
+
+  QuadState<T> ds = QuadState<T>::Zero();
+  ds[idx::x] = s[idx::vx];
+  ds[idx::y] = s[idx::vy];
+  ds[idx::z] = s[idx::vz];
+  const Eigen::Matrix<T, 3, 1> n = thrust_direction(phi, theta, psi);
+  const T m(mass);
+  ds[idx::vx] = (-T(v.Kfdx) * s[idx::vx] + n[0] * U1) / m;  // (2.39a)
+  ds[idx::vy] = (-T(v.Kfdy) * s[idx::vy] + n[1] * U1) / m;  // (2.39b)
+  ds[idx::vz] = (-T(v.Kfdz) * s[idx::vz] + n[2] * U1) / m - T(kGravity);  // (2.39c)
+  const Eigen::Matrix<T, 3, 1> eta_dot = euler_rates(phi, theta, p, q, r);  // (2.11)
+  ds[idx::phi] = eta_dot[0];
+  ds[idx::theta] = eta_dot[1];
+  ds[idx::psi] = eta_dot[2];
+  const T d(v.arm_length), jr(v.rotor_inertia);
+  // (2.40) with the arm length d and sign-correct friction p|p| (SPEC §2).
+  ds[idx::p] = ((T(v.Iy) - T(v.Iz)) * q * r - T(v.Kfax) * signed_square(p) - jr * omega_bar * q +
+                d * U2) / T(v.Ix);
+  ds[idx::q] = ((T(v.Iz) - T(v.Ix)) * p * r - T(v.Kfay) * signed_square(q) + jr * omega_bar * p +
+                d * U3) / T(v.Iy);
+  ds[idx::r] = ((T(v.Ix) - T(v.Iy)) * p * q - T(v.Kfaz) * signed_square(r) + U4) / T(v.Iz);
+  return ds;
+}
+
+struct QuadrotorPlant {
+  VehicleParams params;  // the plant's true parameters (params.mass is ignored: see mass)
+  MassProfile mass = MassProfile::constant(0.486);
+  // Ideal rotors: the input is the commanded rotor speed [rad/s] and ω follows it at once
+  // (12-state rigid body); for analysis only, never the default.
+  bool ideal_rotors = false;
+
+  static constexpr int kStates = kStateSize;
+  static constexpr int kInputs = kInputSize;
+
+  static QuadrotorPlant nominal(const VehicleParams& v) {
+    return QuadrotorPlant{v, MassProfile::constant(v.mass), false};
+  }
+
+  // dx/dt at time t [s] for input u (voltages [V], or rotor speeds [rad/s] with ideal rotors).
+  template <typename T>
+  QuadState<T> derivative(double t, const QuadState<T>& s, const QuadInput<T>& u) const {
+    if (ideal_rotors) return rigid_body_derivative<T>(params, mass.at(t), s, u);
+    RotorVector<T> omega;
+    for (int i = 0; i < 4; ++i) omega[i] = s[idx::w1 + i] < T(0.0) ? T(0.0) : s[idx::w1 + i];
+    QuadState<T> ds = rigid_body_derivative<T>(params, mass.at(t), s, omega);
+    for (int i = 0; i < 4; ++i) ds[idx::w1 + i] = rotor_acceleration(params.motor, omega[i], u[i]);
+    return ds;
+  }
+
+  // With ideal rotors the rotor-speed states take the commanded speeds when the input changes.
+  template <typename T>
+  void apply_input(QuadState<T>& s, const QuadInput<T>& u) const {
+    if (ideal_rotors) s.template tail<4>() = u;
+  }
+};
+
+}  // namespace quadtune

@@ -1,0 +1,31 @@
+// Rotor (brushless motor + propeller) dynamics, SPEC §2 / thesis (2.37):
+//   dω/dt = b V − β0 − β1 ω − β2 ω²,   ω >= 0.
+// At ω = 0 a voltage below β0/b leaves the rotor at rest (friction holds it).
+#pragma once
+
+#include "quadtune/model/vehicle.hpp"
+#include "quadtune/scalar.hpp"
+
+namespace quadtune {
+
+// Rotor acceleration [rad/s^2] at speed omega [rad/s] and voltage [V]. The voltage is taken as
+// given (the caller clamps it to [0, Vmax]).
+template <typename T>
+T rotor_acceleration(const MotorParams& m, const T& omega, const T& voltage) {
+  T acc = T(m.b) * voltage - T(m.beta0) - T(m.beta1) * omega - T(m.beta2) * omega * omega;
+  if (omega <= T(0.0) && acc < T(0.0)) return T(0.0);  // cannot spin backwards
+  return acc;
+}
+
+// Voltage [V] that holds the rotor at speed omega (steady state of 2.37), unclamped.
+template <typename T>
+T holding_voltage(const MotorParams& m, const T& omega) {
+  return (T(m.beta0) + T(m.beta1) * omega + T(m.beta2) * omega * omega) / T(m.b);
+}
+
+// Small-signal time constant [s] of the rotor about speed omega: 1/(β1 + 2 β2 ω).
+inline double rotor_time_constant(const MotorParams& m, double omega) {
+  return 1.0 / (m.beta1 + 2.0 * m.beta2 * omega);
+}
+
+}  // namespace quadtune

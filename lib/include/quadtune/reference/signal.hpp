@@ -1,0 +1,61 @@
+// Reference signals with analytic first and second derivatives (SPEC §5).
+//
+//   Signal::constant(5.0)
+//   Signal::ramp(1.0)                          // zd = t
+//   Signal::sine(1.0, 0.25, 30.0)              // sin(0.25 t + 30)
+//   Signal::piecewise({5, 20}, {0, 5, -7})      // 0 on [0,5), 5 on [5,20), -7 after
+//   Signal::pulse(M_PI / 8, 25.0, 0.5)          // Simulink Pulse Generator, high at t = 0
+//
+// Steps and pulses are discontinuous: their derivatives are zero between edges. A controller
+// that needs smooth derivatives passes them through a ReferencePrefilter (prefilter.hpp).
+#pragma once
+
+#include <vector>
+
+namespace quadtune {
+
+// Value [unit], first [unit/s] and second [unit/s^2] time derivative of a reference.
+struct SignalSample {
+  double value = 0.0;
+  double rate = 0.0;
+  double accel = 0.0;
+};
+
+// A step of a reference: at time_s the value jumps from `from` to `to`.
+struct StepEvent {
+  double time_s = 0.0;
+  double from = 0.0;
+  double to = 0.0;
+};
+
+struct Signal {
+  enum class Kind { kConstant, kRamp, kSine, kPiecewise, kPulse };
+  Kind kind = Kind::kConstant;
+  // constant: offset; ramp: offset + slope t; sine: offset + amplitude sin(frequency t + phase)
+  double offset = 0.0;
+  double slope = 0.0;           // [unit/s]
+  double amplitude = 0.0;       // sine, pulse
+  double frequency_rad_s = 0.0;  // sine
+  double phase_rad = 0.0;        // sine
+  double period_s = 0.0;         // pulse
+  double width_fraction = 0.5;   // pulse: fraction of the period spent high
+  double delay_s = 0.0;          // pulse: phase delay (low before it)
+  std::vector<double> times_s;   // piecewise: switching times, increasing
+  std::vector<double> values;    // piecewise: values.size() == times_s.size() + 1
+
+  static Signal constant(double v);
+  static Signal ramp(double slope, double offset = 0.0);
+  static Signal sine(double amplitude, double frequency_rad_s, double phase_rad = 0.0,
+                     double offset = 0.0);
+  static Signal piecewise(std::vector<double> times_s, std::vector<double> values);
+  static Signal pulse(double amplitude, double period_s, double width_fraction = 0.5,
+                      double delay_s = 0.0);
+
+  SignalSample at(double t) const;
+  // True for signals with jumps (piecewise, pulse): derivatives need a pre-filter.
+  bool has_steps() const { return kind == Kind::kPiecewise || kind == Kind::kPulse; }
+  // The jumps of a piecewise or pulse signal up to duration_s (t > 0 only).
+  std::vector<StepEvent> steps(double duration_s) const;
+};
+
+}  // namespace quadtune

@@ -1,0 +1,54 @@
+// Scalar helpers that work for double and ceres::Jet alike (DESIGN principle 1).
+//
+// Physics code calls these instead of std:: functions so that one template serves both
+// simulation (double) and exact differentiation (ceres::Jet). Math functions are found by
+// argument-dependent lookup: `using std::sin; sin(x)` picks ceres::sin for a Jet.
+#pragma once
+
+#include <cmath>
+#include <type_traits>
+
+namespace ceres {
+template <typename T, int N>
+struct Jet;
+}
+
+namespace quadtune {
+
+template <typename T>
+struct ScalarTraits {
+  static double value(const T& x) { return static_cast<double>(x); }
+};
+template <typename T, int N>
+struct ScalarTraits<ceres::Jet<T, N>> {
+  static double value(const ceres::Jet<T, N>& x) { return static_cast<double>(x.a); }
+};
+
+// The real part of a scalar: x for double, x.a for a Jet.
+template <typename T>
+double value_of(const T& x) {
+  return ScalarTraits<T>::value(x);
+}
+
+// |x| with a derivative of sign(x) (0 at x = 0).
+template <typename T>
+T abs_value(const T& x) {
+  return x < T(0.0) ? -x : x;
+}
+
+// x|x|: the sign-correct quadratic friction of SPEC §2 (smooth, derivative 2|x|).
+template <typename T>
+T signed_square(const T& x) {
+  return x * abs_value(x);
+}
+
+template <typename T>
+T clamp_value(const T& x, double lo, double hi) {
+  if (x < T(lo)) return T(lo);
+  if (x > T(hi)) return T(hi);
+  return x;
+}
+
+inline double sign_of(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+
+}  // namespace quadtune

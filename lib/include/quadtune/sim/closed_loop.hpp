@@ -1,0 +1,61 @@
+// The closed loop, generic over plant and controller: the controller runs every
+// `controller_period_steps` integration steps and its output is held (zero-order hold); the
+// plant is integrated by RK4 (or the adaptive oracle). An observer sees every sample and may
+// declare a failure. Nothing here allocates.
+//
+// Plant:      State, Input; State derivative(double t, const State&, const Input&) const;
+//             void apply_input(State&, const Input&) const;
+// Controller: Input update(double t, const State&, double period_s);
+// Observer:   FailureKind operator()(double t, const State&, const Input&, double dt);
+//             called at every step start and once at the end with dt = 0.
+#pragma once
+
+#include <cmath>
+
+#include "quadtune/sim/dormand_prince.hpp"
+#include "quadtune/sim/options.hpp"
+#include "quadtune/sim/rk4.hpp"
+
+namespace quadtune {
+
+template <typename Plant, typename Controller, typename State, typename Observer>
+RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, double duration_s,
+                          const SimulationOptions& opt, Observer&& observe) {
+  using Input = decltype(controller.update(0.0, x, 0.0));
+  RunStatus status;
+  const long n = std::lround(duration_s / opt.dt_s);
+  const int period = opt.controller_period_steps;
+  const double control_dt = period * opt.dt_s;
+  AdaptiveOptions oracle;
+  oracle.relative_tolerance = opt.oracle_relative_tolerance;
+  oracle.absolute_tolerance = opt.oracle_relative_tolerance * 1e-1;
+  Input u = controller.update(0.0, x, control_dt);
+  plant.apply_input(x, u);
+  for (long k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * opt.dt_s;
+    if (k > 0 && k % period == 0) {
+      u = controller.update(t, x, control_dt);
+      plant.apply_input(x, u);
+    }
+    const FailureKind f = observe(t, x, u, opt.dt_s);
+    if (f != FailureKind::kNone) {
+      status = {true, f, t, k};
+      return status;
+    }
+    if (opt.integrator == Integrator::kRk4) {
+      x = rk4_step(plant, t, x, u, opt.dt_s);
+    } else {
+      dormand_prince(plant, t, t + opt.dt_s, x, u, oracle);
+    }
+    if (!x.allFinite()) {
+      status = {true, FailureKind::kNonFinite, t + opt.dt_s, k + 1};
+      return status;
+    }
+  }
+  status.steps = n;
+  const FailureKind f = observe(static_cast<double>(n) * opt.dt_s, x, u, 0.0);
+  if (f != FailureKind::kNone) status = {true, f, static_cast<double>(n) * opt.dt_s, n};
+  return status;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,50 @@
+// A mission: everything one quadrotor simulation needs, as plain data, and the one function
+// that flies it with the chosen controller. Tools build a Mission from JSON (io/config.hpp).
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/control/named_gains.hpp"
+#include "quadtune/reference/scenario.hpp"
+#include "quadtune/sim/options.hpp"
+#include "quadtune/sim/quadrotor_run.hpp"
+
+namespace quadtune {
+
+enum class ControllerKind { kPid, kBackstepping, kAdaptive };
+
+std::string_view controller_name(ControllerKind k);
+// "pid", "backstepping", "adaptive"; false if unknown.
+bool parse_controller_name(std::string_view name, ControllerKind* out);
+
+struct ControllerConfig {
+  ControllerKind kind = ControllerKind::kPid;
+  CascadePidOptions pid;   // PID-specific options (tilt limit, gravity feed-forward)
+  RotorDriveOptions drive;  // shared: allocation mode, rotor speed loop gain, ideal rotors
+};
+
+struct Mission {
+  VehicleParams vehicle = thesis_vehicle();  // the controller's nominal model and plant basis
+  ControllerConfig controller;
+  std::vector<std::pair<std::string, double>> gains;  // overrides of the default gains
+  Scenario scenario;
+  SimulationOptions simulation;
+};
+
+// The controller's default gains with their names and tuner bounds.
+NamedGains default_gains(ControllerKind kind);
+
+// Defaults with the mission's overrides applied (names must exist: checked at the edge).
+NamedGains mission_gains(const Mission& m);
+
+// True if the controller can fly the scenario (quadrotor controllers fly quadrotor scenarios).
+bool controller_flies(ControllerKind kind, const Scenario& s);
+
+// Flies the mission. The plant is the scenario's perturbation of m.vehicle.
+QuadrotorRun run_mission(const Mission& m);
+
+}  // namespace quadtune

@@ -1,0 +1,16 @@
+// Classical fourth-order Runge–Kutta step for a plant with a held input (zero-order hold).
+#pragma once
+
+namespace quadtune {
+
+// One RK4 step of dx/dt = plant.derivative(t, x, u) from t to t + dt with u constant.
+template <typename Plant, typename State, typename Input>
+State rk4_step(const Plant& plant, double t, const State& x, const Input& u, double dt) {
+  const State k1 = plant.derivative(t, x, u);
+  const State k2 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k1), u);
+  const State k3 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k2), u);
+  const State k4 = plant.derivative(t + dt, State(x + dt * k3), u);
+  return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+}  // namespace quadtune

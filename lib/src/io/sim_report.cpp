@@ -1,0 +1,95 @@
+#include "quadtune/io/sim_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace quadtune {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+nlohmann::ordered_json integrals(const ErrorIntegrals& e) {
+  return {{"ise", e.ise}, {"iae", e.iae}, {"itae", e.itae}, {"rms", e.rms()}, {"max", e.max_abs}};
+}
+
+nlohmann::ordered_json optional_time(double t) { return t < 0.0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(t); }
+
+}  // namespace
+
+nlohmann::ordered_json metrics_to_json(const QuadrotorMetrics& m) {
+  nlohmann::ordered_json axes = nlohmann::ordered_json::object();
+  const char* names[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a)
+    if (m.axis_tracked[a]) axes[names[a]] = integrals(m.axis[a]);
+  nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+  for (const StepMetrics& s : m.steps) {
+    steps.push_back({{"axis", s.axis},
+                     {"time_s", s.time_s},
+                     {"from", s.from},
+                     {"to", s.to},
+                     {"overshoot_pct", s.overshoot_pct},
+                     {"rise_time_s", optional_time(s.rise_time_s)},
+                     {"settling_time_s", optional_time(s.settling_time_s)},
+                     {"steady_state_error", s.steady_state_error}});
+  }
+  return {{"position", integrals(m.position)},
+          {"axes", axes},
+          {"yaw", integrals(m.yaw)},
+          {"final_position_error_m", m.final_position_error_m},
+          {"effort_voltage", m.effort_voltage},
+          {"effort_speed", m.effort_speed},
+          {"saturation_fraction", m.saturation_fraction()},
+          {"allocation_limited_fraction", m.allocation_limited_fraction()},
+          {"max_tilt_deg", m.max_tilt_rad * kRadToDeg},
+          {"duration_s", m.duration_s},
+          {"steps", steps}};
+}
+
+nlohmann::ordered_json gains_to_json(const NamedGains& g) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (const GainSpec& s : g.specs()) out[s.name] = s.value;
+  return out;
+}
+
+nlohmann::ordered_json sim_report(const Mission& mission, const QuadrotorRun& run) {
+  nlohmann::ordered_json estimates = nlohmann::ordered_json::object();
+  for (const Estimate& e : run.estimates)
+    estimates[e.name] = {{"final", e.final_value}, {"true", e.true_value}};
+  const SimulationOptions& o = mission.simulation;
+  nlohmann::ordered_json report = {
+      {"schema", kSimSchema},
+      {"controller", controller_name(mission.controller.kind)},
+      {"scenario", mission.scenario.name},
+      {"failed", run.status.failed},
+      {"failure_time_s", run.status.failed ? nlohmann::ordered_json(run.status.failure_time_s)
+                                           : nlohmann::ordered_json(nullptr)},
+      {"failure_reason", failure_name(run.status.failure)},
+      {"metrics", metrics_to_json(run.metrics)},
+      {"gains", gains_to_json(mission_gains(mission))},
+      {"simulation",
+       {{"dt_s", o.dt_s},
+        {"controller_period_steps", o.controller_period_steps},
+        {"integrator", o.integrator == Integrator::kRk4 ? "rk4" : "dormand_prince"},
+        {"duration_s", mission.scenario.duration_s},
+        {"steps", run.status.steps}}}};
+  if (!run.estimates.empty()) report["estimates"] = estimates;
+  return report;
+}
+
+std::string trajectory_csv(const Trajectory& t) {
+  std::string out;
+  const auto& cols = t.columns();
+  for (size_t c = 0; c < cols.size(); ++c) out += (c ? "," : "") + cols[c];
+  out += '\n';
+  char buf[32];
+  for (size_t r = 0; r < t.rows(); ++r) {
+    for (size_t c = 0; c < cols.size(); ++c) {
+      std::snprintf(buf, sizeof buf, "%s%.10g", c ? "," : "", t.at(r, c));
+      out += buf;
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,71 @@
+#include "quadtune/metrics/quadrotor_metrics.hpp"
+
+#include <cmath>
+
+#include "quadtune/model/kinematics.hpp"
+
+namespace quadtune {
+
+QuadrotorMetricsAccumulator::QuadrotorMetricsAccumulator(const Scenario& scenario,
+                                                         double hover_voltage,
+                                                         double hover_speed_rad_s,
+                                                         double max_voltage)
+    : scenario_(scenario),
+      hover_voltage_(hover_voltage),
+      hover_speed_(hover_speed_rad_s),
+      max_voltage_(max_voltage) {
+  const QuadReference& ref = scenario.reference;
+  if (ref.attitude_mode) m_.axis_tracked = {false, false, true};
+  const Signal* signals[4] = {&ref.x, &ref.y, &ref.z, &ref.psi};
+  const char* names[4] = {"x", "y", "z", "psi"};
+  for (int a = 0; a < 4; ++a) {
+    if (a < 3 && !m_.axis_tracked[a]) continue;
+    std::vector<StepEvent> events = signals[a]->steps(scenario.duration_s);
+    for (size_t k = 0; k < events.size(); ++k) {
+      StepMetrics s;
+      s.axis = names[a];
+      s.time_s = events[k].time_s;
+      s.from = events[k].from;
+      s.to = events[k].to;
+      s.segment_end_s = k + 1 < events.size() ? events[k + 1].time_s : scenario.duration_s;
+      m_.steps.push_back(s);
+      step_axis_.push_back({a, m_.steps.size() - 1});
+    }
+  }
+}
+
+void QuadrotorMetricsAccumulator::add(double t, const QuadState<double>& x,
+                                      const QuadInput<double>& u, bool allocation_limited,
+                                      double dt) {
+  const QuadReference& ref = scenario_.reference;
+  const double e[3] = {x[idx::x] - ref.x.at(t).value, x[idx::y] - ref.y.at(t).value,
+                       x[idx::z] - ref.z.at(t).value};
+  double sq = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    if (!m_.axis_tracked[a]) continue;
+    m_.axis[a].add(t, e[a], dt);
+    sq += e[a] * e[a];
+  }
+  last_position_error_ = std::sqrt(sq);
+  m_.position.add(t, last_position_error_, dt);
+  m_.final_position_error_m = last_position_error_;
+  m_.yaw.add(t, wrap_angle(x[idx::psi] - ref.psi.at(t).value), dt);
+  for (auto [a, k] : step_axis_) {
+    const int state_index = a == 3 ? idx::psi : idx::x + a;
+    m_.steps[k].add(t, x[state_index], dt);
+  }
+  bool saturated = false;
+  for (int i = 0; i < 4; ++i) {
+    const double dv = u[i] - hover_voltage_, dw = x[idx::w1 + i] - hover_speed_;
+    m_.effort_voltage += dv * dv * dt;
+    m_.effort_speed += dw * dw * dt;
+    saturated = saturated || u[i] <= 0.0 || u[i] >= max_voltage_;
+  }
+  if (saturated) m_.saturated_time_s += dt;
+  if (allocation_limited) m_.allocation_limited_time_s += dt;
+  const double tilt = std::acos(std::clamp(std::cos(x[idx::phi]) * std::cos(x[idx::theta]), -1.0, 1.0));
+  m_.max_tilt_rad = std::max(m_.max_tilt_rad, tilt);
+  m_.duration_s += dt;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,93 @@
+#include "quadtune/reference/signal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace quadtune {
+
+Signal Signal::constant(double v) {
+  Signal s;
+  s.kind = Kind::kConstant;
+  s.offset = v;
+  return s;
+}
+
+Signal Signal::ramp(double slope, double offset) {
+  Signal s;
+  s.kind = Kind::kRamp;
+  s.slope = slope;
+  s.offset = offset;
+  return s;
+}
+
+Signal Signal::sine(double amplitude, double frequency_rad_s, double phase_rad, double offset) {
+  Signal s;
+  s.kind = Kind::kSine;
+  s.amplitude = amplitude;
+  s.frequency_rad_s = frequency_rad_s;
+  s.phase_rad = phase_rad;
+  s.offset = offset;
+  return s;
+}
+
+Signal Signal::piecewise(std::vector<double> times_s, std::vector<double> values) {
+  Signal s;
+  s.kind = Kind::kPiecewise;
+  s.times_s = std::move(times_s);
+  s.values = std::move(values);
+  return s;
+}
+
+Signal Signal::pulse(double amplitude, double period_s, double width_fraction, double delay_s) {
+  Signal s;
+  s.kind = Kind::kPulse;
+  s.amplitude = amplitude;
+  s.period_s = period_s;
+  s.width_fraction = width_fraction;
+  s.delay_s = delay_s;
+  return s;
+}
+
+SignalSample Signal::at(double t) const {
+  switch (kind) {
+    case Kind::kConstant:
+      return {offset, 0.0, 0.0};
+    case Kind::kRamp:
+      return {offset + slope * t, slope, 0.0};
+    case Kind::kSine: {
+      const double w = frequency_rad_s, arg = w * t + phase_rad;
+      return {offset + amplitude * std::sin(arg), amplitude * w * std::cos(arg),
+              -amplitude * w * w * std::sin(arg)};
+    }
+    case Kind::kPiecewise: {
+      // Index of the first switching time > t: values are left-closed intervals [t_k, t_k+1).
+      const auto it = std::upper_bound(times_s.begin(), times_s.end(), t);
+      return {values[static_cast<size_t>(it - times_s.begin())], 0.0, 0.0};
+    }
+    case Kind::kPulse: {
+      if (t < delay_s) return {0.0, 0.0, 0.0};
+      const double phase = std::fmod(t - delay_s, period_s);
+      return {phase < width_fraction * period_s ? amplitude : 0.0, 0.0, 0.0};
+    }
+  }
+  return {};
+}
+
+std::vector<StepEvent> Signal::steps(double duration_s) const {
+  std::vector<StepEvent> out;
+  if (kind == Kind::kPiecewise) {
+    for (size_t k = 0; k < times_s.size(); ++k)
+      if (times_s[k] > 0.0 && times_s[k] < duration_s && values[k] != values[k + 1])
+        out.push_back({times_s[k], values[k], values[k + 1]});
+  } else if (kind == Kind::kPulse && period_s > 0.0) {
+    for (double start = delay_s; start < duration_s; start += period_s) {
+      if (start > 0.0) out.push_back({start, 0.0, amplitude});
+      const double fall = start + width_fraction * period_s;
+      if (fall < duration_s) out.push_back({fall, amplitude, 0.0});
+    }
+  }
+  return out;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,65 @@
+#include "quadtune/sim/mission.hpp"
+
+namespace quadtune {
+
+std::string_view controller_name(ControllerKind k) {
+  switch (k) {
+    case ControllerKind::kPid: return "pid";
+    case ControllerKind::kBackstepping: return "backstepping";
+    case ControllerKind::kAdaptive: return "adaptive";
+  }
+  return "?";
+}
+
+bool parse_controller_name(std::string_view name, ControllerKind* out) {
+  for (ControllerKind k :
+       {ControllerKind::kPid, ControllerKind::kBackstepping, ControllerKind::kAdaptive}) {
+    if (controller_name(k) == name) {
+      *out = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+NamedGains default_gains(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kPid: return CascadePid::default_gains();
+    case ControllerKind::kBackstepping:
+    case ControllerKind::kAdaptive: break;
+  }
+  return NamedGains{};
+}
+
+NamedGains mission_gains(const Mission& m) {
+  NamedGains g = default_gains(m.controller.kind);
+  for (const auto& [name, value] : m.gains) g.set(name, value);
+  return g;
+}
+
+bool controller_flies(ControllerKind kind, const Scenario& s) {
+  switch (kind) {
+    case ControllerKind::kPid: return s.kind == ScenarioKind::kQuadrotor;
+    case ControllerKind::kBackstepping:
+    case ControllerKind::kAdaptive: return false;
+  }
+  return false;
+}
+
+QuadrotorRun run_mission(const Mission& m) {
+  const QuadrotorPlant plant = [&] {
+    QuadrotorPlant p = make_plant(m.vehicle, m.scenario);
+    p.ideal_rotors = m.controller.drive.ideal_rotors;
+    return p;
+  }();
+  const NamedGains gains = mission_gains(m);
+  CascadePidOptions pid_options = m.controller.pid;
+  pid_options.drive = m.controller.drive;
+  CascadePid pid(m.vehicle, m.scenario.reference, gains, pid_options);
+  return simulate_quadrotor(plant, pid, m.scenario, m.simulation);
+}
+
+template QuadrotorRun simulate_quadrotor(const QuadrotorPlant&, CascadePid&, const Scenario&,
+                                         const SimulationOptions&);
+
+}  // namespace quadtune

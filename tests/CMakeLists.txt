@@ -1,0 +1,10 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+file(GLOB QUADTUNE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(quadtune-tests main.cpp ${QUADTUNE_TESTS})
+target_link_libraries(quadtune-tests PRIVATE quadtune Catch2::Catch2)
+target_compile_definitions(quadtune-tests PRIVATE
+  QUADTUNE_SIM_BINARY="$<TARGET_FILE:quadtune-sim>"
+  QUADTUNE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+add_dependencies(quadtune-tests quadtune-sim)
+catch_discover_tests(quadtune-tests)

@@ -1,0 +1,68 @@
+// Reference signals, the pre-filter and step metrics against closed forms.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "quadtune/metrics/step_metrics.hpp"
+#include "quadtune/reference/prefilter.hpp"
+#include "quadtune/reference/scenario.hpp"
+
+using namespace quadtune;
+
+TEST_CASE("Sine and ramp derivatives equal central differences", "[reference]") {
+  const Signal sine = Signal::sine(1.5, 0.25, 30.0, 2.0);
+  const double h = 1e-5;
+  for (double t : {0.0, 3.3, 17.1}) {
+    CHECK(sine.at(t).rate == Approx((sine.at(t + h).value - sine.at(t - h).value) / (2 * h)).epsilon(1e-8));
+    CHECK(sine.at(t).accel == Approx((sine.at(t + h).rate - sine.at(t - h).rate) / (2 * h)).epsilon(1e-7));
+  }
+  CHECK(Signal::ramp(1.0).at(12.5).value == 12.5);  // helix-climb zd = t
+}
+
+TEST_CASE("Pulse starts high and piecewise intervals are left-closed", "[reference]") {
+  // SPEC §5: Simulink Pulse Generator, amplitude π/8, period 25 s, 50 % width, high at t = 0.
+  const Signal pulse = Signal::pulse(M_PI / 8, 25.0);
+  CHECK(pulse.at(0.0).value == Approx(M_PI / 8));
+  CHECK(pulse.at(12.49).value == Approx(M_PI / 8));
+  CHECK(pulse.at(12.5).value == 0.0);
+  CHECK(pulse.at(25.0).value == Approx(M_PI / 8));
+  const Scenario a = *builtin_scenario("aerodrome");
+  CHECK(a.reference.x.at(4.999).value == 0.0);  // (3.13a): 0 on [0, 5)
+  CHECK(a.reference.x.at(5.0).value == 5.0);
+  CHECK(a.reference.x.at(20.0).value == -7.0);
+  CHECK(a.reference.z.at(40.0).value == 0.0);
+  // helix (3.12): xd = sin(0.25 t + 30), yd = cos(0.25 t + 30).
+  const Scenario h = *builtin_scenario("helix");
+  CHECK(h.reference.x.at(2.0).value == Approx(std::sin(30.5)));
+  CHECK(h.reference.y.at(2.0).value == Approx(std::cos(30.5)).margin(1e-12));
+}
+
+TEST_CASE("Critically damped pre-filter reaches 90 % of a step at 3.89/wn", "[reference]") {
+  // Step response of ωn²/(s + ωn)²: 1 − (1 + ωn t) e^{−ωn t}; it equals 0.9 at ωn t = 3.8897.
+  ReferencePrefilter f(4.0);
+  f.reset(0.0);
+  const double dt = 1e-3;
+  double t = 0.0;
+  SignalSample s{};
+  while (s.value < 0.9) {
+    s = f.step(1.0, dt);
+    t += dt;
+  }
+  CHECK(t == Approx(3.8897 / 4.0).margin(dt));
+  // The derivative it reports equals the closed form ωn² t e^{−ωn t}.
+  CHECK(s.rate == Approx(16.0 * t * std::exp(-4.0 * t)).epsilon(1e-9));
+}
+
+TEST_CASE("Step metrics of a first-order response match ln 9 tau and ln 50 tau", "[metrics]") {
+  // y = 1 − e^{−t/τ}: rise 10–90 % = τ ln 9, 2 % settling = τ ln 50, no overshoot.
+  const double tau = 0.8, dt = 1e-4;
+  StepMetrics m;
+  m.time_s = 0.0;
+  m.from = 0.0;
+  m.to = 1.0;
+  m.segment_end_s = 10.0;
+  for (double t = 0.0; t < 10.0; t += dt) m.add(t, 1.0 - std::exp(-t / tau), dt);
+  CHECK(m.rise_time_s == Approx(tau * std::log(9.0)).margin(2 * dt));
+  CHECK(m.settling_time_s == Approx(tau * std::log(50.0)).margin(2 * dt));
+  CHECK(m.overshoot_pct == 0.0);
+  CHECK(std::abs(m.steady_state_error) < 1e-5);
+}

@@ -1,0 +1,80 @@
+// Integrator accuracy against the adaptive oracle, and the thesis PID on the thesis scenarios.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/model/trim.hpp"
+#include "quadtune/sim/mission.hpp"
+
+using namespace quadtune;
+
+namespace {
+
+// Closed-loop helix for 3 s with the controller at 4 ms (held), integrated at step dt.
+QuadState<double> helix_state(double dt, Integrator integrator) {
+  Scenario s = *builtin_scenario("helix");
+  s.duration_s = 3.0;
+  const VehicleParams v = thesis_vehicle();
+  const QuadrotorPlant plant = make_plant(v, s);
+  CascadePid pid(v, s.reference, CascadePid::default_gains());
+  SimulationOptions o;
+  o.dt_s = dt;
+  o.controller_period_steps = static_cast<int>(std::lround(4e-3 / dt));
+  o.integrator = integrator;
+  o.oracle_relative_tolerance = 1e-12;
+  return simulate_quadrotor(plant, pid, s, o).final_state;
+}
+
+}  // namespace
+
+TEST_CASE("RK4 error falls 16x when dt halves, against the Dormand-Prince oracle", "[sim]") {
+  // Fourth order: e(dt) ≈ C dt⁴, so e(dt)/e(dt/2) ≈ 2⁴ = 16. The controller period is fixed at
+  // 4 ms so both integrators see the same held inputs; the oracle runs at rtol 1e-12.
+  const QuadState<double> oracle = helix_state(1e-3, Integrator::kDormandPrince);
+  const double e1 = (helix_state(2e-3, Integrator::kRk4) - oracle).head<12>().norm();
+  const double e2 = (helix_state(1e-3, Integrator::kRk4) - oracle).head<12>().norm();
+  const double e3 = (helix_state(5e-4, Integrator::kRk4) - oracle).head<12>().norm();
+  INFO("errors " << e1 << " " << e2 << " " << e3);
+  CHECK(e1 / e2 == Approx(16.0).epsilon(0.15));
+  CHECK(e2 / e3 == Approx(16.0).epsilon(0.15));
+}
+
+TEST_CASE("The thesis PID flies aerodrome and ends near the reference", "[sim][pid]") {
+  Mission m;
+  m.scenario = *builtin_scenario("aerodrome");
+  const QuadrotorRun run = run_mission(m);
+  REQUIRE_FALSE(run.status.failed);
+  // Reference at 50 s: (−7, −7, 0). Table 3.3's x loop drifts in a slow growing oscillation
+  // (SPEC §4.1), so the end point is about 2 m off in the plane; altitude is held tightly.
+  CHECK(run.metrics.final_position_error_m < 2.5);
+  CHECK(std::abs(run.final_state[idx::z]) < 0.05);
+  CHECK(std::abs(run.final_state[idx::y] + 7.0) < 2.0);
+  CHECK(run.metrics.max_tilt_rad < 35.0 * M_PI / 180.0);  // the tilt limit holds
+  // Every piecewise step of x, y, z and the 4 yaw pulse edges is measured: 2 + 2 + 1 + 3 = 8.
+  CHECK(run.metrics.steps.size() == 8);
+}
+
+TEST_CASE("The thesis PID flies helix and ends near the reference", "[sim][pid]") {
+  Mission m;
+  m.scenario = *builtin_scenario("helix");
+  const QuadrotorRun run = run_mission(m);
+  REQUIRE_FALSE(run.status.failed);
+  // Reference at 50 s: (sin(42.5), cos(42.5), 25); the circle is tracked to within 0.3 m.
+  CHECK(run.metrics.final_position_error_m < 0.3);
+  CHECK(run.final_state[idx::z] == Approx(25.0).margin(0.05));
+}
+
+TEST_CASE("A diverging run is a failure with a time, never a NaN", "[sim]") {
+  // Roll gain of the wrong sign: the vehicle flips; the run must stop with a finite failure time.
+  Mission m;
+  m.scenario = *builtin_scenario("aerodrome");
+  m.gains = {{"U2.kp", 0.0}, {"U2.kd", 0.0}};
+  m.scenario.initial.attitude = {0.3, 0.0, 0.0};
+  m.scenario.initial.body_rates = {3.0, 0.0, 0.0};
+  const QuadrotorRun run = run_mission(m);
+  CHECK(run.status.failed);
+  CHECK(run.status.failure == FailureKind::kAttitudeLimit);
+  CHECK(run.status.failure_time_s > 0.0);
+  CHECK(run.status.failure_time_s < 5.0);
+  CHECK(std::isfinite(run.metrics.position.ise));
+}

@@ -1,0 +1,88 @@
+// quadtune-sim: one closed-loop simulation → metrics JSON (and optionally a trajectory CSV).
+// With no arguments: the thesis vehicle, the thesis PID gains, the `aerodrome` scenario.
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "../common/tool_main.hpp"
+#include "quadtune/io/config.hpp"
+#include "quadtune/io/files.hpp"
+#include "quadtune/io/sim_report.hpp"
+
+using namespace quadtune;
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "quadtune-sim: fly one scenario with one controller and report its metrics as JSON.\n"
+      "With no arguments it flies the thesis vehicle with the thesis PID gains on `aerodrome`.",
+      "quadtune-sim"};
+  std::string config_path, controller, gains_path, out_path, trajectory_path;
+  std::vector<std::string> scenarios;
+  int threads = 1, log_every = 0;
+  unsigned seed = 0;
+  app.add_option("--config", config_path, "configuration JSON (vehicle, controller, gains, ...)");
+  app.add_option("--controller", controller, "pid | backstepping | adaptive");
+  app.add_option("--scenario", scenarios,
+                 "built-in scenario name or a scenario JSON file (one for quadtune-sim)");
+  app.add_option("--gains", gains_path, "gains JSON: a gains object or a tune report");
+  app.add_option("--out", out_path, "write the metrics JSON here (default: stdout)");
+  app.add_option("--trajectory", trajectory_path, "write the time history as CSV here");
+  app.add_option("--log-every", log_every, "trajectory decimation in steps (default 10)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--threads", threads, "accepted for symmetry with the other tools");
+  app.add_option("--seed", seed, "accepted for symmetry with the other tools");
+  app.footer("Built-in scenarios: helix, helix-climb, aerodrome, adaptive-yaw, adaptive-altitude,\n"
+             "mrac-constant, mrac-sine, rotor-asmc. Exit codes: 0 ok, 1 internal error,\n"
+             "2 bad input (nothing written).");
+
+  return tools::run_tool(app, argc, argv, [&]() -> int {
+    Config cfg = config_path.empty() ? default_config()
+                                     : parse_config(read_json_file(config_path), config_path);
+    Mission& m = cfg.mission;
+    if (!controller.empty()) {
+      if (!parse_controller_name(controller, &m.controller.kind))
+        throw InputError("--controller: unknown controller \"" + controller +
+                         "\" (expected pid, backstepping or adaptive)");
+      m.gains = cfg.gains_json.is_null()
+                    ? decltype(m.gains){}
+                    : parse_gains(cfg.gains_json, config_path, m.controller.kind, "/gains");
+    }
+    if (scenarios.size() > 1)
+      throw InputError("--scenario: quadtune-sim flies one scenario (quadtune-bench runs batches)");
+    if (!scenarios.empty()) {
+      const std::string& s = scenarios.front();
+      const bool is_file = s.size() > 5 && s.substr(s.size() - 5) == ".json";
+      m.scenario = is_file ? parse_scenario(read_json_file(s), s, "")
+                           : parse_scenario(nlohmann::json(s), "--scenario", "");
+    }
+    if (!gains_path.empty()) {
+      for (auto& g : parse_gains(read_json_file(gains_path), gains_path, m.controller.kind)) {
+        bool replaced = false;
+        for (auto& existing : m.gains)
+          if (existing.first == g.first) existing.second = g.second, replaced = true;
+        if (!replaced) m.gains.push_back(g);
+      }
+    }
+    if (!controller_flies(m.controller.kind, m.scenario))
+      throw InputError("--controller: the " + std::string(controller_name(m.controller.kind)) +
+                       " controller cannot fly scenario \"" + m.scenario.name + "\"");
+    if (!trajectory_path.empty())
+      m.simulation.log_every_steps = log_every > 0 ? log_every
+                                     : m.simulation.log_every_steps > 0 ? m.simulation.log_every_steps
+                                                                        : 10;
+    const QuadrotorRun run = run_mission(m);
+    const std::string report = sim_report(m, run).dump(2) + "\n";
+    if (!trajectory_path.empty()) write_file_atomic(trajectory_path, trajectory_csv(run.trajectory));
+    if (out_path.empty()) {
+      std::cout << report;
+    } else {
+      write_file_atomic(out_path, report);
+      std::fprintf(stderr, "%s %s: %s, final position error %.3f m, position RMS %.3f m -> %s\n",
+                   std::string(controller_name(m.controller.kind)).c_str(), m.scenario.name.c_str(),
+                   run.status.failed ? "FAILED" : "ok", run.metrics.final_position_error_m,
+                   run.metrics.position.rms(), out_path.c_str());
+    }
+    return tools::kExitOk;
+  });
+}

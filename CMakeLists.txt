@@ -24,6 +24,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# -fno-math-errno lets sin/cos pairs fuse into sincos and sqrt inline; unlike -ffast-math it
+# keeps IEEE semantics, NaN and infinity (failure detection needs them).
+add_compile_options(-fno-math-errno)
 if(QUADTUNE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

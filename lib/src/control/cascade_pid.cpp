@@ -75,14 +75,14 @@ QuadInput<double> CascadePid::update(double t, const QuadState<double>& s, doubl
   const SignalSample zr = ref_.z.at(t);  // (3.11c)
   const double u1_pid = z_.update(zr.value - s[idx::z], zr.rate - s[idx::vz], dt);
   const double weight = v_.mass * kGravity;
-  const double cos_tilt = std::max(std::cos(s[idx::phi]) * std::cos(s[idx::theta]), 0.1);
+  const EulerTrig<double> trig(s[idx::phi], s[idx::theta], s[idx::psi]);
+  const double cos_tilt = std::max(trig.cphi * trig.cth, 0.1);  // floor: no thrust blow-up
   switch (opt_.feedforward) {
     case GravityFeedforward::kNone: u_.U1 = u1_pid; break;
     case GravityFeedforward::kConstant: u_.U1 = weight + u1_pid; break;
     case GravityFeedforward::kTiltCompensated: u_.U1 = (weight + u1_pid) / cos_tilt; break;
   }
-  const Eigen::Vector3d eta_dot =
-      euler_rates(s[idx::phi], s[idx::theta], s[idx::p], s[idx::q], s[idx::r]);  // (2.11)
+  const Eigen::Vector3d eta_dot = trig.euler_rates(s[idx::p], s[idx::q], s[idx::r]);  // (2.11)
   u_.U2 = roll_.update(phi_d_ - s[idx::phi], -eta_dot[0], dt);  // (3.10a)
   u_.U3 = pitch_.update(theta_d_ - s[idx::theta], -eta_dot[1], dt);  // (3.10b)
   u_.U4 = yaw_.update(wrap_angle(psi_ref.value - s[idx::psi]), psi_ref.rate - eta_dot[2], dt);

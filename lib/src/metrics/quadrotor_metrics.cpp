@@ -29,7 +29,7 @@ QuadrotorMetricsAccumulator::QuadrotorMetricsAccumulator(const Scenario& scenari
       s.to = events[k].to;
       s.segment_end_s = k + 1 < events.size() ? events[k + 1].time_s : scenario.duration_s;
       m_.steps.push_back(s);
-      step_axis_.push_back({a, m_.steps.size() - 1});
+      axis_steps_[a].push_back(m_.steps.size() - 1);
     }
   }
 }
@@ -50,9 +50,12 @@ void QuadrotorMetricsAccumulator::add(double t, const QuadState<double>& x,
   m_.position.add(t, last_position_error_, dt);
   m_.final_position_error_m = last_position_error_;
   m_.yaw.add(t, wrap_angle(x[idx::psi] - ref.psi.at(t).value), dt);
-  for (auto [a, k] : step_axis_) {
-    const int state_index = a == 3 ? idx::psi : idx::x + a;
-    m_.steps[k].add(t, x[state_index], dt);
+  // Only the step whose segment contains t can take the sample; steps of an axis are in order.
+  for (int a = 0; a < 4; ++a) {
+    size_t& k = cursor_[a];
+    const std::vector<size_t>& list = axis_steps_[a];
+    while (k < list.size() && t >= m_.steps[list[k]].segment_end_s) ++k;
+    if (k < list.size()) m_.steps[list[k]].add(t, x[a == 3 ? idx::psi : idx::x + a], dt);
   }
   bool saturated = false;
   for (int i = 0; i < 4; ++i) {
@@ -63,9 +66,15 @@ void QuadrotorMetricsAccumulator::add(double t, const QuadState<double>& x,
   }
   if (saturated) m_.saturated_time_s += dt;
   if (allocation_limited) m_.allocation_limited_time_s += dt;
-  const double tilt = std::acos(std::clamp(std::cos(x[idx::phi]) * std::cos(x[idx::theta]), -1.0, 1.0));
-  m_.max_tilt_rad = std::max(m_.max_tilt_rad, tilt);
+  // Tilt of the thrust axis from vertical is acos(cφ cθ): track the smallest cosine, take acos
+  // when the metrics are read.
+  min_cos_tilt_ = std::min(min_cos_tilt_, std::cos(x[idx::phi]) * std::cos(x[idx::theta]));
   m_.duration_s += dt;
+}
+
+const QuadrotorMetrics& QuadrotorMetricsAccumulator::metrics() {
+  m_.max_tilt_rad = std::acos(std::clamp(min_cos_tilt_, -1.0, 1.0));
+  return m_;
 }
 
 }  // namespace quadtune

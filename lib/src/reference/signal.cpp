@@ -67,7 +67,8 @@ SignalSample Signal::at(double t) const {
     }
     case Kind::kPulse: {
       if (t < delay_s) return {0.0, 0.0, 0.0};
-      const double phase = std::fmod(t - delay_s, period_s);
+      const double since = t - delay_s;
+      const double phase = since - period_s * std::floor(since / period_s);
       return {phase < width_fraction * period_s ? amplitude : 0.0, 0.0, 0.0};
     }
   }

@@ -48,14 +48,17 @@ class QuadrotorMetricsAccumulator {
   // Position error [m] of the last sample (for the failure bound).
   double last_position_error() const { return last_position_error_; }
 
-  const QuadrotorMetrics& metrics() const { return m_; }
+  // The metrics so far.
+  const QuadrotorMetrics& metrics();
 
  private:
   const Scenario& scenario_;
   double hover_voltage_, hover_speed_, max_voltage_;
   double last_position_error_ = 0.0;
+  double min_cos_tilt_ = 1.0;
   QuadrotorMetrics m_;
-  std::vector<std::pair<int, size_t>> step_axis_;  // (axis index 0..3, index into m_.steps)
+  std::array<std::vector<size_t>, 4> axis_steps_;  // per axis x y z ψ: indices into m_.steps
+  std::array<size_t, 4> cursor_{0, 0, 0, 0};       // per axis: the step being measured
 };
 
 }  // namespace quadtune

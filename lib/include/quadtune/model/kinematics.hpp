@@ -6,6 +6,31 @@
 
 namespace quadtune {
 
+// Sines and cosines of the Euler angles, computed once per evaluation.
+template <typename T>
+struct EulerTrig {
+  T sphi, cphi, sth, cth, spsi, cpsi;
+  EulerTrig(const T& phi, const T& theta, const T& psi) {
+    using std::cos;
+    using std::sin;
+    sphi = sin(phi);
+    cphi = cos(phi);
+    sth = sin(theta);
+    cth = cos(theta);
+    spsi = sin(psi);
+    cpsi = cos(psi);
+  }
+  // Third column of R = Rz(ψ) Ry(θ) Rx(φ): the thrust direction (2.24 / 2.39).
+  Eigen::Matrix<T, 3, 1> thrust_direction() const {
+    return {cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi, cphi * cth};
+  }
+  // Euler-angle rates from body rates (2.11).
+  Eigen::Matrix<T, 3, 1> euler_rates(const T& p, const T& q, const T& r) const {
+    const T tth = sth / cth;
+    return {p + sphi * tth * q + cphi * tth * r, cphi * q - sphi * r, (sphi * q + cphi * r) / cth};
+  }
+};
+
 // Third column of R: the thrust direction in the inertial frame (used in 2.24 / 2.39).
 template <typename T>
 Eigen::Matrix<T, 3, 1> thrust_direction(const T& phi, const T& theta, const T& psi) {
@@ -30,6 +55,7 @@ Eigen::Matrix<T, 3, 1> euler_rates(const T& phi, const T& theta, const T& p, con
 // Angle difference a − b wrapped to (−π, π].
 inline double wrap_angle(double a) {
   constexpr double kPi = 3.14159265358979323846;
+  if (a > -kPi && a <= kPi) return a;  // the common case, without fmod
   a = std::fmod(a + kPi, 2.0 * kPi);
   if (a <= 0.0) a += 2.0 * kPi;
   return a - kPi;

@@ -35,12 +35,13 @@ QuadState<T> rigid_body_derivative(const VehicleParams& v, double mass, const Qu
   ds[idx::x] = s[idx::vx];
   ds[idx::y] = s[idx::vy];
   ds[idx::z] = s[idx::vz];
-  const Eigen::Matrix<T, 3, 1> n = thrust_direction(phi, theta, psi);
+  const EulerTrig<T> trig(phi, theta, psi);
+  const Eigen::Matrix<T, 3, 1> n = trig.thrust_direction();
   const T m(mass);
   ds[idx::vx] = (-T(v.Kfdx) * s[idx::vx] + n[0] * U1) / m;  // (2.39a)
   ds[idx::vy] = (-T(v.Kfdy) * s[idx::vy] + n[1] * U1) / m;  // (2.39b)
   ds[idx::vz] = (-T(v.Kfdz) * s[idx::vz] + n[2] * U1) / m - T(kGravity);  // (2.39c)
-  const Eigen::Matrix<T, 3, 1> eta_dot = euler_rates(phi, theta, p, q, r);  // (2.11)
+  const Eigen::Matrix<T, 3, 1> eta_dot = trig.euler_rates(p, q, r);  // (2.11)
   ds[idx::phi] = eta_dot[0];
   ds[idx::theta] = eta_dot[1];
   ds[idx::psi] = eta_dot[2];

@@ -1,0 +1,98 @@
+// quadtune-sim as a user runs it: the default mission, and every kind of bad input exiting 2
+// with one message that names the file and JSON path, and writing no output file.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+
+using namespace quadtune::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSim = QUADTUNE_SIM_BINARY;
+
+struct BadInput {
+  const char* what;
+  const char* config;    // contents of config.json ("" = do not write one)
+  const char* args;      // extra arguments
+  const char* expected;  // substring of the one stderr message
+};
+
+}  // namespace
+
+TEST_CASE("quadtune-sim flies the embedded default and writes the sim JSON", "[cli][sim]") {
+  const fs::path dir = scratch_dir("sim-default");
+  const CommandResult r = run_command(kSim, "--out sim.json --trajectory traj.csv", dir);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(read_text(dir / "sim.json"));
+  CHECK(j["schema"] == "quadtune.sim/1");
+  CHECK(j["controller"] == "pid");
+  CHECK(j["scenario"] == "aerodrome");
+  CHECK(j["failed"] == false);
+  CHECK(j["failure_time_s"].is_null());
+  for (const char* key : {"ise", "iae", "itae", "rms", "max"})
+    CHECK(j["metrics"]["position"][key].is_number());
+  CHECK(j["metrics"]["steps"].size() == 8);
+  CHECK(j["gains"]["U3.kd"] == 4.0);  // Table 3.3
+  // 50 s logged every 10 steps of 1 ms: 5000 rows + the final sample + header.
+  const std::string csv = read_text(dir / "traj.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 5002);
+  CHECK(csv.rfind("t,x,y,z,", 0) == 0);
+  CHECK_FALSE(fs::exists(dir / "sim.json.tmp-0"));
+}
+
+TEST_CASE("quadtune-sim takes gains from a gains file and a tune report", "[cli][sim]") {
+  const fs::path dir = scratch_dir("sim-gains");
+  write_text(dir / "gains.json", R"({"U3.kp": 1.0, "U3.kd": 0.8})");
+  write_text(dir / "report.json",
+             R"({"schema": "quadtune.tune/1", "best": {"gains": {"U3.kp": 1.0, "U3.kd": 0.8}}})");
+  for (const char* file : {"gains.json", "report.json"}) {
+    const CommandResult r = run_command(kSim, std::string("--gains ") + file + " --out o.json", dir);
+    REQUIRE(r.exit_code == 0);
+    const auto j = nlohmann::json::parse(read_text(dir / "o.json"));
+    CHECK(j["gains"]["U3.kd"] == 0.8);
+    CHECK(j["gains"]["U2.kp"] == 1.0);
+  }
+}
+
+TEST_CASE("quadtune-sim rejects bad input with exit 2 and writes nothing", "[cli][sim]") {
+  const BadInput cases[] = {
+      {"malformed JSON", R"({"vehicle": {"mass": }})", "", "config.json: malformed JSON"},
+      {"truncated JSON", R"({"vehicle": {"mass": 0.5)", "", "config.json: malformed JSON"},
+      {"unknown top-level key", R"({"vehicel": {}})", "", "config.json: /vehicel: unknown key"},
+      {"unknown nested key", R"({"vehicle": {"masss": 1}})", "", "config.json: /vehicle/masss: unknown key"},
+      {"wrong type", R"({"vehicle": {"mass": "heavy"}})", "", "config.json: /vehicle/mass: expected a number"},
+      {"zero mass", R"({"vehicle": {"mass": 0}})", "", "config.json: /vehicle/mass: expected a positive"},
+      {"negative inertia", R"({"vehicle": {"Ix": -1e-3}})", "", "config.json: /vehicle/Ix: expected a finite number >= 0"},
+      {"negative motor gain", R"({"vehicle": {"motor": {"b": -280}}})", "", "config.json: /vehicle/motor/b"},
+      {"non-finite number", R"({"vehicle": {"mass": 1e999}})", "", "config.json: malformed JSON"},
+      {"NaN as a string", R"({"vehicle": {"Iz": "NaN"}})", "", "config.json: /vehicle/Iz: expected a number"},
+      {"rotors too weak", R"({"vehicle": {"motor": {"max_voltage": 3}}})", "", "config.json: /vehicle/motor/max_voltage"},
+      {"unknown scenario in config", R"({"scenario": "moon-landing"})", "", "config.json: /scenario: unknown scenario"},
+      {"bad signal", R"({"scenario": {"reference": {"x": {"type": "piecewise", "times_s": [5], "values": [1]}}}})", "", "/scenario/reference/x/values"},
+      {"negative gain", R"({"gains": {"x.kp": -0.07}})", "", "config.json: /gains/x.kp: expected a finite number >= 0"},
+      {"unknown gain", R"({"gains": {"x.kq": 0.07}})", "", "config.json: /gains/x.kq: unknown gain"},
+      {"bad time step", R"({"simulation": {"dt_s": 0}})", "", "config.json: /simulation/dt_s"},
+      {"unknown scenario on the command line", "", "--scenario moon-landing", "unknown scenario \"moon-landing\""},
+      {"missing config file", "", "--config absent.json", "absent.json: cannot open file"},
+      {"unknown controller", "", "--controller lqr", "--controller: unknown controller"},
+  };
+  for (const BadInput& c : cases) {
+    SECTION(c.what) {
+      const fs::path dir = scratch_dir("sim-bad");
+      std::string args = std::string(c.args) + " --out out.json --trajectory out.csv";
+      if (*c.config) {
+        write_text(dir / "config.json", c.config);
+        args = "--config config.json " + args;
+      }
+      const CommandResult r = run_command(kSim, args, dir);
+      INFO(c.what << ": stderr = " << r.err);
+      CHECK(r.exit_code == 2);
+      CHECK(r.err.find(c.expected) != std::string::npos);
+      CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one message
+      CHECK_FALSE(fs::exists(dir / "out.json"));
+      CHECK_FALSE(fs::exists(dir / "out.csv"));
+    }
+  }
+}

@@ -22,7 +22,8 @@ static void Handwritten(benchmark::State& state) {
     benchmark::DoNotOptimize(bench::handwritten_aerodrome());
     steps += 50'000;
   }
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 BENCHMARK(Handwritten)->Unit(benchmark::kMillisecond);
 
@@ -38,7 +39,8 @@ static void PlantOnly(benchmark::State& state) {
     benchmark::DoNotOptimize(x);
     steps += 50'000;
   }
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 BENCHMARK(PlantOnly)->Unit(benchmark::kMillisecond);
 
@@ -52,10 +54,15 @@ static void mission(benchmark::State& state, int log_every) {
     benchmark::DoNotOptimize(run.metrics.position.ise);
     steps += run.status.steps;
   }
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
-static void AerodromePid(benchmark::State& state) { mission(state, 0); }
-static void AerodromePidLogged(benchmark::State& state) { mission(state, 10); }
+static void AerodromePid(benchmark::State& state) {
+  mission(state, 0);
+}
+static void AerodromePidLogged(benchmark::State& state) {
+  mission(state, 10);
+}
 BENCHMARK(AerodromePid)->Unit(benchmark::kMillisecond);
 BENCHMARK(AerodromePidLogged)->Unit(benchmark::kMillisecond);
 

@@ -7,7 +7,8 @@ namespace quadtune::bench {
 namespace {
 
 constexpr double m = 0.486, d = 0.25, Ix = 3.8278e-3, Iy = 3.8278e-3, Iz = 7.6566e-3;
-constexpr double Kfa[3] = {5.5670e-4, 5.5670e-4, 6.3540e-4}, Kfd[3] = {5.5670e-4, 5.5670e-4, 6.3540e-4};
+constexpr double Kfa[3] = {5.5670e-4, 5.5670e-4, 6.3540e-4},
+                 Kfd[3] = {5.5670e-4, 5.5670e-4, 6.3540e-4};
 constexpr double Kp = 2.9842e-5, Cd = 3.2320e-7, Jr = 2.8385e-5, g = 9.81;
 constexpr double b = 280.19, b0 = 189.63, b1 = 6.0612, b2 = 0.0122, Vmax = 12.0;
 
@@ -15,7 +16,10 @@ void f(const double* s, const double* V, double* ds) {
   const double sp = std::sin(s[6]), cp = std::cos(s[6]), st = std::sin(s[7]), ct = std::cos(s[7]);
   const double ss = std::sin(s[8]), cs = std::cos(s[8]);
   double w[4], w2[4];
-  for (int i = 0; i < 4; ++i) { w[i] = std::max(s[12 + i], 0.0); w2[i] = w[i] * w[i]; }
+  for (int i = 0; i < 4; ++i) {
+    w[i] = std::max(s[12 + i], 0.0);
+    w2[i] = w[i] * w[i];
+  }
   const double U1 = Kp * (w2[0] + w2[1] + w2[2] + w2[3]), U2 = Kp * (w2[2] - w2[0]);
   const double U3 = Kp * (w2[3] - w2[1]), U4 = Cd * (w2[0] - w2[1] + w2[2] - w2[3]);
   const double Ob = w[0] - w[1] + w[2] - w[3];
@@ -54,7 +58,10 @@ double handwritten_aerodrome() {
     const double zd = t < 40 ? 5.0 : 0.0, psid = std::fmod(t, 25.0) < 12.5 ? pi / 8 : 0.0;
     double ux = 0.07 * (xd - s[0]) - 0.5 * s[3], uy = 0.1 * (yd - s[1]) - 0.7 * s[4];
     const double n = std::hypot(ux, uy), nmax = std::sin(35.0 * pi / 180);
-    if (n > nmax) { ux *= nmax / n; uy *= nmax / n; }
+    if (n > nmax) {
+      ux *= nmax / n;
+      uy *= nmax / n;
+    }
     const double phid = std::asin(ux * std::sin(psid) - uy * std::cos(psid));
     const double thd = std::asin((ux * std::cos(psid) + uy * std::sin(psid)) / std::cos(phid));
     iz += (zd - s[2]) * dt;

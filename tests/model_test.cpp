@@ -21,7 +21,8 @@ TEST_CASE("Hover trim of the thesis vehicle matches SPEC §3", "[model]") {
   // SPEC §2: Vmax = 12 V gives ωmax ≈ 318.8 rad/s and thrust-to-weight ≈ 2.55.
   const double w_max = max_rotor_speed(v.motor);
   CHECK(w_max == Approx(318.8).margin(0.05));
-  CHECK(4.0 * v.lift_coefficient * w_max * w_max / (v.mass * kGravity) == Approx(2.55).margin(0.005));
+  CHECK(4.0 * v.lift_coefficient * w_max * w_max / (v.mass * kGravity) ==
+        Approx(2.55).margin(0.005));
 }
 
 TEST_CASE("Hover trim stays put for 50 s open loop", "[model]") {
@@ -78,7 +79,8 @@ TEST_CASE("Torque-free rotation keeps |J Omega| and the rotational energy", "[mo
                   v.Iz * s[idx::r] * s[idx::r]);
   };
   const double h0 = momentum(x), e0 = energy(x);
-  for (int k = 0; k < 5000; ++k) x = rk4_step(plant, k * 1e-3, x, QuadInput<double>(QuadInput<double>::Zero()), 1e-3);
+  for (int k = 0; k < 5000; ++k)
+    x = rk4_step(plant, k * 1e-3, x, QuadInput<double>(QuadInput<double>::Zero()), 1e-3);
   CHECK(std::abs(momentum(x) / h0 - 1.0) < 1e-10);
   CHECK(std::abs(energy(x) / e0 - 1.0) < 1e-10);
   CHECK(std::abs(x[idx::q] - 0.2) > 1e-3);  // the rates did change: the test is not trivial
@@ -90,7 +92,8 @@ TEST_CASE("Jet derivatives of the dynamics equal central finite differences", "[
   v.Iy = 4.4e-3;
   const QuadrotorPlant plant = QuadrotorPlant::nominal(v);
   QuadState<double> x0;
-  x0 << 1.0, -2.0, 3.0, 0.4, -0.3, 0.2, 0.15, -0.2, 0.7, 0.6, -0.5, 0.35, 205.0, 190.0, 210.0, 198.0;
+  x0 << 1.0, -2.0, 3.0, 0.4, -0.3, 0.2, 0.15, -0.2, 0.7, 0.6, -0.5, 0.35, 205.0, 190.0, 210.0,
+      198.0;
   QuadInput<double> u0(6.9, 6.5, 7.1, 6.6);
   using J = LinearizationJet;
   QuadState<J> xj;
@@ -102,9 +105,17 @@ TEST_CASE("Jet derivatives of the dynamics equal central finite differences", "[
   for (int k = 0; k < kStateSize + kInputSize; ++k) {
     QuadState<double> xp = x0, xm = x0;
     QuadInput<double> up = u0, um = u0;
-    const double h = 1e-6 * std::max(1.0, k < kStateSize ? std::abs(x0[k]) : std::abs(u0[k - kStateSize]));
-    if (k < kStateSize) { xp[k] += h; xm[k] -= h; } else { up[k - kStateSize] += h; um[k - kStateSize] -= h; }
-    const QuadState<double> fd = (plant.derivative(0.0, xp, up) - plant.derivative(0.0, xm, um)) / (2 * h);
+    const double h =
+        1e-6 * std::max(1.0, k < kStateSize ? std::abs(x0[k]) : std::abs(u0[k - kStateSize]));
+    if (k < kStateSize) {
+      xp[k] += h;
+      xm[k] -= h;
+    } else {
+      up[k - kStateSize] += h;
+      um[k - kStateSize] -= h;
+    }
+    const QuadState<double> fd =
+        (plant.derivative(0.0, xp, up) - plant.derivative(0.0, xm, um)) / (2 * h);
     for (int i = 0; i < kStateSize; ++i) {
       const double exact = fj[i].v[k];
       worst = std::max(worst, std::abs(exact - fd[i]) / std::max(1.0, std::abs(exact)));
@@ -123,11 +134,13 @@ TEST_CASE("Allocation inverts (2.41) inside the rotor limits", "[model][allocati
   for (AllocationMode mode : {AllocationMode::kPrioritized, AllocationMode::kNaiveClamp}) {
     const AllocationResult<double> a = allocate(v, u, w_max * w_max, mode);
     CHECK_FALSE(a.limited);
-    for (int i = 0; i < 4; ++i) CHECK(std::sqrt(a.omega_squared[i]) == Approx(omega[i]).epsilon(1e-12));
+    for (int i = 0; i < 4; ++i)
+      CHECK(std::sqrt(a.omega_squared[i]) == Approx(omega[i]).epsilon(1e-12));
   }
 }
 
-TEST_CASE("Prioritized allocation gives up yaw before roll, pitch and thrust", "[model][allocation]") {
+TEST_CASE("Prioritized allocation gives up yaw before roll, pitch and thrust",
+          "[model][allocation]") {
   // GIVEN hover thrust, a roll demand and 7x the available yaw torque (SPEC §4: Table 3.3's yaw
   // gains on a ψd edge), THEN the prioritized mixer delivers U1 and U2 exactly and as much yaw as
   // the rotors allow, while the naive clamp loses thrust and roll.

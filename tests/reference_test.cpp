@@ -12,8 +12,10 @@ TEST_CASE("Sine and ramp derivatives equal central differences", "[reference]") 
   const Signal sine = Signal::sine(1.5, 0.25, 30.0, 2.0);
   const double h = 1e-5;
   for (double t : {0.0, 3.3, 17.1}) {
-    CHECK(sine.at(t).rate == Approx((sine.at(t + h).value - sine.at(t - h).value) / (2 * h)).epsilon(1e-8));
-    CHECK(sine.at(t).accel == Approx((sine.at(t + h).rate - sine.at(t - h).rate) / (2 * h)).epsilon(1e-7));
+    CHECK(sine.at(t).rate ==
+          Approx((sine.at(t + h).value - sine.at(t - h).value) / (2 * h)).epsilon(1e-8));
+    CHECK(sine.at(t).accel ==
+          Approx((sine.at(t + h).rate - sine.at(t - h).rate) / (2 * h)).epsilon(1e-7));
   }
   CHECK(Signal::ramp(1.0).at(12.5).value == 12.5);  // helix-climb zd = t
 }

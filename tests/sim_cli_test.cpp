@@ -48,7 +48,8 @@ TEST_CASE("quadtune-sim takes gains from a gains file and a tune report", "[cli]
   write_text(dir / "report.json",
              R"({"schema": "quadtune.tune/1", "best": {"gains": {"U3.kp": 1.0, "U3.kd": 0.8}}})");
   for (const char* file : {"gains.json", "report.json"}) {
-    const CommandResult r = run_command(kSim, std::string("--gains ") + file + " --out o.json", dir);
+    const CommandResult r =
+        run_command(kSim, std::string("--gains ") + file + " --out o.json", dir);
     REQUIRE(r.exit_code == 0);
     const auto j = nlohmann::json::parse(read_text(dir / "o.json"));
     CHECK(j["gains"]["U3.kd"] == 0.8);
@@ -61,20 +62,33 @@ TEST_CASE("quadtune-sim rejects bad input with exit 2 and writes nothing", "[cli
       {"malformed JSON", R"({"vehicle": {"mass": }})", "", "config.json: malformed JSON"},
       {"truncated JSON", R"({"vehicle": {"mass": 0.5)", "", "config.json: malformed JSON"},
       {"unknown top-level key", R"({"vehicel": {}})", "", "config.json: /vehicel: unknown key"},
-      {"unknown nested key", R"({"vehicle": {"masss": 1}})", "", "config.json: /vehicle/masss: unknown key"},
-      {"wrong type", R"({"vehicle": {"mass": "heavy"}})", "", "config.json: /vehicle/mass: expected a number"},
-      {"zero mass", R"({"vehicle": {"mass": 0}})", "", "config.json: /vehicle/mass: expected a positive"},
-      {"negative inertia", R"({"vehicle": {"Ix": -1e-3}})", "", "config.json: /vehicle/Ix: expected a finite number >= 0"},
-      {"negative motor gain", R"({"vehicle": {"motor": {"b": -280}}})", "", "config.json: /vehicle/motor/b"},
+      {"unknown nested key", R"({"vehicle": {"masss": 1}})", "",
+       "config.json: /vehicle/masss: unknown key"},
+      {"wrong type", R"({"vehicle": {"mass": "heavy"}})", "",
+       "config.json: /vehicle/mass: expected a number"},
+      {"zero mass", R"({"vehicle": {"mass": 0}})", "",
+       "config.json: /vehicle/mass: expected a positive"},
+      {"negative inertia", R"({"vehicle": {"Ix": -1e-3}})", "",
+       "config.json: /vehicle/Ix: expected a finite number >= 0"},
+      {"negative motor gain", R"({"vehicle": {"motor": {"b": -280}}})", "",
+       "config.json: /vehicle/motor/b"},
       {"non-finite number", R"({"vehicle": {"mass": 1e999}})", "", "config.json: malformed JSON"},
-      {"NaN as a string", R"({"vehicle": {"Iz": "NaN"}})", "", "config.json: /vehicle/Iz: expected a number"},
-      {"rotors too weak", R"({"vehicle": {"motor": {"max_voltage": 3}}})", "", "config.json: /vehicle/motor/max_voltage"},
-      {"unknown scenario in config", R"({"scenario": "moon-landing"})", "", "config.json: /scenario: unknown scenario"},
-      {"bad signal", R"({"scenario": {"reference": {"x": {"type": "piecewise", "times_s": [5], "values": [1]}}}})", "", "/scenario/reference/x/values"},
-      {"negative gain", R"({"gains": {"x.kp": -0.07}})", "", "config.json: /gains/x.kp: expected a finite number >= 0"},
-      {"unknown gain", R"({"gains": {"x.kq": 0.07}})", "", "config.json: /gains/x.kq: unknown gain"},
+      {"NaN as a string", R"({"vehicle": {"Iz": "NaN"}})", "",
+       "config.json: /vehicle/Iz: expected a number"},
+      {"rotors too weak", R"({"vehicle": {"motor": {"max_voltage": 3}}})", "",
+       "config.json: /vehicle/motor/max_voltage"},
+      {"unknown scenario in config", R"({"scenario": "moon-landing"})", "",
+       "config.json: /scenario: unknown scenario"},
+      {"bad signal",
+       R"({"scenario": {"reference": {"x": {"type": "piecewise", "times_s": [5], "values": [1]}}}})",
+       "", "/scenario/reference/x/values"},
+      {"negative gain", R"({"gains": {"x.kp": -0.07}})", "",
+       "config.json: /gains/x.kp: expected a finite number >= 0"},
+      {"unknown gain", R"({"gains": {"x.kq": 0.07}})", "",
+       "config.json: /gains/x.kq: unknown gain"},
       {"bad time step", R"({"simulation": {"dt_s": 0}})", "", "config.json: /simulation/dt_s"},
-      {"unknown scenario on the command line", "", "--scenario moon-landing", "unknown scenario \"moon-landing\""},
+      {"unknown scenario on the command line", "", "--scenario moon-landing",
+       "unknown scenario \"moon-landing\""},
       {"missing config file", "", "--config absent.json", "absent.json: cannot open file"},
       {"unknown controller", "", "--controller lqr", "--controller: unknown controller"},
   };
@@ -95,4 +109,19 @@ TEST_CASE("quadtune-sim rejects bad input with exit 2 and writes nothing", "[cli
       CHECK_FALSE(fs::exists(dir / "out.csv"));
     }
   }
+}
+
+TEST_CASE("Every example config flies without failure", "[cli][sim][examples]") {
+  const fs::path dir = scratch_dir("sim-examples");
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(QUADTUNE_EXAMPLES_DIR)) {
+    if (entry.path().extension() != ".json") continue;
+    ++count;
+    const CommandResult r =
+        run_command(kSim, "--config '" + entry.path().string() + "' --out o.json", dir);
+    INFO(entry.path() << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(nlohmann::json::parse(read_text(dir / "o.json"))["failed"] == false);
+  }
+  CHECK(count >= 2);
 }

@@ -32,9 +32,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "accepted for symmetry with the other tools");
   app.add_option("--seed", seed, "accepted for symmetry with the other tools");
-  app.footer("Built-in scenarios: helix, helix-climb, aerodrome, adaptive-yaw, adaptive-altitude,\n"
-             "mrac-constant, mrac-sine, rotor-asmc. Exit codes: 0 ok, 1 internal error,\n"
-             "2 bad input (nothing written).");
+  app.footer(
+      "Built-in scenarios: helix, helix-climb, aerodrome, adaptive-yaw, adaptive-altitude,\n"
+      "mrac-constant, mrac-sine, rotor-asmc. Exit codes: 0 ok, 1 internal error,\n"
+      "2 bad input (nothing written).");
 
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
@@ -69,11 +70,13 @@ int main(int argc, char** argv) {
                        " controller cannot fly scenario \"" + m.scenario.name + "\"");
     if (!trajectory_path.empty())
       m.simulation.log_every_steps = log_every > 0 ? log_every
-                                     : m.simulation.log_every_steps > 0 ? m.simulation.log_every_steps
-                                                                        : 10;
+                                     : m.simulation.log_every_steps > 0
+                                         ? m.simulation.log_every_steps
+                                         : 10;
     const QuadrotorRun run = run_mission(m);
     const std::string report = sim_report(m, run).dump(2) + "\n";
-    if (!trajectory_path.empty()) write_file_atomic(trajectory_path, trajectory_csv(run.trajectory));
+    if (!trajectory_path.empty())
+      write_file_atomic(trajectory_path, trajectory_csv(run.trajectory));
     if (out_path.empty()) {
       std::cout << report;
     } else {

@@ -49,6 +49,8 @@ T clamp_value(const T& x, double lo, double hi) {
   return x;
 }
 
-inline double sign_of(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+inline double sign_of(double x) {
+  return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
+}
 
 }  // namespace quadtune

@@ -14,8 +14,8 @@ PidGains gains_of(const NamedGains& g, const std::string& loop) {
   return {g.get(loop + ".kp"), g.get(loop + ".ki"), g.get(loop + ".kd")};
 }
 
-void add_loop(std::vector<GainSpec>& specs, const std::string& loop, PidGains value,
-              PidGains upper, const std::string& unit) {
+void add_loop(std::vector<GainSpec>& specs, const std::string& loop, PidGains value, PidGains upper,
+              const std::string& unit) {
   specs.push_back({loop + ".kp", value.kp, 0.0, upper.kp, unit + "/unit error"});
   specs.push_back({loop + ".ki", value.ki, 0.0, upper.ki, unit + "/(unit error s)"});
   specs.push_back({loop + ".kd", value.kd, 0.0, upper.kd, unit + "/(unit error/s)"});
@@ -25,8 +25,8 @@ void add_loop(std::vector<GainSpec>& specs, const std::string& loop, PidGains va
 
 NamedGains CascadePid::default_gains() {
   std::vector<GainSpec> s;
-  add_loop(s, "x", {0.07, 0.0, 0.5}, {2.0, 1.0, 5.0}, "1");      // ux per m
-  add_loop(s, "y", {0.1, 0.0, 0.7}, {2.0, 1.0, 5.0}, "1");       // uy per m
+  add_loop(s, "x", {0.07, 0.0, 0.5}, {2.0, 1.0, 5.0}, "1");        // ux per m
+  add_loop(s, "y", {0.1, 0.0, 0.7}, {2.0, 1.0, 5.0}, "1");         // uy per m
   add_loop(s, "U1", {18.0, 8.0, 12.0}, {100.0, 50.0, 50.0}, "N");  // per m
   add_loop(s, "U2", {1.0, 0.0, 0.8}, {20.0, 10.0, 10.0}, "N");     // per rad
   add_loop(s, "U3", {0.5, 0.0, 4.0}, {20.0, 10.0, 10.0}, "N");     // per rad
@@ -38,14 +38,14 @@ CascadePid::CascadePid(const VehicleParams& nominal, const QuadReference& refere
                        const NamedGains& gains, CascadePidOptions options)
     : v_(nominal), ref_(reference), opt_(options), drive_(nominal, options.drive) {
   const double w_max = drive_.max_speed();
-  const double thrust_max = 4.0 * v_.lift_coefficient * w_max * w_max;   // [N]
+  const double thrust_max = 4.0 * v_.lift_coefficient * w_max * w_max;  // [N]
   const double force_max = v_.lift_coefficient * w_max * w_max;         // |U2|, |U3| [N]
   const double yaw_max = 2.0 * v_.drag_coefficient * w_max * w_max;     // |U4| [N m]
   const double n_max = std::sin(opt_.max_tilt_deg * kDegToRad);
   const double weight = v_.mass * kGravity;
   const double z_lo = opt_.feedforward == GravityFeedforward::kNone ? 0.0 : -weight;
-  const double z_hi = opt_.feedforward == GravityFeedforward::kNone ? thrust_max
-                                                                    : thrust_max - weight;
+  const double z_hi =
+      opt_.feedforward == GravityFeedforward::kNone ? thrust_max : thrust_max - weight;
   x_ = PidAxis(gains_of(gains, "x"), -n_max, n_max);
   y_ = PidAxis(gains_of(gains, "y"), -n_max, n_max);
   z_ = PidAxis(gains_of(gains, "U1"), z_lo, z_hi);
@@ -78,13 +78,19 @@ QuadInput<double> CascadePid::update(double t, const QuadState<double>& s, doubl
   const EulerTrig<double> trig(s[idx::phi], s[idx::theta], s[idx::psi]);
   const double cos_tilt = std::max(trig.cphi * trig.cth, 0.1);  // floor: no thrust blow-up
   switch (opt_.feedforward) {
-    case GravityFeedforward::kNone: u_.U1 = u1_pid; break;
-    case GravityFeedforward::kConstant: u_.U1 = weight + u1_pid; break;
-    case GravityFeedforward::kTiltCompensated: u_.U1 = (weight + u1_pid) / cos_tilt; break;
+    case GravityFeedforward::kNone:
+      u_.U1 = u1_pid;
+      break;
+    case GravityFeedforward::kConstant:
+      u_.U1 = weight + u1_pid;
+      break;
+    case GravityFeedforward::kTiltCompensated:
+      u_.U1 = (weight + u1_pid) / cos_tilt;
+      break;
   }
   const Eigen::Vector3d eta_dot = trig.euler_rates(s[idx::p], s[idx::q], s[idx::r]);  // (2.11)
-  u_.U2 = roll_.update(phi_d_ - s[idx::phi], -eta_dot[0], dt);  // (3.10a)
-  u_.U3 = pitch_.update(theta_d_ - s[idx::theta], -eta_dot[1], dt);  // (3.10b)
+  u_.U2 = roll_.update(phi_d_ - s[idx::phi], -eta_dot[0], dt);                        // (3.10a)
+  u_.U3 = pitch_.update(theta_d_ - s[idx::theta], -eta_dot[1], dt);                   // (3.10b)
   u_.U4 = yaw_.update(wrap_angle(psi_ref.value - s[idx::psi]), psi_ref.rate - eta_dot[2], dt);
   return drive_.command(u_, s);
 }

@@ -18,8 +18,8 @@ ControllerConfig parse_controller(const nlohmann::json& value, const std::string
   const std::string path = "/controller";
   auto kind_of = [&](const std::string& name, const std::string& at) {
     if (!parse_controller_name(name, &base.kind))
-      throw_input_error(file, at,
-                        "unknown controller \"" + name + "\" (expected pid, backstepping or adaptive)");
+      throw_input_error(
+          file, at, "unknown controller \"" + name + "\" (expected pid, backstepping or adaptive)");
   };
   if (value.is_string()) {
     kind_of(value.get<std::string>(), path);
@@ -30,15 +30,23 @@ ControllerConfig parse_controller(const nlohmann::json& value, const std::string
   base.pid.max_tilt_deg = c.positive("max_tilt_deg", base.pid.max_tilt_deg);
   if (base.pid.max_tilt_deg >= 89.0) c.fail("max_tilt_deg", "expected a tilt limit below 89 deg");
   if (auto ff = c.string("gravity_feedforward")) {
-    if (*ff == "none") base.pid.feedforward = GravityFeedforward::kNone;
-    else if (*ff == "constant") base.pid.feedforward = GravityFeedforward::kConstant;
-    else if (*ff == "tilt_compensated") base.pid.feedforward = GravityFeedforward::kTiltCompensated;
-    else c.fail("gravity_feedforward", "expected none, constant or tilt_compensated, got \"" + *ff + "\"");
+    if (*ff == "none")
+      base.pid.feedforward = GravityFeedforward::kNone;
+    else if (*ff == "constant")
+      base.pid.feedforward = GravityFeedforward::kConstant;
+    else if (*ff == "tilt_compensated")
+      base.pid.feedforward = GravityFeedforward::kTiltCompensated;
+    else
+      c.fail("gravity_feedforward",
+             "expected none, constant or tilt_compensated, got \"" + *ff + "\"");
   }
   if (auto a = c.string("allocation")) {
-    if (*a == "prioritized") base.drive.allocation = AllocationMode::kPrioritized;
-    else if (*a == "naive") base.drive.allocation = AllocationMode::kNaiveClamp;
-    else c.fail("allocation", "expected prioritized or naive, got \"" + *a + "\"");
+    if (*a == "prioritized")
+      base.drive.allocation = AllocationMode::kPrioritized;
+    else if (*a == "naive")
+      base.drive.allocation = AllocationMode::kNaiveClamp;
+    else
+      c.fail("allocation", "expected prioritized or naive, got \"" + *a + "\"");
   }
   base.drive.speed_gain_per_s = c.positive("rotor_speed_gain_per_s", base.drive.speed_gain_per_s);
   base.drive.ideal_rotors = c.boolean("ideal_rotors", base.drive.ideal_rotors);
@@ -49,13 +57,18 @@ ControllerConfig parse_controller(const nlohmann::json& value, const std::string
 SimulationOptions parse_simulation(JsonObject& s, SimulationOptions o) {
   o.dt_s = s.positive("dt_s", o.dt_s);
   if (o.dt_s > 0.1) s.fail("dt_s", "expected a step of at most 0.1 s");
-  o.controller_period_steps = s.positive_integer("controller_period_steps", o.controller_period_steps);
+  o.controller_period_steps =
+      s.positive_integer("controller_period_steps", o.controller_period_steps);
   if (auto i = s.string("integrator")) {
-    if (*i == "rk4") o.integrator = Integrator::kRk4;
-    else if (*i == "dormand_prince") o.integrator = Integrator::kDormandPrince;
-    else s.fail("integrator", "expected rk4 or dormand_prince, got \"" + *i + "\"");
+    if (*i == "rk4")
+      o.integrator = Integrator::kRk4;
+    else if (*i == "dormand_prince")
+      o.integrator = Integrator::kDormandPrince;
+    else
+      s.fail("integrator", "expected rk4 or dormand_prince, got \"" + *i + "\"");
   }
-  o.oracle_relative_tolerance = s.positive("oracle_relative_tolerance", o.oracle_relative_tolerance);
+  o.oracle_relative_tolerance =
+      s.positive("oracle_relative_tolerance", o.oracle_relative_tolerance);
   o.max_position_error_m = s.positive("max_position_error_m", o.max_position_error_m);
   o.max_attitude_deg = s.positive("max_attitude_deg", o.max_attitude_deg);
   if (o.max_attitude_deg > 89.0) s.fail("max_attitude_deg", "expected at most 89 deg (SPEC §1)");
@@ -130,7 +143,8 @@ VehicleParams parse_vehicle(JsonObject& obj, const VehicleParams& base) {
   if (!validate(v, &why)) {
     const auto colon = why.find(':');
     std::string field = why.substr(0, colon);
-    for (char& ch : field) if (ch == '.') ch = '/';
+    for (char& ch : field)
+      if (ch == '.') ch = '/';
     throw_input_error(obj.file(), obj.path() + "/" + field, why.substr(colon + 2));
   }
   return v;
@@ -153,8 +167,8 @@ Signal parse_signal(const nlohmann::json& value, const std::string& file, const 
     const auto times = s.numbers("times_s").value_or(std::vector<double>{});
     const auto values = s.numbers("values");
     if (!values || values->size() != times.size() + 1)
-      s.fail("values", "expected one more value than times_s (" +
-                           std::to_string(times.size() + 1) + ")");
+      s.fail("values",
+             "expected one more value than times_s (" + std::to_string(times.size() + 1) + ")");
     for (size_t k = 1; k < times.size(); ++k)
       if (!(times[k] > times[k - 1]))
         throw_input_error(file, s.path_of("times_s") + "/" + std::to_string(k),
@@ -166,7 +180,8 @@ Signal parse_signal(const nlohmann::json& value, const std::string& file, const 
     if (width >= 1.0) s.fail("width_fraction", "expected a fraction in (0, 1)");
     out = Signal::pulse(s.number("amplitude", 1.0), period, width, s.non_negative("delay_s", 0.0));
   } else {
-    s.fail("type", "unknown signal \"" + *type + "\" (expected constant, ramp, sine, piecewise or pulse)");
+    s.fail("type",
+           "unknown signal \"" + *type + "\" (expected constant, ramp, sine, piecewise or pulse)");
   }
   s.finish();
   return out;
@@ -177,8 +192,9 @@ Scenario parse_scenario(const nlohmann::json& value, const std::string& file,
   if (value.is_string()) {
     const std::string name = value.get<std::string>();
     if (auto s = builtin_scenario(name)) return *s;
-    throw_input_error(file, path, "unknown scenario \"" + name + "\" (built in: " +
-                                      join_names(builtin_scenario_names()) + ")");
+    throw_input_error(file, path,
+                      "unknown scenario \"" + name +
+                          "\" (built in: " + join_names(builtin_scenario_names()) + ")");
   }
   JsonObject o(value, file, path);
   Scenario s;
@@ -270,7 +286,8 @@ Config parse_config(const nlohmann::json& doc, const std::string& file) {
   if (const nlohmann::json* ctl = top.get("controller"))
     m.controller = parse_controller(*ctl, file, m.controller);
   if (const nlohmann::json* g = top.get("gains")) {
-    if (!g->is_object()) top.fail("gains", "expected an object of named gains, got " + describe(*g));
+    if (!g->is_object())
+      top.fail("gains", "expected an object of named gains, got " + describe(*g));
     c.gains_json = *g;
     m.gains = parse_gains(*g, file, m.controller.kind, "/gains");
   }

@@ -22,8 +22,8 @@ nlohmann::json read_json_file(const std::string& path) {
     // e.what() is "[json.exception.parse_error.101] parse error at line L, column C: ..."
     std::string what = e.what();
     const auto pos = what.find("] ");
-    throw InputError(path + ": malformed JSON: " +
-                     (pos == std::string::npos ? what : what.substr(pos + 2)));
+    throw InputError(
+        path + ": malformed JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": malformed JSON: " + std::string(e.what()));
   }

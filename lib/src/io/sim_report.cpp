@@ -12,7 +12,9 @@ nlohmann::ordered_json integrals(const ErrorIntegrals& e) {
   return {{"ise", e.ise}, {"iae", e.iae}, {"itae", e.itae}, {"rms", e.rms()}, {"max", e.max_abs}};
 }
 
-nlohmann::ordered_json optional_time(double t) { return t < 0.0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(t); }
+nlohmann::ordered_json optional_time(double t) {
+  return t < 0.0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(t);
+}
 
 }  // namespace
 

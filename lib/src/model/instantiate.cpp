@@ -18,7 +18,7 @@ template QuadState<LinearizationJet> QuadrotorPlant::derivative(
 template AllocationResult<double> allocate(const VehicleParams&, const VirtualInputs<double>&,
                                            double, AllocationMode);
 template AllocationResult<LinearizationJet> allocate(const VehicleParams&,
-                                                     const VirtualInputs<LinearizationJet>&,
-                                                     double, AllocationMode);
+                                                     const VirtualInputs<LinearizationJet>&, double,
+                                                     AllocationMode);
 
 }  // namespace quadtune

@@ -5,8 +5,10 @@
 namespace quadtune {
 namespace {
 
-#define QT_FIELD(path, member) \
-  VehicleField { path, [](VehicleParams& v) -> double& { return v.member; } }
+#define QT_FIELD(path, member)                                 \
+  VehicleField {                                               \
+    path, [](VehicleParams& v) -> double& { return v.member; } \
+  }
 
 const std::array kFields = {
     QT_FIELD("mass", mass),
@@ -34,7 +36,9 @@ const std::array kFields = {
 
 }  // namespace
 
-std::span<const VehicleField> vehicle_fields() { return kFields; }
+std::span<const VehicleField> vehicle_fields() {
+  return kFields;
+}
 
 const VehicleField* find_vehicle_field(std::string_view name) {
   for (const VehicleField& f : kFields)

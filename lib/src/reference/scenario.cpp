@@ -53,8 +53,9 @@ Scenario adaptive_yaw() {
 Scenario adaptive_altitude() {
   Scenario s;
   s.name = "adaptive-altitude";
-  s.description = "(4.37) altitude step to 20 m at 20 s, level attitude from a tilted start; "
-                  "plant mass 0.60 -> 0.50 kg, Kfdz x10";
+  s.description =
+      "(4.37) altitude step to 20 m at 20 s, level attitude from a tilted start; "
+      "plant mass 0.60 -> 0.50 kg, Kfdz x10";
   s.reference.z = Signal::piecewise({20.0}, {0.0, 20.0});
   s.reference.attitude_mode = true;
   s.initial.attitude = {kPi / 3.0, kPi / 6.0, 1.0};
@@ -87,8 +88,8 @@ Scenario rotor_asmc() {
 
 const std::vector<std::string>& builtin_scenario_names() {
   static const std::vector<std::string> names = {
-      "helix",        "helix-climb", "aerodrome", "adaptive-yaw", "adaptive-altitude",
-      "mrac-constant", "mrac-sine",  "rotor-asmc"};
+      "helix",         "helix-climb", "aerodrome", "adaptive-yaw", "adaptive-altitude",
+      "mrac-constant", "mrac-sine",   "rotor-asmc"};
   return names;
 }
 

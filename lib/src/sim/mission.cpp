@@ -4,9 +4,12 @@ namespace quadtune {
 
 std::string_view controller_name(ControllerKind k) {
   switch (k) {
-    case ControllerKind::kPid: return "pid";
-    case ControllerKind::kBackstepping: return "backstepping";
-    case ControllerKind::kAdaptive: return "adaptive";
+    case ControllerKind::kPid:
+      return "pid";
+    case ControllerKind::kBackstepping:
+      return "backstepping";
+    case ControllerKind::kAdaptive:
+      return "adaptive";
   }
   return "?";
 }
@@ -24,9 +27,11 @@ bool parse_controller_name(std::string_view name, ControllerKind* out) {
 
 NamedGains default_gains(ControllerKind kind) {
   switch (kind) {
-    case ControllerKind::kPid: return CascadePid::default_gains();
+    case ControllerKind::kPid:
+      return CascadePid::default_gains();
     case ControllerKind::kBackstepping:
-    case ControllerKind::kAdaptive: break;
+    case ControllerKind::kAdaptive:
+      break;
   }
   return NamedGains{};
 }
@@ -39,9 +44,11 @@ NamedGains mission_gains(const Mission& m) {
 
 bool controller_flies(ControllerKind kind, const Scenario& s) {
   switch (kind) {
-    case ControllerKind::kPid: return s.kind == ScenarioKind::kQuadrotor;
+    case ControllerKind::kPid:
+      return s.kind == ScenarioKind::kQuadrotor;
     case ControllerKind::kBackstepping:
-    case ControllerKind::kAdaptive: return false;
+    case ControllerKind::kAdaptive:
+      return false;
   }
   return false;
 }

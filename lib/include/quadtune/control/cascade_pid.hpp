@@ -19,9 +19,9 @@
 namespace quadtune {
 
 enum class GravityFeedforward {
-  kNone,              // U1 = PID(z), as Table 3.3 is written
-  kConstant,          // U1 = m g + PID(z)
-  kTiltCompensated,   // U1 = (m g + PID(z)) / (cφ cθ)   (default)
+  kNone,             // U1 = PID(z), as Table 3.3 is written
+  kConstant,         // U1 = m g + PID(z)
+  kTiltCompensated,  // U1 = (m g + PID(z)) / (cφ cθ)   (default)
 };
 
 struct CascadePidOptions {

@@ -35,7 +35,8 @@ class PidAxis {
     if (g_.ki != 0.0 && std::isfinite(e)) {
       const double trial = integral_ + e * dt;
       const double out = unsat + g_.ki * trial;
-      const bool pushes_out = (out > upper_ && e * g_.ki > 0.0) || (out < lower_ && e * g_.ki < 0.0);
+      const bool pushes_out =
+          (out > upper_ && e * g_.ki > 0.0) || (out < lower_ && e * g_.ki < 0.0);
       if (!pushes_out) integral_ = trial;
     }
     const double u = unsat + g_.ki * integral_;

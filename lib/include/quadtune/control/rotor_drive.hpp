@@ -28,8 +28,7 @@ class RotorDrive {
 
   // Plant input for virtual inputs u at state x; records whether the allocation limited.
   QuadInput<double> command(const VirtualInputs<double>& u, const QuadState<double>& x) {
-    const AllocationResult<double> a =
-        allocate(v_, u, max_speed_ * max_speed_, opt_.allocation);
+    const AllocationResult<double> a = allocate(v_, u, max_speed_ * max_speed_, opt_.allocation);
     limited_ = a.limited;
     QuadInput<double> out;
     for (int i = 0; i < 4; ++i) {
@@ -41,7 +40,8 @@ class RotorDrive {
       }
       const double w = std::max(x[idx::w1 + i], 0.0);
       const double v = (opt_.speed_gain_per_s * (wd - w) + v_.motor.beta0 + v_.motor.beta1 * w +
-                        v_.motor.beta2 * w * w) / v_.motor.b;
+                        v_.motor.beta2 * w * w) /
+                       v_.motor.b;
       out[i] = std::clamp(v, 0.0, v_.motor.max_voltage);
     }
     return out;

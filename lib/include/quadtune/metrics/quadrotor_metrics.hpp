@@ -15,16 +15,16 @@ namespace quadtune {
 
 struct QuadrotorMetrics {
   std::array<bool, 3> axis_tracked{true, true, true};  // x, y, z (x, y off in attitude mode)
-  std::array<ErrorIntegrals, 3> axis;  // x, y, z position error [m]
-  ErrorIntegrals position;             // Euclidean position error over the tracked axes [m]
-  ErrorIntegrals yaw;                  // wrapped yaw error [rad]
+  std::array<ErrorIntegrals, 3> axis;                  // x, y, z position error [m]
+  ErrorIntegrals position;  // Euclidean position error over the tracked axes [m]
+  ErrorIntegrals yaw;       // wrapped yaw error [rad]
   std::vector<StepMetrics> steps;
   double final_position_error_m = 0.0;
-  double effort_voltage = 0.0;  // ∫ Σ (Vi − Vh)² dt [V² s]
-  double effort_speed = 0.0;    // ∫ Σ (ωi − ωh)² dt [rad² / s]
+  double effort_voltage = 0.0;    // ∫ Σ (Vi − Vh)² dt [V² s]
+  double effort_speed = 0.0;      // ∫ Σ (ωi − ωh)² dt [rad² / s]
   double saturated_time_s = 0.0;  // time with any voltage at 0 or Vmax
   double allocation_limited_time_s = 0.0;
-  double max_tilt_rad = 0.0;    // largest angle between thrust axis and vertical
+  double max_tilt_rad = 0.0;  // largest angle between thrust axis and vertical
   double duration_s = 0.0;
 
   double saturation_fraction() const {

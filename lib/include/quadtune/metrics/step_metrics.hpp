@@ -12,14 +12,14 @@
 namespace quadtune {
 
 struct StepMetrics {
-  std::string axis;           // "x", "y", "z", "psi"
-  double time_s = 0.0;        // when the reference stepped
-  double from = 0.0;          // reference before the step
-  double to = 0.0;            // reference after the step
+  std::string axis;            // "x", "y", "z", "psi"
+  double time_s = 0.0;         // when the reference stepped
+  double from = 0.0;           // reference before the step
+  double to = 0.0;             // reference after the step
   double segment_end_s = 0.0;  // next step or end of the run
   double overshoot_pct = 0.0;
-  double rise_time_s = -1.0;      // < 0: never reached 90 %
-  double settling_time_s = -1.0;  // < 0: did not settle within the segment
+  double rise_time_s = -1.0;        // < 0: never reached 90 %
+  double settling_time_s = -1.0;    // < 0: did not settle within the segment
   double steady_state_error = 0.0;  // output − reference at the end of the segment
 
   // Internal accumulators.

@@ -69,21 +69,39 @@ AllocationResult<T> allocate(const VehicleParams& v, const VirtualInputs<T>& u, 
   // 1. Roll and pitch: at most half the rotor range each way.
   const T half = smax / T(2.0);
   auto clamp_abs = [&](T& a, const T& lim) {
-    if (a > lim) { a = lim; out.limited = true; }
-    if (a < -lim) { a = -lim; out.limited = true; }
+    if (a > lim) {
+      a = lim;
+      out.limited = true;
+    }
+    if (a < -lim) {
+      a = -lim;
+      out.limited = true;
+    }
   };
   clamp_abs(r, half);
   clamp_abs(p, half);
   // 2. Collective: move it so that every rotor stays in range with the roll/pitch demand.
   const T rp = max(abs_value(r), abs_value(p));
-  if (c < rp) { c = rp; out.limited = true; }
-  if (c > smax - rp) { c = smax - rp; out.limited = true; }
+  if (c < rp) {
+    c = rp;
+    out.limited = true;
+  }
+  if (c > smax - rp) {
+    c = smax - rp;
+    out.limited = true;
+  }
   // 3. Yaw: whatever headroom is left. y adds to rotors 1, 3 and subtracts from 2, 4.
   const T s1 = c - r, s3 = c + r, s2 = c - p, s4 = c + p;
   const T up = min(smax - max(s1, s3), min(s2, s4));    // largest positive y
   const T down = min(min(s1, s3), smax - max(s2, s4));  // largest negative |y|
-  if (y > up) { y = up; out.limited = true; }
-  if (y < -down) { y = -down; out.limited = true; }
+  if (y > up) {
+    y = up;
+    out.limited = true;
+  }
+  if (y < -down) {
+    y = -down;
+    out.limited = true;
+  }
   out.omega_squared = RotorVector<T>(s1 + y, s2 - y, s3 + y, s4 - y);
   return out;
 }

@@ -38,19 +38,21 @@ QuadState<T> rigid_body_derivative(const VehicleParams& v, double mass, const Qu
   const EulerTrig<T> trig(phi, theta, psi);
   const Eigen::Matrix<T, 3, 1> n = trig.thrust_direction();
   const T m(mass);
-  ds[idx::vx] = (-T(v.Kfdx) * s[idx::vx] + n[0] * U1) / m;  // (2.39a)
-  ds[idx::vy] = (-T(v.Kfdy) * s[idx::vy] + n[1] * U1) / m;  // (2.39b)
+  ds[idx::vx] = (-T(v.Kfdx) * s[idx::vx] + n[0] * U1) / m;                // (2.39a)
+  ds[idx::vy] = (-T(v.Kfdy) * s[idx::vy] + n[1] * U1) / m;                // (2.39b)
   ds[idx::vz] = (-T(v.Kfdz) * s[idx::vz] + n[2] * U1) / m - T(kGravity);  // (2.39c)
-  const Eigen::Matrix<T, 3, 1> eta_dot = trig.euler_rates(p, q, r);  // (2.11)
+  const Eigen::Matrix<T, 3, 1> eta_dot = trig.euler_rates(p, q, r);       // (2.11)
   ds[idx::phi] = eta_dot[0];
   ds[idx::theta] = eta_dot[1];
   ds[idx::psi] = eta_dot[2];
   const T d(v.arm_length), jr(v.rotor_inertia);
   // (2.40) with the arm length d and sign-correct friction p|p| (SPEC §2).
-  ds[idx::p] = ((T(v.Iy) - T(v.Iz)) * q * r - T(v.Kfax) * signed_square(p) - jr * omega_bar * q +
-                d * U2) / T(v.Ix);
-  ds[idx::q] = ((T(v.Iz) - T(v.Ix)) * p * r - T(v.Kfay) * signed_square(q) + jr * omega_bar * p +
-                d * U3) / T(v.Iy);
+  ds[idx::p] =
+      ((T(v.Iy) - T(v.Iz)) * q * r - T(v.Kfax) * signed_square(p) - jr * omega_bar * q + d * U2) /
+      T(v.Ix);
+  ds[idx::q] =
+      ((T(v.Iz) - T(v.Ix)) * p * r - T(v.Kfay) * signed_square(q) + jr * omega_bar * p + d * U3) /
+      T(v.Iy);
   ds[idx::r] = ((T(v.Ix) - T(v.Iy)) * p * q - T(v.Kfaz) * signed_square(r) + U4) / T(v.Iz);
   return ds;
 }

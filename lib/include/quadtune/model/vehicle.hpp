@@ -18,25 +18,25 @@ inline constexpr double kGravity = 9.81;  // [m/s^2], SPEC §1
 
 // Rotor/motor model  dω/dt = b V − β0 − β1 ω − β2 ω²  (thesis 2.37, SPEC §2).
 struct MotorParams {
-  double b = 280.19;         // [rad/s^2/V] voltage gain
-  double beta0 = 189.63;     // [rad/s^2] constant friction
-  double beta1 = 6.0612;     // [1/s] viscous friction
-  double beta2 = 0.0122;     // [1/rad] aerodynamic drag on the rotor
+  double b = 280.19;          // [rad/s^2/V] voltage gain
+  double beta0 = 189.63;      // [rad/s^2] constant friction
+  double beta1 = 6.0612;      // [1/s] viscous friction
+  double beta2 = 0.0122;      // [1/rad] aerodynamic drag on the rotor
   double max_voltage = 12.0;  // [V] not in the thesis; SPEC §2 default
 };
 
 struct VehicleParams {
-  double mass = 0.486;                 // [kg]
-  double arm_length = 0.25;            // [m] d, centre of mass to rotor axis
-  double Ix = 3.8278e-3;               // [kg m^2]
-  double Iy = 3.8278e-3;               // [kg m^2]
-  double Iz = 7.6566e-3;               // [kg m^2]
-  double Kfax = 5.5670e-4;             // [N m s^2/rad^2] rotational aerodynamic friction
-  double Kfay = 5.5670e-4;             // [N m s^2/rad^2]
-  double Kfaz = 6.3540e-4;             // [N m s^2/rad^2]
-  double Kfdx = 5.5670e-4;             // [N s/m] translational drag
-  double Kfdy = 5.5670e-4;             // [N s/m]
-  double Kfdz = 6.3540e-4;             // [N s/m]
+  double mass = 0.486;                  // [kg]
+  double arm_length = 0.25;             // [m] d, centre of mass to rotor axis
+  double Ix = 3.8278e-3;                // [kg m^2]
+  double Iy = 3.8278e-3;                // [kg m^2]
+  double Iz = 7.6566e-3;                // [kg m^2]
+  double Kfax = 5.5670e-4;              // [N m s^2/rad^2] rotational aerodynamic friction
+  double Kfay = 5.5670e-4;              // [N m s^2/rad^2]
+  double Kfaz = 6.3540e-4;              // [N m s^2/rad^2]
+  double Kfdx = 5.5670e-4;              // [N s/m] translational drag
+  double Kfdy = 5.5670e-4;              // [N s/m]
+  double Kfdz = 6.3540e-4;              // [N s/m]
   double lift_coefficient = 2.9842e-5;  // [N s^2/rad^2] Kp: rotor thrust F = Kp ω²
   double drag_coefficient = 3.2320e-7;  // [N m s^2/rad^2] C_D: rotor drag torque C_D ω²
   double rotor_inertia = 2.8385e-5;     // [kg m^2] Jr
@@ -44,7 +44,9 @@ struct VehicleParams {
 };
 
 // The thesis vehicle (Tables 3.1, 3.2) with Vmax = 12 V.
-inline VehicleParams thesis_vehicle() { return VehicleParams{}; }
+inline VehicleParams thesis_vehicle() {
+  return VehicleParams{};
+}
 
 // True when every parameter is finite and physical (masses, inertias, coefficients > 0,
 // frictions >= 0, Vmax able to hover); otherwise false with the reason (field name first).

@@ -27,7 +27,7 @@ class ReferencePrefilter {
     const double e0 = value_ - r, de0 = rate_;
     const double decay = std::exp(-wn_ * dt);
     const double a = de0 + wn_ * e0;
-    const double e = (e0 + a * dt) * decay;        // exact solution of ë + 2ωn ė + ωn² e = 0
+    const double e = (e0 + a * dt) * decay;  // exact solution of ë + 2ωn ė + ωn² e = 0
     const double de = (de0 - wn_ * a * dt) * decay;
     value_ = r + e;
     rate_ = de;

@@ -37,11 +37,11 @@ struct PlantPerturbation {
 };
 
 struct InitialCondition {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();     // [m]
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();     // [m/s]
-  Eigen::Vector3d attitude = Eigen::Vector3d::Zero();     // φ θ ψ [rad]
-  Eigen::Vector3d body_rates = Eigen::Vector3d::Zero();   // p q r [rad/s]
-  std::optional<double> rotor_speed_rad_s;                // default: hover of the plant's mass
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();    // [m]
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();    // [m/s]
+  Eigen::Vector3d attitude = Eigen::Vector3d::Zero();    // φ θ ψ [rad]
+  Eigen::Vector3d body_rates = Eigen::Vector3d::Zero();  // p q r [rad/s]
+  std::optional<double> rotor_speed_rad_s;               // default: hover of the plant's mass
 };
 
 enum class ScenarioKind { kQuadrotor, kMrac, kRotor };

@@ -33,8 +33,8 @@ struct Signal {
   Kind kind = Kind::kConstant;
   // constant: offset; ramp: offset + slope t; sine: offset + amplitude sin(frequency t + phase)
   double offset = 0.0;
-  double slope = 0.0;           // [unit/s]
-  double amplitude = 0.0;       // sine, pulse
+  double slope = 0.0;            // [unit/s]
+  double amplitude = 0.0;        // sine, pulse
   double frequency_rad_s = 0.0;  // sine
   double phase_rad = 0.0;        // sine
   double period_s = 0.0;         // pulse

@@ -33,13 +33,13 @@ AdaptiveStats dormand_prince(const Plant& plant, double t0, double t1, State& x,
   constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
   constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561,
                    a54 = -212.0 / 729;
-  constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247,
-                   a64 = 49.0 / 176, a65 = -5103.0 / 18656;
+  constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                   a65 = -5103.0 / 18656;
   constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784,
                    b6 = 11.0 / 84;
   // Error coefficients: 5th-order weights minus 4th-order weights.
-  constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
-                   e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
+  constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                   e6 = 22.0 / 525, e7 = -1.0 / 40;
   AdaptiveStats stats;
   double t = t0;
   double h = std::min(opt.initial_step_s, t1 - t0);
@@ -54,8 +54,8 @@ AdaptiveStats dormand_prince(const Plant& plant, double t0, double t1, State& x,
     const State k3 = plant.derivative(t + c3 * h, State(x + h * (a31 * k1 + a32 * k2)), u);
     const State k4 =
         plant.derivative(t + c4 * h, State(x + h * (a41 * k1 + a42 * k2 + a43 * k3)), u);
-    const State k5 = plant.derivative(
-        t + c5 * h, State(x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4)), u);
+    const State k5 =
+        plant.derivative(t + c5 * h, State(x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4)), u);
     const State k6 = plant.derivative(
         t + h, State(x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5)), u);
     const State x_new = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);

@@ -23,7 +23,7 @@ bool parse_controller_name(std::string_view name, ControllerKind* out);
 
 struct ControllerConfig {
   ControllerKind kind = ControllerKind::kPid;
-  CascadePidOptions pid;   // PID-specific options (tilt limit, gravity feed-forward)
+  CascadePidOptions pid;    // PID-specific options (tilt limit, gravity feed-forward)
   RotorDriveOptions drive;  // shared: allocation mode, rotor speed loop gain, ideal rotors
 };
 

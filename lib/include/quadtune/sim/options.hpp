@@ -24,10 +24,14 @@ enum class FailureKind { kNone, kNonFinite, kAttitudeLimit, kPositionError };
 
 inline std::string_view failure_name(FailureKind f) {
   switch (f) {
-    case FailureKind::kNone: return "none";
-    case FailureKind::kNonFinite: return "non-finite state";
-    case FailureKind::kAttitudeLimit: return "roll or pitch beyond the attitude limit";
-    case FailureKind::kPositionError: return "position error beyond the bound";
+    case FailureKind::kNone:
+      return "none";
+    case FailureKind::kNonFinite:
+      return "non-finite state";
+    case FailureKind::kAttitudeLimit:
+      return "roll or pitch beyond the attitude limit";
+    case FailureKind::kPositionError:
+      return "position error beyond the bound";
   }
   return "?";
 }

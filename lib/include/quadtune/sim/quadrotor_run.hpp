@@ -58,8 +58,8 @@ QuadrotorRun simulate_quadrotor(const QuadrotorPlant& plant, Controller& control
   if (opt.log_every_steps > 0) {
     std::vector<std::string> cols = {"t"};
     for (auto n : kStateNames) cols.emplace_back(n);
-    for (auto n : {"x_ref", "y_ref", "z_ref", "psi_ref", "phi_d", "theta_d", "U1", "U2", "U3",
-                   "U4", "V1", "V2", "V3", "V4"})
+    for (auto n : {"x_ref", "y_ref", "z_ref", "psi_ref", "phi_d", "theta_d", "U1", "U2", "U3", "U4",
+                   "V1", "V2", "V3", "V4"})
       cols.emplace_back(n);
     if constexpr (HasEstimates<Controller>) {
       for (const std::string& e : controller.estimate_names()) cols.push_back(e + "_hat");
@@ -107,7 +107,8 @@ QuadrotorRun simulate_quadrotor(const QuadrotorPlant& plant, Controller& control
     const auto names = controller.estimate_names();
     const auto values = controller.estimate_values();
     const auto truth = controller.true_estimates(plant, scenario.duration_s);
-    for (size_t i = 0; i < names.size(); ++i) run.estimates.push_back({names[i], values[i], truth[i]});
+    for (size_t i = 0; i < names.size(); ++i)
+      run.estimates.push_back({names[i], values[i], truth[i]});
   }
   return run;
 }

@@ -36,7 +36,7 @@ NamedGains CascadePid::default_gains() {
 
 CascadePid::CascadePid(const VehicleParams& nominal, const QuadReference& reference,
                        const NamedGains& gains, CascadePidOptions options)
-    : v_(nominal), ref_(reference), opt_(options), drive_(nominal, options.drive) {
+    : QuadrotorControllerBase(nominal, options.drive), v_(nominal), ref_(reference), opt_(options) {
   const double w_max = drive_.max_speed();
   const double thrust_max = 4.0 * v_.lift_coefficient * w_max * w_max;  // [N]
   const double force_max = v_.lift_coefficient * w_max * w_max;         // |U2|, |U3| [N]
@@ -92,7 +92,7 @@ QuadInput<double> CascadePid::update(double t, const QuadState<double>& s, doubl
   u_.U2 = roll_.update(phi_d_ - s[idx::phi], -eta_dot[0], dt);                        // (3.10a)
   u_.U3 = pitch_.update(theta_d_ - s[idx::theta], -eta_dot[1], dt);                   // (3.10b)
   u_.U4 = yaw_.update(wrap_angle(psi_ref.value - s[idx::psi]), psi_ref.rate - eta_dot[2], dt);
-  return drive_.command(u_, s);
+  return drive_rotors(s);
 }
 
 }  // namespace quadtune

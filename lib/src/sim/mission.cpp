@@ -30,8 +30,9 @@ NamedGains default_gains(ControllerKind kind) {
     case ControllerKind::kPid:
       return CascadePid::default_gains();
     case ControllerKind::kBackstepping:
+      return Backstepping::default_gains();
     case ControllerKind::kAdaptive:
-      break;
+      return AdaptiveBackstepping::default_gains();
   }
   return NamedGains{};
 }
@@ -45,10 +46,9 @@ NamedGains mission_gains(const Mission& m) {
 bool controller_flies(ControllerKind kind, const Scenario& s) {
   switch (kind) {
     case ControllerKind::kPid:
-      return s.kind == ScenarioKind::kQuadrotor;
     case ControllerKind::kBackstepping:
     case ControllerKind::kAdaptive:
-      return false;
+      return s.kind == ScenarioKind::kQuadrotor;
   }
   return false;
 }
@@ -60,13 +60,34 @@ QuadrotorRun run_mission(const Mission& m) {
     return p;
   }();
   const NamedGains gains = mission_gains(m);
-  CascadePidOptions pid_options = m.controller.pid;
-  pid_options.drive = m.controller.drive;
-  CascadePid pid(m.vehicle, m.scenario.reference, gains, pid_options);
-  return simulate_quadrotor(plant, pid, m.scenario, m.simulation);
+  switch (m.controller.kind) {
+    case ControllerKind::kPid: {
+      CascadePidOptions o = m.controller.pid;
+      o.drive = m.controller.drive;
+      CascadePid c(m.vehicle, m.scenario.reference, gains, o);
+      return simulate_quadrotor(plant, c, m.scenario, m.simulation);
+    }
+    case ControllerKind::kBackstepping: {
+      BacksteppingOptions o = m.controller.backstepping;
+      o.drive = m.controller.drive;
+      Backstepping c(m.vehicle, m.scenario.reference, gains, o);
+      return simulate_quadrotor(plant, c, m.scenario, m.simulation);
+    }
+    case ControllerKind::kAdaptive: {
+      BacksteppingOptions o = m.controller.backstepping;
+      o.drive = m.controller.drive;
+      AdaptiveBackstepping c(m.vehicle, m.scenario.reference, gains, o);
+      return simulate_quadrotor(plant, c, m.scenario, m.simulation);
+    }
+  }
+  return {};
 }
 
 template QuadrotorRun simulate_quadrotor(const QuadrotorPlant&, CascadePid&, const Scenario&,
                                          const SimulationOptions&);
+template QuadrotorRun simulate_quadrotor(const QuadrotorPlant&, Backstepping&, const Scenario&,
+                                         const SimulationOptions&);
+template QuadrotorRun simulate_quadrotor(const QuadrotorPlant&, AdaptiveBackstepping&,
+                                         const Scenario&, const SimulationOptions&);
 
 }  // namespace quadtune

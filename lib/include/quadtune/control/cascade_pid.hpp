@@ -13,7 +13,7 @@
 
 #include "quadtune/control/named_gains.hpp"
 #include "quadtune/control/pid_axis.hpp"
-#include "quadtune/control/rotor_drive.hpp"
+#include "quadtune/control/quadrotor_controller.hpp"
 #include "quadtune/reference/scenario.hpp"
 
 namespace quadtune {
@@ -30,7 +30,7 @@ struct CascadePidOptions {
   RotorDriveOptions drive;
 };
 
-class CascadePid {
+class CascadePid : public QuadrotorControllerBase {
  public:
   // Table 3.3.
   static NamedGains default_gains();
@@ -43,20 +43,11 @@ class CascadePid {
   // Plant input (voltages) for state x at time t; dt is the controller period [s].
   QuadInput<double> update(double t, const QuadState<double>& x, double dt);
 
-  bool allocation_limited() const { return drive_.allocation_limited(); }
-  const VirtualInputs<double>& virtual_inputs() const { return u_; }
-  double desired_roll() const { return phi_d_; }
-  double desired_pitch() const { return theta_d_; }
-  const RotorDrive& drive() const { return drive_; }
-
  private:
   VehicleParams v_;
   const QuadReference& ref_;
   CascadePidOptions opt_;
   PidAxis x_, y_, z_, roll_, pitch_, yaw_;
-  RotorDrive drive_;
-  VirtualInputs<double> u_;
-  double phi_d_ = 0.0, theta_d_ = 0.0;
 };
 
 }  // namespace quadtune

@@ -30,6 +30,7 @@ class RotorDrive {
   QuadInput<double> command(const VirtualInputs<double>& u, const QuadState<double>& x) {
     const AllocationResult<double> a = allocate(v_, u, max_speed_ * max_speed_, opt_.allocation);
     limited_ = a.limited;
+    voltage_saturated_ = false;
     QuadInput<double> out;
     for (int i = 0; i < 4; ++i) {
       const double wd = std::sqrt(a.omega_squared[i]);
@@ -43,11 +44,20 @@ class RotorDrive {
                         v_.motor.beta2 * w * w) /
                        v_.motor.b;
       out[i] = std::clamp(v, 0.0, v_.motor.max_voltage);
+      voltage_saturated_ = voltage_saturated_ || out[i] != v;
     }
     return out;
   }
 
+  // Virtual inputs the rotors deliver at state x (2.41 on the measured speeds, nominal model).
+  VirtualInputs<double> delivered(const QuadState<double>& x) const {
+    RotorVector<double> w;
+    for (int i = 0; i < 4; ++i) w[i] = std::max(x[idx::w1 + i], 0.0);
+    return virtual_inputs(v_, w);
+  }
   bool allocation_limited() const { return limited_; }
+  // True when a rotor voltage was clamped to [0, Vmax] at the last command.
+  bool voltage_saturated() const { return voltage_saturated_; }
   const RotorVector<double>& commanded_speeds() const { return commanded_; }
   double max_speed() const { return max_speed_; }
   const RotorDriveOptions& options() const { return opt_; }
@@ -57,6 +67,7 @@ class RotorDrive {
   RotorDriveOptions opt_;
   double max_speed_;
   bool limited_ = false;
+  bool voltage_saturated_ = false;
   RotorVector<double> commanded_ = RotorVector<double>::Zero();
 };
 

@@ -7,6 +7,10 @@
 #include <utility>
 #include <vector>
 
+#include "quadtune/control/adaptive_backstepping.hpp"
+#include "quadtune/control/backstepping.hpp"
+#include "quadtune/control/adaptive_backstepping.hpp"
+#include "quadtune/control/backstepping.hpp"
 #include "quadtune/control/cascade_pid.hpp"
 #include "quadtune/control/named_gains.hpp"
 #include "quadtune/reference/scenario.hpp"
@@ -24,6 +28,7 @@ bool parse_controller_name(std::string_view name, ControllerKind* out);
 struct ControllerConfig {
   ControllerKind kind = ControllerKind::kPid;
   CascadePidOptions pid;    // PID-specific options (tilt limit, gravity feed-forward)
+  BacksteppingOptions backstepping;  // backstepping; also the adaptive controller's outer loops
   RotorDriveOptions drive;  // shared: allocation mode, rotor speed loop gain, ideal rotors
 };
 

@@ -1,0 +1,89 @@
+// Adaptive backstepping for roll, pitch, yaw and altitude (SPEC §4.3, thesis 4.11–4.36):
+// certainty-equivalence backstepping whose unknown physical parameters are estimated by Lyapunov
+// adaptation laws, so the vehicle keeps tracking with asymmetric inertia, unknown drag and a mass
+// that changes in flight. x and y use the non-adaptive backstepping step (thesis ch. 4 adapts
+// only attitude and altitude) with the same command filter as backstepping.hpp.
+//
+// Roll (4.21, 4.29), with h1 = 1/b1 = Ix/d and λ = (a1, a2, a3)/b1:
+//   z1 = φ − φd,  z2 = φ̇ + c1 z1 − φ̇d,  Y = φ̈d − c1 (z2 − c1 z1),  W = (θ̇ψ̇, φ̇|φ̇|, Ω̄θ̇)
+//   U2 = −z1 − c2 z2 − λ̂·W + ĥ1 Y,     λ̂̇ = γφ z2 W,   ĥ̇1 = −γφ z2 Y
+// Pitch and yaw alike (yaw has no gyroscopic term). Altitude (4.31c, 4.32c), λ11 = −Kfdz:
+//   U1 = (−λ̂11 ż − c12 z12 − z11 + m̂ Yz) / (cφ cθ),  λ̂̇11 = γz z12 ż,  m̂̇ = −γz z12 Yz.
+// The estimates start from the controller's nominal vehicle and are integrated at the controller
+// period (forward Euler); a box projection keeps each one physical (m̂, ĥ > 0, frictions >= 0).
+// The adaptation is driven by *compensated* tracking errors z̄ = z − ξ (command-filtered
+// backstepping, Farrell, Polycarpou, Sharma & Dong, IEEE TAC 2009): ξ follows the error dynamics
+// driven by δ = (input the rotors delivered) − (input the law asked for), so the part of the
+// error caused by rotor lag and saturation does not bias the estimates. Without it the 20 ms
+// rotor speed loop reads as extra inertia and Iz drifts to its bound. Adaptation also pauses
+// beyond 20° of roll or pitch, where the small-angle synthesis model (3.1) no longer holds.
+//
+// Gains: roll.c1 roll.c2 pitch.c3 pitch.c4 yaw.c5 yaw.c6 x.c7 x.c8 y.c9 y.c10 z.c11 z.c12,
+// gamma.phi gamma.theta gamma.psi gamma.z.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "quadtune/control/backstepping.hpp"
+#include "quadtune/model/quadrotor.hpp"
+
+namespace quadtune {
+
+class AdaptiveBackstepping : public QuadrotorControllerBase {
+ public:
+  static constexpr int kEstimates = 13;
+  static NamedGains default_gains();
+
+  AdaptiveBackstepping(const VehicleParams& nominal, const QuadReference& reference,
+                       const NamedGains& gains, BacksteppingOptions options = {});
+
+  void reset(double t0, const QuadState<double>& x0);
+  QuadInput<double> update(double t, const QuadState<double>& x, double dt);
+
+  // Estimates in physical units: Ix, Iy−Iz, Kfax, Jr (roll), Iy, Iz−Ix, Kfay, Jr (pitch), Iz,
+  // Ix−Iy, Kfaz, Kfdz, mass.
+  const std::vector<std::string>& estimate_names() const;
+  std::array<double, kEstimates> estimate_values() const;
+  // The plant's values of the same quantities (mass at t_end).
+  std::array<double, kEstimates> true_estimates(const QuadrotorPlant& plant, double t_end) const;
+
+ private:
+  // Parameter vector θ of one attitude channel: h and λ1..λ3 (yaw uses λ1, λ2).
+  struct Channel {
+    double h;
+    std::array<double, 3> lambda;
+  };
+  // The compensating signals ξ1, ξ2 of one channel: ξ̇1 = −c1 ξ1 + ξ2, h ξ̇2 = −ξ1 − c2 ξ2 + δ.
+  struct Compensator {
+    double xi1 = 0.0, xi2 = 0.0;
+    void step(double c1, double c2, double h, double delta, double dt) {
+      const double d1 = -c1 * xi1 + xi2, d2 = (-xi1 - c2 * xi2 + delta) / h;
+      xi1 += dt * d1;
+      xi2 += dt * d2;
+    }
+  };
+  // Control of one attitude channel; its adaptation step goes to `step` (applied later).
+  double attitude_channel(const Channel& ch, double c_e, double c_z, double gamma, double e,
+                          double e_rate, const SignalSample& ref, const std::array<double, 3>& W,
+                          double xi2, double dt, Channel& step) const;
+  void apply(Channel& ch, const Channel& step, int bounds_offset);
+
+  VehicleParams nominal_;
+  SynthesisModel model_;
+  std::array<double, 12> c_{};
+  std::array<double, 4> gamma_{};  // φ, θ, ψ, z
+  BacksteppingOptions opt_;
+  const QuadReference& ref_;
+  ReferenceShaper shaper_;
+  ReferencePrefilter phi_filter_, theta_filter_;
+  Channel roll_{}, pitch_{}, yaw_{};
+  double lambda11_ = 0.0, mass_ = 0.0;  // −Kfdz and m estimates
+  std::array<Compensator, 4> comp_{};    // roll, pitch, yaw, altitude
+  VirtualInputs<double> last_law_{};     // what the law asked for at the previous tick
+  bool have_last_ = false;
+  std::array<double, 15> lower_{}, upper_{};  // projection boxes of the raw estimates
+};
+
+}  // namespace quadtune

@@ -1,0 +1,208 @@
+#include "quadtune/control/adaptive_backstepping.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "quadtune/control/attitude_command.hpp"
+#include "quadtune/model/kinematics.hpp"
+
+namespace quadtune {
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+// The synthesis model (3.1) is a small-angle model: beyond this roll or pitch the regressors no
+// longer describe the plant and adaptation pauses.
+constexpr double kSmallAngleRad = 20.0 * kDegToRad;
+constexpr const char* kChannels[6] = {"roll", "pitch", "yaw", "x", "y", "z"};
+
+std::string design_gain(int channel, int which) {
+  return std::string(kChannels[channel]) + ".c" + std::to_string(2 * channel + 1 + which);
+}
+
+// Box projection: an estimate never leaves [lo, hi].
+double project(double v, double lo, double hi) { return std::clamp(v, lo, hi); }
+
+}  // namespace
+
+NamedGains AdaptiveBackstepping::default_gains() {
+  // Closed-loop error dynamics of an attitude channel: s² + (c1 + c2/h) s + (c1 c2 + 1)/h with
+  // h = Ix/d = 0.0153 (roll, pitch) or Iz = 0.00766 (yaw). c1 = 5, c2 = 0.15 give ωn ≈ 10.7 rad/s,
+  // ζ ≈ 0.69; yaw c5 = 2, c6 = 0.1 give ωn ≈ 12.5, ζ ≈ 0.6; altitude (h = m) c11 = 1, c12 = 2
+  // give ωn ≈ 2.5, ζ ≈ 1. x and y as in backstepping (kA = kB = 1).
+  const double c[12] = {5.0, 0.15, 5.0, 0.15, 2.0, 0.1, 1.0, 1.0, 1.0, 1.0, 1.0, 2.0};
+  std::vector<GainSpec> specs;
+  for (int ch = 0; ch < 6; ++ch)
+    for (int w = 0; w < 2; ++w)
+      specs.push_back({design_gain(ch, w), c[2 * ch + w], 1e-4, 50.0, ""});
+  // Adaptation gains. Their scale follows from the regressors: in yaw the friction regressor
+  // ψ̇|ψ̇| is about 0.15 rad²/s² on adaptive-yaw, so γψ = 100 gives the Kfaz estimate a time
+  // constant of a few seconds; roll and pitch see large regressors on every manoeuvre and take
+  // γ = 1e-4; altitude (Yz ≈ g) takes 0.05, m̂ settling in about 10 s.
+  specs.push_back({"gamma.phi", 1e-4, 0.0, 1.0, ""});
+  specs.push_back({"gamma.theta", 1e-4, 0.0, 1.0, ""});
+  specs.push_back({"gamma.psi", 100.0, 0.0, 1e4, ""});
+  specs.push_back({"gamma.z", 0.05, 0.0, 10.0, ""});
+  return NamedGains(std::move(specs));
+}
+
+AdaptiveBackstepping::AdaptiveBackstepping(const VehicleParams& nominal,
+                                           const QuadReference& reference, const NamedGains& gains,
+                                           BacksteppingOptions options)
+    : QuadrotorControllerBase(nominal, options.drive),
+      nominal_(nominal),
+      model_(SynthesisModel::from(nominal)),
+      opt_(options),
+      ref_(reference),
+      shaper_(reference, options.reference_bandwidth_rad_s),
+      phi_filter_(options.attitude_filter_bandwidth_rad_s),
+      theta_filter_(options.attitude_filter_bandwidth_rad_s) {
+  for (int ch = 0; ch < 6; ++ch)
+    for (int w = 0; w < 2; ++w) c_[2 * ch + w] = gains.get(design_gain(ch, w));
+  gamma_ = {gains.get("gamma.phi"), gains.get("gamma.theta"), gains.get("gamma.psi"),
+            gains.get("gamma.z")};
+}
+
+void AdaptiveBackstepping::reset(double t0, const QuadState<double>&) {
+  shaper_.reset(t0);
+  phi_filter_.reset(0.0);
+  theta_filter_.reset(0.0);
+  const SynthesisModel& m = model_;
+  // Start from the nominal model (the thesis's "table values").
+  roll_ = {1.0 / m.b1, {m.a1 / m.b1, m.a2 / m.b1, m.a3 / m.b1}};
+  pitch_ = {1.0 / m.b2, {m.a4 / m.b2, m.a5 / m.b2, m.a6 / m.b2}};
+  yaw_ = {1.0 / m.b3, {m.a7 / m.b3, m.a8 / m.b3, 0.0}};
+  lambda11_ = -nominal_.Kfdz;
+  mass_ = nominal_.mass;
+  comp_ = {};
+  have_last_ = false;
+  // Projection boxes: h and m within [0.2, 5] x nominal; inertia differences within ±5 h;
+  // friction and rotor-inertia terms keep their physical sign, up to 100x nominal.
+  auto set_channel = [&](int off, const Channel& ch, int sign_l2, int sign_l3) {
+    lower_[off] = 0.2 * ch.h;
+    upper_[off] = 5.0 * ch.h;
+    lower_[off + 1] = -5.0 * ch.h;
+    upper_[off + 1] = 5.0 * ch.h;
+    const double l2 = std::max(std::abs(ch.lambda[1]), 1e-6) * 100.0;
+    const double l3 = std::max(std::abs(ch.lambda[2]), 1e-6) * 100.0;
+    lower_[off + 2] = sign_l2 < 0 ? -l2 : 0.0;
+    upper_[off + 2] = sign_l2 < 0 ? 0.0 : l2;
+    lower_[off + 3] = sign_l3 < 0 ? -l3 : (sign_l3 > 0 ? 0.0 : -l3);
+    upper_[off + 3] = sign_l3 < 0 ? 0.0 : l3;
+  };
+  set_channel(0, roll_, -1, -1);   // λ2 = −Kfax/d <= 0, λ3 = −Jr/d <= 0
+  set_channel(4, pitch_, -1, +1);  // λ2 = −Kfay/d <= 0, λ3 = +Jr/d >= 0
+  set_channel(8, yaw_, -1, +1);    // λ2 = −Kfaz <= 0; λ3 unused (stays 0)
+  lower_[12] = -100.0 * std::max(nominal_.Kfdz, 1e-6);
+  upper_[12] = 0.0;
+  lower_[13] = 0.2 * nominal_.mass;
+  upper_[13] = 5.0 * nominal_.mass;
+}
+
+double AdaptiveBackstepping::attitude_channel(const Channel& ch, double c_e, double c_z,
+                                              double gamma, double e, double e_rate,
+                                              const SignalSample& ref,
+                                              const std::array<double, 3>& W, double xi2,
+                                              double dt, Channel& step) const {
+  const double z1 = e;                               // angle error
+  const double z2 = e_rate + c_e * z1;               // x2 + c1 z1 − φ̇d
+  const double Y = ref.accel - c_e * (z2 - c_e * z1);  // φ̈d − c1 (z2 − c1 z1)
+  const double u = -z1 - c_z * z2 - (ch.lambda[0] * W[0] + ch.lambda[1] * W[1] +
+                                     ch.lambda[2] * W[2]) + ch.h * Y;  // (4.21), sgn(h) = +1
+  // Adaptation (4.29) on the compensated error z̄2 = z2 − ξ2, one forward-Euler step.
+  const double z2c = z2 - xi2;
+  for (int i = 0; i < 3; ++i) step.lambda[i] = dt * gamma * z2c * W[i];
+  step.h = -dt * gamma * z2c * Y;
+  return u;
+}
+
+void AdaptiveBackstepping::apply(Channel& ch, const Channel& step, int off) {
+  for (int i = 0; i < 3; ++i)
+    ch.lambda[i] = project(ch.lambda[i] + step.lambda[i], lower_[off + 1 + i], upper_[off + 1 + i]);
+  ch.h = project(ch.h + step.h, lower_[off], upper_[off]);
+}
+
+QuadInput<double> AdaptiveBackstepping::update(double t, const QuadState<double>& s, double dt) {
+  const SmoothReference& r = shaper_.update(t, dt);
+  const SynthesisState X = synthesis_state(s);
+  const double omega_bar = s[idx::w1] - s[idx::w1 + 1] + s[idx::w1 + 2] - s[idx::w1 + 3];
+  const double tilt = std::max(std::cos(X[0]) * std::cos(X[2]), 0.1);
+  if (have_last_) {
+    // δ over the last period: delivered (measured rotor speeds) minus asked.
+    const VirtualInputs<double> got = drive_.delivered(s);
+    comp_[0].step(c_[0], c_[1], roll_.h, got.U2 - last_law_.U2, dt);
+    comp_[1].step(c_[2], c_[3], pitch_.h, got.U3 - last_law_.U3, dt);
+    comp_[2].step(c_[4], c_[5], yaw_.h, got.U4 - last_law_.U4, dt);
+    comp_[3].step(c_[10], c_[11], mass_, tilt * (got.U1 - last_law_.U1), dt);
+  }
+  // Altitude (4.31c, 4.32c).
+  const double z11 = X[10] - r.z.value;
+  const double z12 = X[11] + c_[10] * z11 - r.z.rate;
+  const double Yz = r.z.accel + kGravity - c_[10] * (z12 - c_[10] * z11);
+  u_.U1 = (-lambda11_ * X[11] - c_[11] * z12 - z11 + mass_ * Yz) / tilt;
+  // x and y: non-adaptive backstepping, with the estimated mass.
+  SignalSample phi_ref = r.phi, theta_ref = r.theta;
+  if (!ref_.attitude_mode) {
+    const double U1 = std::max(u_.U1, 1e-3);
+    const BackstepResult bx = backstep(X[6] - r.x.value, X[7] - r.x.rate, r.x.accel, c_[6], c_[7]);
+    const BackstepResult by = backstep(X[8] - r.y.value, X[9] - r.y.rate, r.y.accel, c_[8], c_[9]);
+    const double ux = mass_ * (bx.acceleration - model_.a9 * X[7]) / U1;
+    const double uy = mass_ * (by.acceleration - model_.a10 * X[9]) / U1;
+    const TiltCommand cmd =
+        attitude_from_thrust_direction(ux, uy, r.psi.value, opt_.max_tilt_deg * kDegToRad);
+    phi_ref = phi_filter_.step(cmd.phi_rad, dt);
+    theta_ref = theta_filter_.step(cmd.theta_rad, dt);
+  }
+  phi_d_ = phi_ref.value;
+  theta_d_ = theta_ref.value;
+  Channel roll_step{}, pitch_step{}, yaw_step{};
+  u_.U2 = attitude_channel(roll_, c_[0], c_[1], gamma_[0], X[0] - phi_ref.value,
+                           X[1] - phi_ref.rate, phi_ref,
+                           {X[3] * X[5], X[1] * std::abs(X[1]), omega_bar * X[3]}, comp_[0].xi2, dt,
+                           roll_step);
+  u_.U3 = attitude_channel(pitch_, c_[2], c_[3], gamma_[1], X[2] - theta_ref.value,
+                           X[3] - theta_ref.rate, theta_ref,
+                           {X[1] * X[5], X[3] * std::abs(X[3]), omega_bar * X[1]}, comp_[1].xi2,
+                           dt, pitch_step);
+  u_.U4 = attitude_channel(yaw_, c_[4], c_[5], gamma_[2], wrap_angle(X[4] - r.psi.value),
+                           X[5] - r.psi.rate, r.psi, {X[1] * X[3], X[5] * std::abs(X[5]), 0.0},
+                           comp_[2].xi2, dt, yaw_step);
+  last_law_ = u_;
+  have_last_ = true;
+  const QuadInput<double> input = drive_rotors(s);
+  if (std::abs(X[0]) < kSmallAngleRad && std::abs(X[2]) < kSmallAngleRad) {
+    apply(roll_, roll_step, 0);
+    apply(pitch_, pitch_step, 4);
+    apply(yaw_, yaw_step, 8);
+    // Altitude adaptation (4.32c) on the compensated z̄12.
+    const double z12c = z12 - comp_[3].xi2;
+    lambda11_ = project(lambda11_ + dt * gamma_[3] * z12c * X[11], lower_[12], upper_[12]);
+    mass_ = project(mass_ - dt * gamma_[3] * z12c * Yz, lower_[13], upper_[13]);
+  }
+  return input;
+}
+
+const std::vector<std::string>& AdaptiveBackstepping::estimate_names() const {
+  static const std::vector<std::string> names = {
+      "Ix", "Iy_minus_Iz", "Kfax", "Jr_roll", "Iy", "Iz_minus_Ix", "Kfay",
+      "Jr_pitch", "Iz", "Ix_minus_Iy", "Kfaz", "Kfdz", "mass"};
+  return names;
+}
+
+std::array<double, AdaptiveBackstepping::kEstimates> AdaptiveBackstepping::estimate_values()
+    const {
+  const double d = nominal_.arm_length;
+  // h = I/d, λ = a/b: undo the scaling to physical units.
+  return {roll_.h * d,         roll_.lambda[0] * d, -roll_.lambda[1] * d, -roll_.lambda[2] * d,
+          pitch_.h * d,        pitch_.lambda[0] * d, -pitch_.lambda[1] * d, pitch_.lambda[2] * d,
+          yaw_.h,              yaw_.lambda[0],       -yaw_.lambda[1],       -lambda11_,
+          mass_};
+}
+
+std::array<double, AdaptiveBackstepping::kEstimates> AdaptiveBackstepping::true_estimates(
+    const QuadrotorPlant& plant, double t_end) const {
+  const VehicleParams& p = plant.params;
+  return {p.Ix, p.Iy - p.Iz, p.Kfax, p.rotor_inertia, p.Iy, p.Iz - p.Ix, p.Kfay,
+          p.rotor_inertia, p.Iz, p.Ix - p.Iy, p.Kfaz, p.Kfdz, plant.mass.at(t_end)};
+}
+
+}  // namespace quadtune

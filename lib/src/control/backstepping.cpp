@@ -1,0 +1,155 @@
+#include "quadtune/control/backstepping.hpp"
+
+#include <cmath>
+
+#include "quadtune/control/attitude_command.hpp"
+#include "quadtune/model/kinematics.hpp"
+
+namespace quadtune {
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr const char* kChannels[6] = {"roll", "pitch", "yaw", "x", "y", "z"};
+
+std::string gain_name(int channel, int which) {
+  return std::string(kChannels[channel]) + ".k" + std::to_string(2 * channel + 1 + which);
+}
+
+double omega_bar_of(const QuadState<double>& s) {
+  return s[idx::w1] - s[idx::w1 + 1] + s[idx::w1 + 2] - s[idx::w1 + 3];  // (2.35)
+}
+
+}  // namespace
+
+BacksteppingGains BacksteppingGains::from(const NamedGains& g) {
+  BacksteppingGains k;
+  for (int c = 0; c < 6; ++c) {
+    k.ka[c] = g.get(gain_name(c, 0));
+    k.kb[c] = g.get(gain_name(c, 1));
+  }
+  return k;
+}
+
+NamedGains Backstepping::default_gains() {
+  // The thesis gives none. Error dynamics per channel: s² + (kA + kB) s + kA kB + 1.
+  // Attitude at kA = kB = 8 (poles −8 ± 1j), well inside the 20 ms rotor speed loop; yaw at 3
+  // (its torque authority is 15x smaller); position at 1 (−1 ± 1j, settles in about 4 s);
+  // altitude at 2 (−2 ± 1j).
+  const double ka[6] = {8.0, 8.0, 3.0, 1.0, 1.0, 2.0};
+  std::vector<GainSpec> specs;
+  for (int c = 0; c < 6; ++c)
+    for (int w = 0; w < 2; ++w)
+      specs.push_back({gain_name(c, w), ka[c], 1e-3, c < 3 ? 40.0 : 10.0, w ? "1/s" : "1/s"});
+  return NamedGains(std::move(specs));
+}
+
+SynthesisState synthesis_state(const QuadState<double>& s) {
+  const Eigen::Vector3d eta_dot =
+      euler_rates(s[idx::phi], s[idx::theta], s[idx::p], s[idx::q], s[idx::r]);  // (2.11)
+  return {s[idx::phi], eta_dot[0], s[idx::theta], eta_dot[1], s[idx::psi], eta_dot[2],
+          s[idx::x],   s[idx::vx], s[idx::y],     s[idx::vy], s[idx::z],   s[idx::vz]};
+}
+
+Backstepping::Backstepping(const VehicleParams& nominal, const QuadReference& reference,
+                           const NamedGains& gains, BacksteppingOptions options)
+    : QuadrotorControllerBase(nominal, options.drive),
+      model_(SynthesisModel::from(nominal)),
+      k_(BacksteppingGains::from(gains)),
+      opt_(options),
+      ref_(reference),
+      shaper_(reference, options.reference_bandwidth_rad_s),
+      phi_filter_(options.attitude_filter_bandwidth_rad_s),
+      theta_filter_(options.attitude_filter_bandwidth_rad_s) {}
+
+void Backstepping::reset(double t0, const QuadState<double>&) {
+  shaper_.reset(t0);
+  phi_filter_.reset(0.0);
+  theta_filter_.reset(0.0);
+}
+
+VirtualInputs<double> Backstepping::attitude_altitude_law(const SynthesisState& X,
+                                                          double omega_bar,
+                                                          const SignalSample& phi,
+                                                          const SignalSample& theta,
+                                                          const SignalSample& psi,
+                                                          const SignalSample& z) const {
+  const SynthesisModel& m = model_;
+  VirtualInputs<double> u;
+  // Roll (3.27): φ̈ = a1 θ̇ψ̇ + a2 φ̇|φ̇| + a3 θ̇Ω̄ + b1 U2.
+  const BackstepResult r = backstep(X[0] - phi.value, X[1] - phi.rate, phi.accel, k_.ka[0], k_.kb[0]);
+  u.U2 = (r.acceleration - m.a1 * X[3] * X[5] - m.a2 * X[1] * std::abs(X[1]) -
+          m.a3 * X[3] * omega_bar) / m.b1;
+  // Pitch: θ̈ = a4 φ̇ψ̇ + a5 θ̇|θ̇| + a6 φ̇Ω̄ + b2 U3.
+  const BackstepResult p =
+      backstep(X[2] - theta.value, X[3] - theta.rate, theta.accel, k_.ka[1], k_.kb[1]);
+  u.U3 = (p.acceleration - m.a4 * X[1] * X[5] - m.a5 * X[3] * std::abs(X[3]) -
+          m.a6 * X[1] * omega_bar) / m.b2;
+  // Yaw: ψ̈ = a7 φ̇θ̇ + a8 ψ̇|ψ̇| + b3 U4 (error wrapped to (−π, π]).
+  const BackstepResult y =
+      backstep(wrap_angle(X[4] - psi.value), X[5] - psi.rate, psi.accel, k_.ka[2], k_.kb[2]);
+  u.U4 = (y.acceleration - m.a7 * X[1] * X[3] - m.a8 * X[5] * std::abs(X[5])) / m.b3;
+  u.U1 = altitude_thrust(X, z);
+  return u;
+}
+
+double Backstepping::altitude_thrust(const SynthesisState& X, const SignalSample& z) const {
+  // Altitude (3.30c with m, as in 4.31c): z̈ = a11 ż − g + cφcθ U1 / m.
+  const BackstepResult h = backstep(X[10] - z.value, X[11] - z.rate, z.accel, k_.ka[5], k_.kb[5]);
+  const double tilt = std::max(std::cos(X[0]) * std::cos(X[2]), 0.1);  // floor: no blow-up
+  return model_.mass / tilt * (h.acceleration - model_.a11 * X[11] + kGravity);
+}
+
+double Backstepping::lyapunov(const SynthesisState& X, const SignalSample& phi,
+                              const SignalSample& theta, const SignalSample& psi,
+                              const SignalSample& z) const {
+  const SignalSample* refs[4] = {&phi, &theta, &psi, &z};
+  const int pos[4] = {0, 2, 4, 10};
+  const int gain[4] = {0, 1, 2, 5};
+  double v = 0.0;
+  for (int c = 0; c < 4; ++c) {
+    const double e = X[pos[c]] - refs[c]->value;
+    const double zz = X[pos[c] + 1] - refs[c]->rate + k_.ka[gain[c]] * e;
+    v += 0.5 * e * e + 0.5 * zz * zz;
+  }
+  return v;
+}
+
+double Backstepping::lyapunov_rate(const SynthesisState& X, const SignalSample& phi,
+                                   const SignalSample& theta, const SignalSample& psi,
+                                   const SignalSample& z) const {
+  const SignalSample* refs[4] = {&phi, &theta, &psi, &z};
+  const int pos[4] = {0, 2, 4, 10};
+  const int gain[4] = {0, 1, 2, 5};
+  double v = 0.0;
+  for (int c = 0; c < 4; ++c) {
+    const double e = X[pos[c]] - refs[c]->value;
+    const double zz = X[pos[c] + 1] - refs[c]->rate + k_.ka[gain[c]] * e;
+    v -= k_.ka[gain[c]] * e * e + k_.kb[gain[c]] * zz * zz;
+  }
+  return v;
+}
+
+QuadInput<double> Backstepping::update(double t, const QuadState<double>& s, double dt) {
+  const SmoothReference& r = shaper_.update(t, dt);
+  const SynthesisState X = synthesis_state(s);
+  const double omega_bar = omega_bar_of(s);
+  SignalSample phi_ref = r.phi, theta_ref = r.theta;
+  if (!ref_.attitude_mode) {
+    // Thrust first: it sets ux = m ẍcmd / U1 and does not depend on the attitude set-points.
+    const double U1 = std::max(altitude_thrust(X, r.z), 1e-3);
+    const BackstepResult bx = backstep(X[6] - r.x.value, X[7] - r.x.rate, r.x.accel, k_.ka[3], k_.kb[3]);
+    const BackstepResult by = backstep(X[8] - r.y.value, X[9] - r.y.rate, r.y.accel, k_.ka[4], k_.kb[4]);
+    const double ux = model_.mass * (bx.acceleration - model_.a9 * X[7]) / U1;
+    const double uy = model_.mass * (by.acceleration - model_.a10 * X[9]) / U1;
+    const TiltCommand tilt =
+        attitude_from_thrust_direction(ux, uy, r.psi.value, opt_.max_tilt_deg * kDegToRad);
+    phi_ref = phi_filter_.step(tilt.phi_rad, dt);
+    theta_ref = theta_filter_.step(tilt.theta_rad, dt);
+  }
+  phi_d_ = phi_ref.value;
+  theta_d_ = theta_ref.value;
+  u_ = attitude_altitude_law(X, omega_bar, phi_ref, theta_ref, r.psi, r.z);
+  return drive_rotors(s);
+}
+
+}  // namespace quadtune

@@ -125,3 +125,75 @@ TEST_CASE("Every example config flies without failure", "[cli][sim][examples]") 
   }
   CHECK(count >= 2);
 }
+
+TEST_CASE("quadtune-sim flies every controller on every quadrotor scenario", "[cli][sim]") {
+  const fs::path dir = scratch_dir("sim-matrix");
+  for (const char* controller : {"pid", "backstepping", "adaptive"}) {
+    for (const char* scenario :
+         {"helix", "helix-climb", "aerodrome", "adaptive-yaw", "adaptive-altitude"}) {
+      const CommandResult r = run_command(
+          kSim,
+          std::string("--controller ") + controller + " --scenario " + scenario + " --out o.json",
+          dir);
+      INFO(controller << " on " << scenario << ": " << r.err);
+      REQUIRE(r.exit_code == 0);
+      const auto j = nlohmann::json::parse(read_text(dir / "o.json"));
+      CHECK(j["controller"] == controller);
+      CHECK(j["failed"] == false);
+      CHECK(j.contains("estimates") == (std::string(controller) == "adaptive"));
+    }
+  }
+}
+
+TEST_CASE("quadtune-sim reports estimates in the JSON and the trajectory", "[cli][sim]") {
+  const fs::path dir = scratch_dir("sim-estimates");
+  CommandResult r = run_command(
+      kSim, "--controller adaptive --scenario adaptive-altitude --out a.json --trajectory a.csv",
+      dir);
+  REQUIRE(r.exit_code == 0);
+  auto j = nlohmann::json::parse(read_text(dir / "a.json"));
+  CHECK(j["law"] == "adaptive-backstepping");
+  CHECK(j["estimates"]["mass"]["true"] == Approx(0.50));
+  CHECK(j["estimates"]["mass"]["final"] == Approx(0.50).epsilon(0.01));
+  CHECK(read_text(dir / "a.csv").find(",mass_hat") != std::string::npos);
+  // The MRAC example flies its own adaptive law without naming a controller.
+  r = run_command(kSim, "--scenario mrac-sine --out m.json --trajectory m.csv", dir);
+  REQUIRE(r.exit_code == 0);
+  j = nlohmann::json::parse(read_text(dir / "m.json"));
+  CHECK(j["law"] == "mrac");
+  CHECK(j["estimates"]["k_r"]["final"] == Approx(4.0 / 3.0).epsilon(0.01));
+  CHECK(j["metrics"]["tracking"]["rms"].is_number());
+  CHECK(read_text(dir / "m.csv").rfind("t,y,y_ref,r,u,k_r_hat,k_y_hat", 0) == 0);
+}
+
+TEST_CASE("quadtune-sim rejects controller/scenario mismatches and bad gains", "[cli][sim]") {
+  const BadInput cases[] = {
+      {"pid on the MRAC example", "", "--controller pid --scenario mrac-sine",
+       "cannot fly scenario \"mrac-sine\""},
+      {"backstepping on the rotor example", "", "--controller backstepping --scenario rotor-asmc",
+       "cannot fly scenario \"rotor-asmc\""},
+      {"negative backstepping gain", R"({"controller": "backstepping", "gains": {"roll.k1": -2}})",
+       "", "config.json: /gains/roll.k1: expected a finite number >= 0"},
+      {"PID gain given to backstepping", R"({"controller": "backstepping", "gains": {"U1.kp": 2}})",
+       "", "config.json: /gains/U1.kp: unknown gain for backstepping"},
+      {"non-finite adaptation gain", R"({"controller": "adaptive", "gains": {"gamma.z": 1e400}})",
+       "", "config.json: malformed JSON"},
+      {"adaptation gain as text", R"({"controller": "adaptive", "gains": {"gamma.psi": "fast"}})",
+       "", "config.json: /gains/gamma.psi: expected a number"},
+  };
+  for (const BadInput& c : cases) {
+    SECTION(c.what) {
+      const fs::path dir = scratch_dir("sim-mismatch");
+      std::string args = std::string(c.args) + " --out out.json";
+      if (*c.config) {
+        write_text(dir / "config.json", c.config);
+        args = "--config config.json " + args;
+      }
+      const CommandResult r = run_command(kSim, args, dir);
+      INFO(c.what << ": stderr = " << r.err);
+      CHECK(r.exit_code == 2);
+      CHECK(r.err.find(c.expected) != std::string::npos);
+      CHECK_FALSE(fs::exists(dir / "out.json"));
+    }
+  }
+}

@@ -41,14 +41,9 @@ int main(int argc, char** argv) {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
     Mission& m = cfg.mission;
-    if (!controller.empty()) {
-      if (!parse_controller_name(controller, &m.controller.kind))
-        throw InputError("--controller: unknown controller \"" + controller +
-                         "\" (expected pid, backstepping or adaptive)");
-      m.gains = cfg.gains_json.is_null()
-                    ? decltype(m.gains){}
-                    : parse_gains(cfg.gains_json, config_path, m.controller.kind, "/gains");
-    }
+    if (!controller.empty() && !parse_controller_name(controller, &m.controller.kind))
+      throw InputError("--controller: unknown controller \"" + controller +
+                       "\" (expected pid, backstepping or adaptive)");
     if (scenarios.size() > 1)
       throw InputError("--scenario: quadtune-sim flies one scenario (quadtune-bench runs batches)");
     if (!scenarios.empty()) {
@@ -57,34 +52,55 @@ int main(int argc, char** argv) {
       m.scenario = is_file ? parse_scenario(read_json_file(s), s, "")
                            : parse_scenario(nlohmann::json(s), "--scenario", "");
     }
+    if (controller.empty() && !cfg.controller_given && m.scenario.kind != ScenarioKind::kQuadrotor)
+      m.controller.kind = ControllerKind::kAdaptive;  // the examples fly their own adaptive law
+    if (!controller_flies(m.controller.kind, m.scenario))
+      throw InputError("--controller: the " + std::string(controller_name(m.controller.kind)) +
+                       " controller cannot fly scenario \"" + m.scenario.name +
+                       "\" (it is flown by --controller adaptive)");
+    // Gains are read once controller and scenario are final: their names depend on both.
+    m.gains = cfg.gains_json.is_null() ? decltype(m.gains){}
+                                       : parse_gains(cfg.gains_json, config_path, m.controller.kind,
+                                                     m.scenario.kind, "/gains");
     if (!gains_path.empty()) {
-      for (auto& g : parse_gains(read_json_file(gains_path), gains_path, m.controller.kind)) {
+      for (auto& g : parse_gains(read_json_file(gains_path), gains_path, m.controller.kind,
+                                 m.scenario.kind)) {
         bool replaced = false;
         for (auto& existing : m.gains)
           if (existing.first == g.first) existing.second = g.second, replaced = true;
         if (!replaced) m.gains.push_back(g);
       }
     }
-    if (!controller_flies(m.controller.kind, m.scenario))
-      throw InputError("--controller: the " + std::string(controller_name(m.controller.kind)) +
-                       " controller cannot fly scenario \"" + m.scenario.name + "\"");
     if (!trajectory_path.empty())
       m.simulation.log_every_steps = log_every > 0 ? log_every
                                      : m.simulation.log_every_steps > 0
                                          ? m.simulation.log_every_steps
                                          : 10;
-    const QuadrotorRun run = run_mission(m);
-    const std::string report = sim_report(m, run).dump(2) + "\n";
-    if (!trajectory_path.empty())
-      write_file_atomic(trajectory_path, trajectory_csv(run.trajectory));
+    std::string report, csv, summary;
+    char line[256];
+    if (m.scenario.kind == ScenarioKind::kQuadrotor) {
+      const QuadrotorRun run = run_mission(m);
+      report = sim_report(m, run).dump(2) + "\n";
+      if (!trajectory_path.empty()) csv = trajectory_csv(run.trajectory);
+      std::snprintf(line, sizeof line, "%s, final position error %.3f m, position RMS %.3f m",
+                    run.status.failed ? "FAILED" : "ok", run.metrics.final_position_error_m,
+                    run.metrics.position.rms());
+    } else {
+      const TrackingRun run = run_tracking_mission(m);
+      report = sim_report(m, run).dump(2) + "\n";
+      if (!trajectory_path.empty()) csv = trajectory_csv(run.trajectory);
+      std::snprintf(line, sizeof line, "%s, final tracking error %.3g, tracking RMS %.3g",
+                    run.status.failed ? "FAILED" : "ok", run.metrics.final_error,
+                    run.metrics.error.rms());
+    }
+    if (!trajectory_path.empty()) write_file_atomic(trajectory_path, csv);
     if (out_path.empty()) {
       std::cout << report;
     } else {
       write_file_atomic(out_path, report);
-      std::fprintf(stderr, "%s %s: %s, final position error %.3f m, position RMS %.3f m -> %s\n",
-                   std::string(controller_name(m.controller.kind)).c_str(), m.scenario.name.c_str(),
-                   run.status.failed ? "FAILED" : "ok", run.metrics.final_position_error_m,
-                   run.metrics.position.rms(), out_path.c_str());
+      std::fprintf(stderr, "%s %s: %s -> %s\n",
+                   std::string(law_name(m.controller.kind, m.scenario.kind)).c_str(),
+                   m.scenario.name.c_str(), line, out_path.c_str());
     }
     return tools::kExitOk;
   });

@@ -20,7 +20,9 @@ std::string design_gain(int channel, int which) {
 }
 
 // Box projection: an estimate never leaves [lo, hi].
-double project(double v, double lo, double hi) { return std::clamp(v, lo, hi); }
+double project(double v, double lo, double hi) {
+  return std::clamp(v, lo, hi);
+}
 
 }  // namespace
 
@@ -101,13 +103,14 @@ void AdaptiveBackstepping::reset(double t0, const QuadState<double>&) {
 double AdaptiveBackstepping::attitude_channel(const Channel& ch, double c_e, double c_z,
                                               double gamma, double e, double e_rate,
                                               const SignalSample& ref,
-                                              const std::array<double, 3>& W, double xi2,
-                                              double dt, Channel& step) const {
-  const double z1 = e;                               // angle error
-  const double z2 = e_rate + c_e * z1;               // x2 + c1 z1 − φ̇d
+                                              const std::array<double, 3>& W, double xi2, double dt,
+                                              Channel& step) const {
+  const double z1 = e;                                 // angle error
+  const double z2 = e_rate + c_e * z1;                 // x2 + c1 z1 − φ̇d
   const double Y = ref.accel - c_e * (z2 - c_e * z1);  // φ̈d − c1 (z2 − c1 z1)
-  const double u = -z1 - c_z * z2 - (ch.lambda[0] * W[0] + ch.lambda[1] * W[1] +
-                                     ch.lambda[2] * W[2]) + ch.h * Y;  // (4.21), sgn(h) = +1
+  const double u = -z1 - c_z * z2 -
+                   (ch.lambda[0] * W[0] + ch.lambda[1] * W[1] + ch.lambda[2] * W[2]) +
+                   ch.h * Y;  // (4.21), sgn(h) = +1
   // Adaptation (4.29) on the compensated error z̄2 = z2 − ξ2, one forward-Euler step.
   const double z2c = z2 - xi2;
   for (int i = 0; i < 3; ++i) step.lambda[i] = dt * gamma * z2c * W[i];
@@ -155,14 +158,12 @@ QuadInput<double> AdaptiveBackstepping::update(double t, const QuadState<double>
   phi_d_ = phi_ref.value;
   theta_d_ = theta_ref.value;
   Channel roll_step{}, pitch_step{}, yaw_step{};
-  u_.U2 = attitude_channel(roll_, c_[0], c_[1], gamma_[0], X[0] - phi_ref.value,
-                           X[1] - phi_ref.rate, phi_ref,
-                           {X[3] * X[5], X[1] * std::abs(X[1]), omega_bar * X[3]}, comp_[0].xi2, dt,
-                           roll_step);
-  u_.U3 = attitude_channel(pitch_, c_[2], c_[3], gamma_[1], X[2] - theta_ref.value,
-                           X[3] - theta_ref.rate, theta_ref,
-                           {X[1] * X[5], X[3] * std::abs(X[3]), omega_bar * X[1]}, comp_[1].xi2,
-                           dt, pitch_step);
+  u_.U2 = attitude_channel(
+      roll_, c_[0], c_[1], gamma_[0], X[0] - phi_ref.value, X[1] - phi_ref.rate, phi_ref,
+      {X[3] * X[5], X[1] * std::abs(X[1]), omega_bar * X[3]}, comp_[0].xi2, dt, roll_step);
+  u_.U3 = attitude_channel(
+      pitch_, c_[2], c_[3], gamma_[1], X[2] - theta_ref.value, X[3] - theta_ref.rate, theta_ref,
+      {X[1] * X[5], X[3] * std::abs(X[3]), omega_bar * X[1]}, comp_[1].xi2, dt, pitch_step);
   u_.U4 = attitude_channel(yaw_, c_[4], c_[5], gamma_[2], wrap_angle(X[4] - r.psi.value),
                            X[5] - r.psi.rate, r.psi, {X[1] * X[3], X[5] * std::abs(X[5]), 0.0},
                            comp_[2].xi2, dt, yaw_step);
@@ -183,26 +184,36 @@ QuadInput<double> AdaptiveBackstepping::update(double t, const QuadState<double>
 
 const std::vector<std::string>& AdaptiveBackstepping::estimate_names() const {
   static const std::vector<std::string> names = {
-      "Ix", "Iy_minus_Iz", "Kfax", "Jr_roll", "Iy", "Iz_minus_Ix", "Kfay",
-      "Jr_pitch", "Iz", "Ix_minus_Iy", "Kfaz", "Kfdz", "mass"};
+      "Ix",       "Iy_minus_Iz", "Kfax",        "Jr_roll", "Iy",   "Iz_minus_Ix", "Kfay",
+      "Jr_pitch", "Iz",          "Ix_minus_Iy", "Kfaz",    "Kfdz", "mass"};
   return names;
 }
 
-std::array<double, AdaptiveBackstepping::kEstimates> AdaptiveBackstepping::estimate_values()
-    const {
+std::array<double, AdaptiveBackstepping::kEstimates> AdaptiveBackstepping::estimate_values() const {
   const double d = nominal_.arm_length;
   // h = I/d, λ = a/b: undo the scaling to physical units.
-  return {roll_.h * d,         roll_.lambda[0] * d, -roll_.lambda[1] * d, -roll_.lambda[2] * d,
-          pitch_.h * d,        pitch_.lambda[0] * d, -pitch_.lambda[1] * d, pitch_.lambda[2] * d,
-          yaw_.h,              yaw_.lambda[0],       -yaw_.lambda[1],       -lambda11_,
+  return {roll_.h * d,  roll_.lambda[0] * d,  -roll_.lambda[1] * d,  -roll_.lambda[2] * d,
+          pitch_.h * d, pitch_.lambda[0] * d, -pitch_.lambda[1] * d, pitch_.lambda[2] * d,
+          yaw_.h,       yaw_.lambda[0],       -yaw_.lambda[1],       -lambda11_,
           mass_};
 }
 
 std::array<double, AdaptiveBackstepping::kEstimates> AdaptiveBackstepping::true_estimates(
     const QuadrotorPlant& plant, double t_end) const {
   const VehicleParams& p = plant.params;
-  return {p.Ix, p.Iy - p.Iz, p.Kfax, p.rotor_inertia, p.Iy, p.Iz - p.Ix, p.Kfay,
-          p.rotor_inertia, p.Iz, p.Ix - p.Iy, p.Kfaz, p.Kfdz, plant.mass.at(t_end)};
+  return {p.Ix,
+          p.Iy - p.Iz,
+          p.Kfax,
+          p.rotor_inertia,
+          p.Iy,
+          p.Iz - p.Ix,
+          p.Kfay,
+          p.rotor_inertia,
+          p.Iz,
+          p.Ix - p.Iy,
+          p.Kfaz,
+          p.Kfdz,
+          plant.mass.at(t_end)};
 }
 
 }  // namespace quadtune

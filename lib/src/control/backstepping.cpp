@@ -67,8 +67,7 @@ void Backstepping::reset(double t0, const QuadState<double>&) {
   theta_filter_.reset(0.0);
 }
 
-VirtualInputs<double> Backstepping::attitude_altitude_law(const SynthesisState& X,
-                                                          double omega_bar,
+VirtualInputs<double> Backstepping::attitude_altitude_law(const SynthesisState& X, double omega_bar,
                                                           const SignalSample& phi,
                                                           const SignalSample& theta,
                                                           const SignalSample& psi,
@@ -76,14 +75,17 @@ VirtualInputs<double> Backstepping::attitude_altitude_law(const SynthesisState& 
   const SynthesisModel& m = model_;
   VirtualInputs<double> u;
   // Roll (3.27): φ̈ = a1 θ̇ψ̇ + a2 φ̇|φ̇| + a3 θ̇Ω̄ + b1 U2.
-  const BackstepResult r = backstep(X[0] - phi.value, X[1] - phi.rate, phi.accel, k_.ka[0], k_.kb[0]);
+  const BackstepResult r =
+      backstep(X[0] - phi.value, X[1] - phi.rate, phi.accel, k_.ka[0], k_.kb[0]);
   u.U2 = (r.acceleration - m.a1 * X[3] * X[5] - m.a2 * X[1] * std::abs(X[1]) -
-          m.a3 * X[3] * omega_bar) / m.b1;
+          m.a3 * X[3] * omega_bar) /
+         m.b1;
   // Pitch: θ̈ = a4 φ̇ψ̇ + a5 θ̇|θ̇| + a6 φ̇Ω̄ + b2 U3.
   const BackstepResult p =
       backstep(X[2] - theta.value, X[3] - theta.rate, theta.accel, k_.ka[1], k_.kb[1]);
   u.U3 = (p.acceleration - m.a4 * X[1] * X[5] - m.a5 * X[3] * std::abs(X[3]) -
-          m.a6 * X[1] * omega_bar) / m.b2;
+          m.a6 * X[1] * omega_bar) /
+         m.b2;
   // Yaw: ψ̈ = a7 φ̇θ̇ + a8 ψ̇|ψ̇| + b3 U4 (error wrapped to (−π, π]).
   const BackstepResult y =
       backstep(wrap_angle(X[4] - psi.value), X[5] - psi.rate, psi.accel, k_.ka[2], k_.kb[2]);
@@ -137,8 +139,10 @@ QuadInput<double> Backstepping::update(double t, const QuadState<double>& s, dou
   if (!ref_.attitude_mode) {
     // Thrust first: it sets ux = m ẍcmd / U1 and does not depend on the attitude set-points.
     const double U1 = std::max(altitude_thrust(X, r.z), 1e-3);
-    const BackstepResult bx = backstep(X[6] - r.x.value, X[7] - r.x.rate, r.x.accel, k_.ka[3], k_.kb[3]);
-    const BackstepResult by = backstep(X[8] - r.y.value, X[9] - r.y.rate, r.y.accel, k_.ka[4], k_.kb[4]);
+    const BackstepResult bx =
+        backstep(X[6] - r.x.value, X[7] - r.x.rate, r.x.accel, k_.ka[3], k_.kb[3]);
+    const BackstepResult by =
+        backstep(X[8] - r.y.value, X[9] - r.y.rate, r.y.accel, k_.ka[4], k_.kb[4]);
     const double ux = model_.mass * (bx.acceleration - model_.a9 * X[7]) / U1;
     const double uy = model_.mass * (by.acceleration - model_.a10 * X[9]) / U1;
     const TiltCommand tilt =

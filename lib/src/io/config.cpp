@@ -244,7 +244,7 @@ Scenario parse_scenario(const nlohmann::json& value, const std::string& file,
 
 std::vector<std::pair<std::string, double>> parse_gains(const nlohmann::json& doc,
                                                         const std::string& file,
-                                                        ControllerKind kind,
+                                                        ControllerKind kind, ScenarioKind scenario,
                                                         const std::string& base_path) {
   const nlohmann::json* gains = &doc;
   std::string path = base_path;
@@ -259,7 +259,7 @@ std::vector<std::pair<std::string, double>> parse_gains(const nlohmann::json& do
     path = "/gains";
   }
   JsonObject g(*gains, file, path);
-  const NamedGains known = default_gains(kind);
+  const NamedGains known = default_gains(kind, scenario);
   std::vector<std::pair<std::string, double>> out;
   for (auto it = gains->begin(); it != gains->end(); ++it) {
     if (it.key() == "schema") {
@@ -267,8 +267,8 @@ std::vector<std::pair<std::string, double>> parse_gains(const nlohmann::json& do
       continue;
     }
     if (!known.contains(it.key()))
-      g.fail(it.key(), "unknown gain for the " + std::string(controller_name(kind)) +
-                           " controller (expected one of: " + join_names(known.names()) + ")");
+      g.fail(it.key(), "unknown gain for " + std::string(law_name(kind, scenario)) +
+                           " (expected one of: " + join_names(known.names()) + ")");
     out.push_back({it.key(), g.non_negative(it.key(), 0.0)});
   }
   g.finish();
@@ -283,13 +283,14 @@ Config parse_config(const nlohmann::json& doc, const std::string& file) {
     if (schema->rfind("quadtune.config/", 0) != 0)
       top.fail("schema", "expected \"quadtune.config/1\", got \"" + *schema + "\"");
   if (auto v = top.object("vehicle")) m.vehicle = parse_vehicle(*v, m.vehicle);
-  if (const nlohmann::json* ctl = top.get("controller"))
+  if (const nlohmann::json* ctl = top.get("controller")) {
     m.controller = parse_controller(*ctl, file, m.controller);
+    c.controller_given = true;
+  }
   if (const nlohmann::json* g = top.get("gains")) {
     if (!g->is_object())
       top.fail("gains", "expected an object of named gains, got " + describe(*g));
     c.gains_json = *g;
-    m.gains = parse_gains(*g, file, m.controller.kind, "/gains");
   }
   if (top.has("scenario") && top.has("scenarios"))
     top.fail("scenarios", "give either scenario or scenarios, not both");
@@ -303,6 +304,10 @@ Config parse_config(const nlohmann::json& doc, const std::string& file) {
       c.scenarios.push_back(parse_scenario((*list)[i], file, "/scenarios/" + std::to_string(i)));
   }
   m.scenario = c.scenarios.front();
+  if (!c.controller_given && m.scenario.kind != ScenarioKind::kQuadrotor)
+    m.controller.kind = ControllerKind::kAdaptive;  // the examples fly their own adaptive law
+  if (!c.gains_json.is_null())
+    m.gains = parse_gains(c.gains_json, file, m.controller.kind, m.scenario.kind, "/gains");
   if (auto sim = top.object("simulation")) m.simulation = parse_simulation(*sim, m.simulation);
   if (const nlohmann::json* t = top.get("tuning")) {
     if (!t->is_object()) top.fail("tuning", "expected an object, got " + describe(*t));

@@ -53,29 +53,51 @@ nlohmann::ordered_json gains_to_json(const NamedGains& g) {
   return out;
 }
 
-nlohmann::ordered_json sim_report(const Mission& mission, const QuadrotorRun& run) {
+namespace {
+
+nlohmann::ordered_json report_head(const Mission& mission, const RunStatus& status,
+                                   const std::vector<Estimate>& estimates_in,
+                                   nlohmann::ordered_json metrics) {
   nlohmann::ordered_json estimates = nlohmann::ordered_json::object();
-  for (const Estimate& e : run.estimates)
+  for (const Estimate& e : estimates_in)
     estimates[e.name] = {{"final", e.final_value}, {"true", e.true_value}};
   const SimulationOptions& o = mission.simulation;
+  const RunStatus& run_status = status;
   nlohmann::ordered_json report = {
       {"schema", kSimSchema},
       {"controller", controller_name(mission.controller.kind)},
+      {"law", law_name(mission.controller.kind, mission.scenario.kind)},
       {"scenario", mission.scenario.name},
-      {"failed", run.status.failed},
-      {"failure_time_s", run.status.failed ? nlohmann::ordered_json(run.status.failure_time_s)
+      {"failed", run_status.failed},
+      {"failure_time_s", run_status.failed ? nlohmann::ordered_json(run_status.failure_time_s)
                                            : nlohmann::ordered_json(nullptr)},
-      {"failure_reason", failure_name(run.status.failure)},
-      {"metrics", metrics_to_json(run.metrics)},
+      {"failure_reason", failure_name(run_status.failure)},
+      {"metrics", std::move(metrics)},
       {"gains", gains_to_json(mission_gains(mission))},
       {"simulation",
        {{"dt_s", o.dt_s},
         {"controller_period_steps", o.controller_period_steps},
         {"integrator", o.integrator == Integrator::kRk4 ? "rk4" : "dormand_prince"},
         {"duration_s", mission.scenario.duration_s},
-        {"steps", run.status.steps}}}};
-  if (!run.estimates.empty()) report["estimates"] = estimates;
+        {"steps", run_status.steps}}}};
+  if (!estimates_in.empty()) report["estimates"] = estimates;
   return report;
+}
+
+}  // namespace
+
+nlohmann::ordered_json sim_report(const Mission& mission, const QuadrotorRun& run) {
+  return report_head(mission, run.status, run.estimates, metrics_to_json(run.metrics));
+}
+
+nlohmann::ordered_json sim_report(const Mission& mission, const TrackingRun& run) {
+  const TrackingMetrics& m = run.metrics;
+  return report_head(mission, run.status, run.estimates,
+                     {{"tracking", integrals(m.error)},
+                      {"final_tracking_error", m.final_error},
+                      {"effort", m.effort},
+                      {"control_total_variation", m.control_total_variation},
+                      {"duration_s", m.duration_s}});
 }
 
 std::string trajectory_csv(const Trajectory& t) {

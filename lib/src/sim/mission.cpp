@@ -25,7 +25,23 @@ bool parse_controller_name(std::string_view name, ControllerKind* out) {
   return false;
 }
 
-NamedGains default_gains(ControllerKind kind) {
+std::string_view law_name(ControllerKind kind, ScenarioKind scenario) {
+  if (scenario == ScenarioKind::kMrac) return "mrac";
+  if (scenario == ScenarioKind::kRotor) return "rotor-asmc";
+  switch (kind) {
+    case ControllerKind::kPid:
+      return "cascade-pid";
+    case ControllerKind::kBackstepping:
+      return "backstepping";
+    case ControllerKind::kAdaptive:
+      return "adaptive-backstepping";
+  }
+  return "?";
+}
+
+NamedGains default_gains(ControllerKind kind, ScenarioKind scenario) {
+  if (scenario == ScenarioKind::kMrac) return Mrac::default_gains();
+  if (scenario == ScenarioKind::kRotor) return RotorAsmc::default_gains();
   switch (kind) {
     case ControllerKind::kPid:
       return CascadePid::default_gains();
@@ -38,7 +54,7 @@ NamedGains default_gains(ControllerKind kind) {
 }
 
 NamedGains mission_gains(const Mission& m) {
-  NamedGains g = default_gains(m.controller.kind);
+  NamedGains g = default_gains(m.controller.kind, m.scenario.kind);
   for (const auto& [name, value] : m.gains) g.set(name, value);
   return g;
 }
@@ -47,8 +63,9 @@ bool controller_flies(ControllerKind kind, const Scenario& s) {
   switch (kind) {
     case ControllerKind::kPid:
     case ControllerKind::kBackstepping:
-    case ControllerKind::kAdaptive:
       return s.kind == ScenarioKind::kQuadrotor;
+    case ControllerKind::kAdaptive:
+      return true;  // adaptive backstepping, or the example's own adaptive law
   }
   return false;
 }
@@ -81,6 +98,22 @@ QuadrotorRun run_mission(const Mission& m) {
     }
   }
   return {};
+}
+
+TrackingRun run_tracking_mission(const Mission& m) {
+  const NamedGains gains = mission_gains(m);
+  const Scenario& s = m.scenario;
+  if (s.kind == ScenarioKind::kMrac) {
+    const FirstOrderPlant plant;  // ẏ = y + 3u (SPEC §4.4)
+    Mrac c(s.scalar_reference, gains);
+    return simulate_tracking(plant, c, s, 0.0, "y", m.simulation);
+  }
+  const RotorPlant plant{make_plant(m.vehicle, s).params.motor};
+  RotorAsmcOptions o;
+  o.nominal = m.vehicle.motor;
+  RotorAsmc c(s.scalar_reference, gains, o);
+  const double w0 = s.initial.rotor_speed_rad_s.value_or(s.scalar_reference.at(0.0).value);
+  return simulate_tracking(plant, c, s, w0, "w", m.simulation);
 }
 
 template QuadrotorRun simulate_quadrotor(const QuadrotorPlant&, CascadePid&, const Scenario&,

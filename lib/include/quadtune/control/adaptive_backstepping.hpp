@@ -80,8 +80,8 @@ class AdaptiveBackstepping : public QuadrotorControllerBase {
   ReferencePrefilter phi_filter_, theta_filter_;
   Channel roll_{}, pitch_{}, yaw_{};
   double lambda11_ = 0.0, mass_ = 0.0;  // −Kfdz and m estimates
-  std::array<Compensator, 4> comp_{};    // roll, pitch, yaw, altitude
-  VirtualInputs<double> last_law_{};     // what the law asked for at the previous tick
+  std::array<Compensator, 4> comp_{};   // roll, pitch, yaw, altitude
+  VirtualInputs<double> last_law_{};    // what the law asked for at the previous tick
   bool have_last_ = false;
   std::array<double, 15> lower_{}, upper_{};  // projection boxes of the raw estimates
 };

@@ -52,17 +52,15 @@ class Backstepping : public QuadrotorControllerBase {
   // and altitude references. U1 uses the believed mass; Ω̄ is the measured rotor-speed sum.
   VirtualInputs<double> attitude_altitude_law(const SynthesisState& X, double omega_bar,
                                               const SignalSample& phi, const SignalSample& theta,
-                                              const SignalSample& psi,
-                                              const SignalSample& z) const;
+                                              const SignalSample& psi, const SignalSample& z) const;
   // Collective thrust U1 [N] of the altitude law for the shaped altitude reference.
   double altitude_thrust(const SynthesisState& X, const SignalSample& z) const;
   // Lyapunov function V = Σ ½e² + ½z² of the roll, pitch, yaw and z channels for these refs.
   double lyapunov(const SynthesisState& X, const SignalSample& phi, const SignalSample& theta,
                   const SignalSample& psi, const SignalSample& z) const;
   // Its derivative along the synthesis model, by design −Σ (kA e² + kB z²).
-  double lyapunov_rate(const SynthesisState& X, const SignalSample& phi,
-                       const SignalSample& theta, const SignalSample& psi,
-                       const SignalSample& z) const;
+  double lyapunov_rate(const SynthesisState& X, const SignalSample& phi, const SignalSample& theta,
+                       const SignalSample& psi, const SignalSample& z) const;
   const SynthesisModel& model() const { return model_; }
 
  private:

@@ -12,7 +12,7 @@ class QuadrotorControllerBase {
  public:
   bool allocation_limited() const { return drive_.allocation_limited(); }
   const VirtualInputs<double>& virtual_inputs() const { return u_; }
-  double desired_roll() const { return phi_d_; }    // [rad]
+  double desired_roll() const { return phi_d_; }     // [rad]
   double desired_pitch() const { return theta_d_; }  // [rad]
   const RotorDrive& drive() const { return drive_; }
 

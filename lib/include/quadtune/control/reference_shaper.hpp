@@ -15,8 +15,13 @@ struct SmoothReference {
 class ReferenceShaper {
  public:
   ReferenceShaper(const QuadReference& ref, double bandwidth_rad_s)
-      : ref_(ref), fx_(bandwidth_rad_s), fy_(bandwidth_rad_s), fz_(bandwidth_rad_s),
-        fpsi_(bandwidth_rad_s), fphi_(bandwidth_rad_s), ftheta_(bandwidth_rad_s) {}
+      : ref_(ref),
+        fx_(bandwidth_rad_s),
+        fy_(bandwidth_rad_s),
+        fz_(bandwidth_rad_s),
+        fpsi_(bandwidth_rad_s),
+        fphi_(bandwidth_rad_s),
+        ftheta_(bandwidth_rad_s) {}
 
   // Starts every filter at the reference's value at t0 (no initial transient of the filter).
   void reset(double t0) {

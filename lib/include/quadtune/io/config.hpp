@@ -24,6 +24,7 @@ struct Config {
   std::vector<Scenario> scenarios;  // every scenario, in order (at least one)
   nlohmann::json tuning;            // the `tuning` object, for quadtune-tune (null if absent)
   nlohmann::json gains_json;        // the raw `gains` object (re-read if --controller changes)
+  bool controller_given = false;    // the config named a controller
 };
 
 // The embedded default: thesis vehicle, thesis PID gains, `aerodrome`.
@@ -41,7 +42,7 @@ Scenario parse_scenario(const nlohmann::json& value, const std::string& file,
 // or a tune report (its best.gains). Unknown names, negative or non-finite values throw.
 std::vector<std::pair<std::string, double>> parse_gains(const nlohmann::json& doc,
                                                         const std::string& file,
-                                                        ControllerKind kind,
+                                                        ControllerKind kind, ScenarioKind scenario,
                                                         const std::string& base_path = "");
 
 }  // namespace quadtune

@@ -23,6 +23,9 @@ inline constexpr const char* kSimSchema = "quadtune.sim/1";
 nlohmann::ordered_json metrics_to_json(const QuadrotorMetrics& m);
 nlohmann::ordered_json gains_to_json(const NamedGains& g);
 nlohmann::ordered_json sim_report(const Mission& mission, const QuadrotorRun& run);
+// For the single-state examples: metrics {tracking {ise, iae, itae, rms, max},
+// final_tracking_error, effort, control_total_variation, duration_s}.
+nlohmann::ordered_json sim_report(const Mission& mission, const TrackingRun& run);
 
 // CSV with a header row; numbers with 10 significant digits.
 std::string trajectory_csv(const Trajectory& t);

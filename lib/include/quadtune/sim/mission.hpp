@@ -9,13 +9,14 @@
 
 #include "quadtune/control/adaptive_backstepping.hpp"
 #include "quadtune/control/backstepping.hpp"
-#include "quadtune/control/adaptive_backstepping.hpp"
-#include "quadtune/control/backstepping.hpp"
 #include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/control/mrac.hpp"
 #include "quadtune/control/named_gains.hpp"
+#include "quadtune/control/rotor_asmc.hpp"
 #include "quadtune/reference/scenario.hpp"
 #include "quadtune/sim/options.hpp"
 #include "quadtune/sim/quadrotor_run.hpp"
+#include "quadtune/sim/tracking_run.hpp"
 
 namespace quadtune {
 
@@ -27,9 +28,9 @@ bool parse_controller_name(std::string_view name, ControllerKind* out);
 
 struct ControllerConfig {
   ControllerKind kind = ControllerKind::kPid;
-  CascadePidOptions pid;    // PID-specific options (tilt limit, gravity feed-forward)
+  CascadePidOptions pid;             // PID-specific options (tilt limit, gravity feed-forward)
   BacksteppingOptions backstepping;  // backstepping; also the adaptive controller's outer loops
-  RotorDriveOptions drive;  // shared: allocation mode, rotor speed loop gain, ideal rotors
+  RotorDriveOptions drive;           // shared: allocation mode, rotor speed loop gain, ideal rotors
 };
 
 struct Mission {
@@ -40,8 +41,13 @@ struct Mission {
   SimulationOptions simulation;
 };
 
-// The controller's default gains with their names and tuner bounds.
-NamedGains default_gains(ControllerKind kind);
+// The controller's default gains with their names and tuner bounds. The adaptive controller of
+// the single-state examples is their own law: MRAC on mrac-*, adaptive sliding mode on rotor-asmc.
+NamedGains default_gains(ControllerKind kind, ScenarioKind scenario = ScenarioKind::kQuadrotor);
+
+// The name of the control law flown: cascade-pid, backstepping, adaptive-backstepping, mrac,
+// rotor-asmc.
+std::string_view law_name(ControllerKind kind, ScenarioKind scenario);
 
 // Defaults with the mission's overrides applied (names must exist: checked at the edge).
 NamedGains mission_gains(const Mission& m);
@@ -49,7 +55,10 @@ NamedGains mission_gains(const Mission& m);
 // True if the controller can fly the scenario (quadrotor controllers fly quadrotor scenarios).
 bool controller_flies(ControllerKind kind, const Scenario& s);
 
-// Flies the mission. The plant is the scenario's perturbation of m.vehicle.
+// Flies a quadrotor mission. The plant is the scenario's perturbation of m.vehicle.
 QuadrotorRun run_mission(const Mission& m);
+
+// Runs a single-state example (mrac-*, rotor-asmc) with its adaptive law.
+TrackingRun run_tracking_mission(const Mission& m);
 
 }  // namespace quadtune

@@ -3,8 +3,8 @@
 //   Handwritten    a plain loop of the same model and PID (handwritten_baseline.cpp): the
 //                  yardstick for what the abstractions cost
 //   PlantOnly      open-loop RK4 of the 16-state model at hover voltage: the floor
-//   AerodromePid   the 50 s aerodrome mission at 1 ms with the thesis PID, metrics on
-//   AerodromePidLogged   the same with a trajectory logged every 10 steps
+//   mission/<Controller>_<scenario>   a whole mission with metrics on (and one with a
+//                  trajectory logged every 10 steps)
 //
 // Counters: steps_per_s (integration steps per second of wall time) and mission_ms.
 #include <benchmark/benchmark.h>
@@ -44,26 +44,48 @@ static void PlantOnly(benchmark::State& state) {
 }
 BENCHMARK(PlantOnly)->Unit(benchmark::kMillisecond);
 
-static void mission(benchmark::State& state, int log_every) {
+static void mission(benchmark::State& state, ControllerKind kind, const char* scenario,
+                    int log_every) {
   Mission m;
-  m.scenario = *builtin_scenario("aerodrome");
+  m.controller.kind = kind;
+  m.scenario = *builtin_scenario(scenario);
   m.simulation.log_every_steps = log_every;
+  const bool quad = m.scenario.kind == ScenarioKind::kQuadrotor;
   long steps = 0;
   for (auto _ : state) {
-    const QuadrotorRun run = run_mission(m);
-    benchmark::DoNotOptimize(run.metrics.position.ise);
-    steps += run.status.steps;
+    if (quad) {
+      const QuadrotorRun run = run_mission(m);
+      benchmark::DoNotOptimize(run.metrics.position.ise);
+      steps += run.status.steps;
+    } else {
+      const TrackingRun run = run_tracking_mission(m);
+      benchmark::DoNotOptimize(run.metrics.error.ise);
+      steps += run.status.steps;
+    }
   }
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
-static void AerodromePid(benchmark::State& state) {
-  mission(state, 0);
-}
-static void AerodromePidLogged(benchmark::State& state) {
-  mission(state, 10);
-}
-BENCHMARK(AerodromePid)->Unit(benchmark::kMillisecond);
-BENCHMARK(AerodromePidLogged)->Unit(benchmark::kMillisecond);
+
+// The thesis PID on the 50 s aerodrome mission at 1 ms (the headline figure).
+BENCHMARK_CAPTURE(mission, Pid_aerodrome, ControllerKind::kPid, "aerodrome", 0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(mission, Pid_aerodrome_logged, ControllerKind::kPid, "aerodrome", 10)
+    ->Unit(benchmark::kMillisecond);
+// Every other controller on its thesis scenario.
+BENCHMARK_CAPTURE(mission, Backstepping_helix_climb, ControllerKind::kBackstepping, "helix-climb",
+                  0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(mission, Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome", 0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(mission, Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw", 0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(mission, Adaptive_adaptive_altitude, ControllerKind::kAdaptive,
+                  "adaptive-altitude", 0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(mission, Mrac_mrac_sine, ControllerKind::kAdaptive, "mrac-sine", 0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(mission, RotorAsmc_rotor_asmc, ControllerKind::kAdaptive, "rotor-asmc", 0)
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -58,6 +58,7 @@ AdaptiveBackstepping::AdaptiveBackstepping(const VehicleParams& nominal,
       shaper_(reference, options.reference_bandwidth_rad_s),
       phi_filter_(options.attitude_filter_bandwidth_rad_s),
       theta_filter_(options.attitude_filter_bandwidth_rad_s) {
+  sin_max_tilt_ = std::sin(options.max_tilt_deg * kDegToRad);
   for (int ch = 0; ch < 6; ++ch)
     for (int w = 0; w < 2; ++w) c_[2 * ch + w] = gains.get(design_gain(ch, w));
   gamma_ = {gains.get("gamma.phi"), gains.get("gamma.theta"), gains.get("gamma.psi"),
@@ -150,8 +151,7 @@ QuadInput<double> AdaptiveBackstepping::update(double t, const QuadState<double>
     const BackstepResult by = backstep(X[8] - r.y.value, X[9] - r.y.rate, r.y.accel, c_[8], c_[9]);
     const double ux = mass_ * (bx.acceleration - model_.a9 * X[7]) / U1;
     const double uy = mass_ * (by.acceleration - model_.a10 * X[9]) / U1;
-    const TiltCommand cmd =
-        attitude_from_thrust_direction(ux, uy, r.psi.value, opt_.max_tilt_deg * kDegToRad);
+    const TiltCommand cmd = attitude_from_thrust_direction(ux, uy, r.psi.value, sin_max_tilt_);
     phi_ref = phi_filter_.step(cmd.phi_rad, dt);
     theta_ref = theta_filter_.step(cmd.theta_rad, dt);
   }

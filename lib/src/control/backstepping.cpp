@@ -59,7 +59,9 @@ Backstepping::Backstepping(const VehicleParams& nominal, const QuadReference& re
       ref_(reference),
       shaper_(reference, options.reference_bandwidth_rad_s),
       phi_filter_(options.attitude_filter_bandwidth_rad_s),
-      theta_filter_(options.attitude_filter_bandwidth_rad_s) {}
+      theta_filter_(options.attitude_filter_bandwidth_rad_s) {
+  sin_max_tilt_ = std::sin(options.max_tilt_deg * kDegToRad);
+}
 
 void Backstepping::reset(double t0, const QuadState<double>&) {
   shaper_.reset(t0);
@@ -145,8 +147,7 @@ QuadInput<double> Backstepping::update(double t, const QuadState<double>& s, dou
         backstep(X[8] - r.y.value, X[9] - r.y.rate, r.y.accel, k_.ka[4], k_.kb[4]);
     const double ux = model_.mass * (bx.acceleration - model_.a9 * X[7]) / U1;
     const double uy = model_.mass * (by.acceleration - model_.a10 * X[9]) / U1;
-    const TiltCommand tilt =
-        attitude_from_thrust_direction(ux, uy, r.psi.value, opt_.max_tilt_deg * kDegToRad);
+    const TiltCommand tilt = attitude_from_thrust_direction(ux, uy, r.psi.value, sin_max_tilt_);
     phi_ref = phi_filter_.step(tilt.phi_rad, dt);
     theta_ref = theta_filter_.step(tilt.theta_rad, dt);
   }

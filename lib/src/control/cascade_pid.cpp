@@ -42,6 +42,7 @@ CascadePid::CascadePid(const VehicleParams& nominal, const QuadReference& refere
   const double force_max = v_.lift_coefficient * w_max * w_max;         // |U2|, |U3| [N]
   const double yaw_max = 2.0 * v_.drag_coefficient * w_max * w_max;     // |U4| [N m]
   const double n_max = std::sin(opt_.max_tilt_deg * kDegToRad);
+  sin_max_tilt_ = n_max;
   const double weight = v_.mass * kGravity;
   const double z_lo = opt_.feedforward == GravityFeedforward::kNone ? 0.0 : -weight;
   const double z_hi =
@@ -67,15 +68,14 @@ QuadInput<double> CascadePid::update(double t, const QuadState<double>& s, doubl
     const SignalSample xr = ref_.x.at(t), yr = ref_.y.at(t);  // (3.11a-b)
     const double ux = x_.update(xr.value - s[idx::x], xr.rate - s[idx::vx], dt);
     const double uy = y_.update(yr.value - s[idx::y], yr.rate - s[idx::vy], dt);
-    const TiltCommand tilt =
-        attitude_from_thrust_direction(ux, uy, psi_ref.value, opt_.max_tilt_deg * kDegToRad);
+    const TiltCommand tilt = attitude_from_thrust_direction(ux, uy, psi_ref.value, sin_max_tilt_);
     phi_d_ = tilt.phi_rad;
     theta_d_ = tilt.theta_rad;
   }
   const SignalSample zr = ref_.z.at(t);  // (3.11c)
   const double u1_pid = z_.update(zr.value - s[idx::z], zr.rate - s[idx::vz], dt);
   const double weight = v_.mass * kGravity;
-  const EulerTrig<double> trig(s[idx::phi], s[idx::theta], s[idx::psi]);
+  const EulerTrig<double> trig(s[idx::phi], s[idx::theta]);
   const double cos_tilt = std::max(trig.cphi * trig.cth, 0.1);  // floor: no thrust blow-up
   switch (opt_.feedforward) {
     case GravityFeedforward::kNone:

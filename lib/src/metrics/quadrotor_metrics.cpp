@@ -68,7 +68,15 @@ void QuadrotorMetricsAccumulator::add(double t, const QuadState<double>& x,
   if (allocation_limited) m_.allocation_limited_time_s += dt;
   // Tilt of the thrust axis from vertical is acos(cφ cθ): track the smallest cosine, take acos
   // when the metrics are read.
-  min_cos_tilt_ = std::min(min_cos_tilt_, std::cos(x[idx::phi]) * std::cos(x[idx::theta]));
+  // tilt <= |φ| + |θ|, so the cosines are only needed when that bound beats the record.
+  const double bound = std::abs(x[idx::phi]) + std::abs(x[idx::theta]);
+  if (bound > max_tilt_bound_) {
+    const double c = std::cos(x[idx::phi]) * std::cos(x[idx::theta]);
+    if (c < min_cos_tilt_) {
+      min_cos_tilt_ = c;
+      max_tilt_bound_ = std::acos(std::clamp(c, -1.0, 1.0));
+    }
+  }
   m_.duration_s += dt;
 }
 

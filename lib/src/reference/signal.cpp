@@ -61,9 +61,11 @@ SignalSample Signal::at(double t) const {
               -amplitude * w * w * std::sin(arg)};
     }
     case Kind::kPiecewise: {
-      // Index of the first switching time > t: values are left-closed intervals [t_k, t_k+1).
-      const auto it = std::upper_bound(times_s.begin(), times_s.end(), t);
-      return {values[static_cast<size_t>(it - times_s.begin())], 0.0, 0.0};
+      // Count the switching times <= t: values hold on left-closed intervals [t_k, t_k+1).
+      // A linear scan: scenarios have a handful of steps and this runs twice per RK4 step.
+      size_t k = 0;
+      while (k < times_s.size() && times_s[k] <= t) ++k;
+      return {values[k], 0.0, 0.0};
     }
     case Kind::kPulse: {
       if (t < delay_s) return {0.0, 0.0, 0.0};

@@ -16,10 +16,11 @@ struct TiltCommand {
   bool limited = false;
 };
 
+// sin_max_tilt is sin of the tilt limit (precomputed by the caller: this runs every tick).
 inline TiltCommand attitude_from_thrust_direction(double ux, double uy, double psi_d,
-                                                  double max_tilt_rad) {
+                                                  double sin_max_tilt) {
   TiltCommand c;
-  const double n = std::hypot(ux, uy), n_max = std::sin(max_tilt_rad);
+  const double n = std::sqrt(ux * ux + uy * uy), n_max = sin_max_tilt;
   if (n > n_max) {
     ux *= n_max / n;
     uy *= n_max / n;

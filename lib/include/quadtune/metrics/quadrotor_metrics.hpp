@@ -56,6 +56,7 @@ class QuadrotorMetricsAccumulator {
   double hover_voltage_, hover_speed_, max_voltage_;
   double last_position_error_ = 0.0;
   double min_cos_tilt_ = 1.0;
+  double max_tilt_bound_ = 0.0;  // acos(min_cos_tilt_): the record tilt [rad]
   QuadrotorMetrics m_;
   std::array<std::vector<size_t>, 4> axis_steps_;  // per axis x y z ψ: indices into m_.steps
   std::array<size_t, 4> cursor_{0, 0, 0, 0};       // per axis: the step being measured

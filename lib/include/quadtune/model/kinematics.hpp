@@ -10,6 +10,17 @@ namespace quadtune {
 template <typename T>
 struct EulerTrig {
   T sphi, cphi, sth, cth, spsi, cpsi;
+  // Roll and pitch only (ψ terms set to ψ = 0), for code that needs no yaw rotation.
+  EulerTrig(const T& phi, const T& theta) {
+    using std::cos;
+    using std::sin;
+    sphi = sin(phi);
+    cphi = cos(phi);
+    sth = sin(theta);
+    cth = cos(theta);
+    spsi = T(0.0);
+    cpsi = T(1.0);
+  }
   EulerTrig(const T& phi, const T& theta, const T& psi) {
     using std::cos;
     using std::sin;

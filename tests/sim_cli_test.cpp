@@ -197,3 +197,15 @@ TEST_CASE("quadtune-sim rejects controller/scenario mismatches and bad gains", "
     }
   }
 }
+
+TEST_CASE("quadtune-sim writes neither output when one cannot be written", "[cli][sim]") {
+  // The JSON and the CSV are staged together (AtomicOutputs): an unwritable trajectory path must
+  // not leave a metrics file behind, nor temporaries.
+  const fs::path dir = scratch_dir("sim-unwritable");
+  const CommandResult r = run_command(kSim, "--out o.json --trajectory no-such-dir/t.csv", dir);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("no-such-dir/t.csv: cannot open for writing") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "o.json"));
+  for (const auto& entry : fs::directory_iterator(dir))
+    CHECK(entry.path().filename().string().find(".tmp-") == std::string::npos);
+}

@@ -93,11 +93,13 @@ int main(int argc, char** argv) {
                     run.status.failed ? "FAILED" : "ok", run.metrics.final_error,
                     run.metrics.error.rms());
     }
-    if (!trajectory_path.empty()) write_file_atomic(trajectory_path, csv);
+    AtomicOutputs outputs;  // the JSON and the CSV appear together or not at all
+    if (!trajectory_path.empty()) outputs.add(trajectory_path, csv);
+    if (!out_path.empty()) outputs.add(out_path, report);
+    outputs.commit();
     if (out_path.empty()) {
       std::cout << report;
     } else {
-      write_file_atomic(out_path, report);
       std::fprintf(stderr, "%s %s: %s -> %s\n",
                    std::string(law_name(m.controller.kind, m.scenario.kind)).c_str(),
                    m.scenario.name.c_str(), line, out_path.c_str());

@@ -29,7 +29,9 @@ nlohmann::json read_json_file(const std::string& path) {
   }
 }
 
-void write_file_atomic(const std::string& path, const std::string& content) {
+namespace {
+
+std::string stage(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -38,13 +40,35 @@ void write_file_atomic(const std::string& path, const std::string& content) {
     out.flush();
     if (!out) {
       std::remove(tmp.c_str());
-      throw std::runtime_error(path + ": write failed");
+      throw InputError(path + ": write failed");
     }
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename " + tmp + " into place");
-  }
+  return tmp;
+}
+
+}  // namespace
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  AtomicOutputs out;
+  out.add(path, content);
+  out.commit();
+}
+
+void AtomicOutputs::add(const std::string& path, const std::string& content) {
+  pending_.push_back({path, content});
+}
+
+void AtomicOutputs::commit() {
+  for (const auto& [path, content] : pending_) staged_.push_back({path, stage(path, content)});
+  for (const Staged& s : staged_)
+    if (std::rename(s.tmp.c_str(), s.path.c_str()) != 0)
+      throw InputError(s.path + ": cannot rename " + s.tmp + " into place");
+  staged_.clear();
+  pending_.clear();
+}
+
+AtomicOutputs::~AtomicOutputs() {
+  for (const Staged& s : staged_) std::remove(s.tmp.c_str());
 }
 
 }  // namespace quadtune

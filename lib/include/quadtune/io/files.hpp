@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace quadtune {
 
@@ -11,7 +13,25 @@ namespace quadtune {
 // malformed.
 nlohmann::json read_json_file(const std::string& path);
 
-// Writes `content` to `path` via `path.tmp-<pid>` and rename(2). Throws std::runtime_error.
+// Writes `content` to `path` via `path.tmp-<pid>` and rename(2). Throws InputError when the
+// path cannot be written.
 void write_file_atomic(const std::string& path, const std::string& content);
+
+// Several outputs that appear together or not at all: every file is staged to its temporary
+// first, and only when all are staged are they renamed into place. Temporaries left by a
+// failure are removed.
+class AtomicOutputs {
+ public:
+  void add(const std::string& path, const std::string& content);
+  void commit();  // throws InputError; nothing is renamed unless every file was staged
+  ~AtomicOutputs();
+
+ private:
+  struct Staged {
+    std::string path, tmp;
+  };
+  std::vector<std::pair<std::string, std::string>> pending_;
+  std::vector<Staged> staged_;
+};
 
 }  // namespace quadtune

@@ -209,3 +209,11 @@ TEST_CASE("quadtune-sim writes neither output when one cannot be written", "[cli
   for (const auto& entry : fs::directory_iterator(dir))
     CHECK(entry.path().filename().string().find(".tmp-") == std::string::npos);
 }
+
+TEST_CASE("quadtune-sim --help prints the usage and exits 0", "[cli][sim]") {
+  const fs::path dir = scratch_dir("sim-help");
+  const CommandResult r = run_command(kSim, "--help", dir);
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.find("--scenario") != std::string::npos);
+  CHECK(r.out.find("aerodrome") != std::string::npos);
+}

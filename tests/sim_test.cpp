@@ -78,3 +78,34 @@ TEST_CASE("A diverging run is a failure with a time, never a NaN", "[sim]") {
   CHECK(run.status.failure_time_s < 5.0);
   CHECK(std::isfinite(run.metrics.position.ise));
 }
+
+TEST_CASE("With ideal rotors the thesis PID flies aerodrome on the 12-state rigid body",
+          "[sim][pid]") {
+  // Ideal rotors: ω = ω_cmd at once (SPEC §2). Same mission without the 91 ms rotor lag. The
+  // Table 3.3 x loop still drifts (final error 2.91 m measured, 2.02 m with rotor dynamics); the
+  // altitude loop tracks a little better without the lag (z RMS 0.754 m against 0.790 m).
+  Mission m;
+  m.scenario = *builtin_scenario("aerodrome");
+  m.controller.drive.ideal_rotors = true;
+  const QuadrotorRun run = run_mission(m);
+  REQUIRE_FALSE(run.status.failed);
+  CHECK(run.metrics.final_position_error_m < 3.5);
+  CHECK(std::abs(run.final_state[idx::z]) < 0.05);
+  CHECK(run.metrics.axis[2].rms() < 0.79);
+  CHECK_FALSE(run.metrics.inputs_are_voltages);
+  // The rotor states follow the commands: at the end they hold the vehicle near hover speed.
+  CHECK(run.final_state[idx::w1] == Approx(199.85).epsilon(0.05));
+}
+
+TEST_CASE("The plant clamps the motor voltage to [0, Vmax]", "[model]") {
+  // Asking for 100 V gives the acceleration of 12 V (SPEC §2 voltage limits).
+  const QuadrotorPlant plant = QuadrotorPlant::nominal(thesis_vehicle());
+  QuadState<double> x = QuadState<double>::Zero();
+  x.tail<4>().setConstant(200.0);
+  const QuadState<double> a =
+      plant.derivative(0.0, x, QuadInput<double>(QuadInput<double>::Constant(100.0)));
+  const QuadState<double> b =
+      plant.derivative(0.0, x, QuadInput<double>(QuadInput<double>::Constant(12.0)));
+  CHECK(a[idx::w1] == b[idx::w1]);
+  CHECK(b[idx::w1] == Approx(280.19 * 12.0 - 189.63 - 6.0612 * 200.0 - 0.0122 * 40000.0));
+}

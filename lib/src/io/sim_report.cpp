@@ -38,7 +38,8 @@ nlohmann::ordered_json metrics_to_json(const QuadrotorMetrics& m) {
           {"axes", axes},
           {"yaw", integrals(m.yaw)},
           {"final_position_error_m", m.final_position_error_m},
-          {"effort_voltage", m.effort_voltage},
+          {"effort_voltage", m.inputs_are_voltages ? nlohmann::ordered_json(m.effort_voltage)
+                                                   : nlohmann::ordered_json(nullptr)},
           {"effort_speed", m.effort_speed},
           {"saturation_fraction", m.saturation_fraction()},
           {"allocation_limited_fraction", m.allocation_limited_fraction()},

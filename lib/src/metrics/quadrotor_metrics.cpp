@@ -7,13 +7,14 @@
 namespace quadtune {
 
 QuadrotorMetricsAccumulator::QuadrotorMetricsAccumulator(const Scenario& scenario,
-                                                         double hover_voltage,
-                                                         double hover_speed_rad_s,
-                                                         double max_voltage)
+                                                         double hover_input,
+                                                         double hover_speed_rad_s, double max_input,
+                                                         bool inputs_are_voltages)
     : scenario_(scenario),
-      hover_voltage_(hover_voltage),
+      hover_voltage_(hover_input),
       hover_speed_(hover_speed_rad_s),
-      max_voltage_(max_voltage) {
+      max_voltage_(max_input) {
+  m_.inputs_are_voltages = inputs_are_voltages;
   const QuadReference& ref = scenario.reference;
   if (ref.attitude_mode) m_.axis_tracked = {false, false, true};
   const Signal* signals[4] = {&ref.x, &ref.y, &ref.z, &ref.psi};

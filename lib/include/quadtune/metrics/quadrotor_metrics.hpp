@@ -20,9 +20,10 @@ struct QuadrotorMetrics {
   ErrorIntegrals yaw;       // wrapped yaw error [rad]
   std::vector<StepMetrics> steps;
   double final_position_error_m = 0.0;
-  double effort_voltage = 0.0;    // ∫ Σ (Vi − Vh)² dt [V² s]
-  double effort_speed = 0.0;      // ∫ Σ (ωi − ωh)² dt [rad² / s]
-  double saturated_time_s = 0.0;  // time with any voltage at 0 or Vmax
+  bool inputs_are_voltages = true;  // false with ideal rotors: the input is rotor speed
+  double effort_voltage = 0.0;  // ∫ Σ (Vi − Vh)² dt [V² s] (ideal rotors: of ωcmd − ωh)
+  double effort_speed = 0.0;    // ∫ Σ (ωi − ωh)² dt [rad² / s]
+  double saturated_time_s = 0.0;  // time with any input at its limit (0 or Vmax / ωmax)
   double allocation_limited_time_s = 0.0;
   double max_tilt_rad = 0.0;  // largest angle between thrust axis and vertical
   double duration_s = 0.0;
@@ -39,8 +40,10 @@ struct QuadrotorMetrics {
 // pre-filtered: the metrics judge tracking of what the user asked for).
 class QuadrotorMetricsAccumulator {
  public:
-  QuadrotorMetricsAccumulator(const Scenario& scenario, double hover_voltage,
-                              double hover_speed_rad_s, double max_voltage);
+  // hover_input and max_input are Vh and Vmax, or ωh and ωmax when the inputs are rotor speeds.
+  QuadrotorMetricsAccumulator(const Scenario& scenario, double hover_input,
+                              double hover_speed_rad_s, double max_input,
+                              bool inputs_are_voltages = true);
 
   // One sample at time t over the step dt. `allocation_limited`: the mixer had to cut a demand.
   void add(double t, const QuadState<double>& x, const QuadInput<double>& u,

@@ -78,7 +78,10 @@ struct QuadrotorPlant {
     RotorVector<T> omega;
     for (int i = 0; i < 4; ++i) omega[i] = s[idx::w1 + i] < T(0.0) ? T(0.0) : s[idx::w1 + i];
     QuadState<T> ds = rigid_body_derivative<T>(params, mass.at(t), s, omega);
-    for (int i = 0; i < 4; ++i) ds[idx::w1 + i] = rotor_acceleration(params.motor, omega[i], u[i]);
+    // The motor driver cannot apply more than [0, Vmax] whatever it is asked (SPEC §2).
+    for (int i = 0; i < 4; ++i)
+      ds[idx::w1 + i] = rotor_acceleration(params.motor, omega[i],
+                                           clamp_value(u[i], 0.0, params.motor.max_voltage));
     return ds;
   }
 

@@ -48,8 +48,10 @@ QuadrotorRun simulate_quadrotor(const QuadrotorPlant& plant, Controller& control
   QuadrotorRun run;
   QuadState<double> x = initial_state(plant, scenario);
   const HoverTrim trim = hover_trim(plant.params, plant.mass.at(0.0));
-  QuadrotorMetricsAccumulator metrics(scenario, trim.voltage, trim.rotor_speed_rad_s,
-                                      plant.params.motor.max_voltage);
+  const bool volts = !plant.ideal_rotors;
+  QuadrotorMetricsAccumulator metrics(
+      scenario, volts ? trim.voltage : trim.rotor_speed_rad_s, trim.rotor_speed_rad_s,
+      volts ? plant.params.motor.max_voltage : max_rotor_speed(plant.params.motor), volts);
   const double max_att = opt.max_attitude_deg * 3.14159265358979323846 / 180.0;
   const QuadReference& ref = scenario.reference;
 

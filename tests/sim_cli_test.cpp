@@ -19,6 +19,24 @@ struct BadInput {
   const char* expected;  // substring of the one stderr message
 };
 
+// Runs the case with --out and --trajectory and checks: exit 2, the one expected message, and
+// neither output file written.
+void expect_rejected(const BadInput& c) {
+  const fs::path dir = scratch_dir("sim-bad");
+  std::string args = std::string(c.args) + " --out out.json --trajectory out.csv";
+  if (*c.config) {
+    write_text(dir / "config.json", c.config);
+    args = "--config config.json " + args;
+  }
+  const CommandResult r = run_command(kSim, args, dir);
+  INFO(c.what << ": stderr = " << r.err);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find(c.expected) != std::string::npos);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one message
+  CHECK_FALSE(fs::exists(dir / "out.json"));
+  CHECK_FALSE(fs::exists(dir / "out.csv"));
+}
+
 }  // namespace
 
 TEST_CASE("quadtune-sim flies the embedded default and writes the sim JSON", "[cli][sim]") {
@@ -94,19 +112,7 @@ TEST_CASE("quadtune-sim rejects bad input with exit 2 and writes nothing", "[cli
   };
   for (const BadInput& c : cases) {
     SECTION(c.what) {
-      const fs::path dir = scratch_dir("sim-bad");
-      std::string args = std::string(c.args) + " --out out.json --trajectory out.csv";
-      if (*c.config) {
-        write_text(dir / "config.json", c.config);
-        args = "--config config.json " + args;
-      }
-      const CommandResult r = run_command(kSim, args, dir);
-      INFO(c.what << ": stderr = " << r.err);
-      CHECK(r.exit_code == 2);
-      CHECK(r.err.find(c.expected) != std::string::npos);
-      CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one message
-      CHECK_FALSE(fs::exists(dir / "out.json"));
-      CHECK_FALSE(fs::exists(dir / "out.csv"));
+      expect_rejected(c);
     }
   }
 }
@@ -183,17 +189,7 @@ TEST_CASE("quadtune-sim rejects controller/scenario mismatches and bad gains", "
   };
   for (const BadInput& c : cases) {
     SECTION(c.what) {
-      const fs::path dir = scratch_dir("sim-mismatch");
-      std::string args = std::string(c.args) + " --out out.json";
-      if (*c.config) {
-        write_text(dir / "config.json", c.config);
-        args = "--config config.json " + args;
-      }
-      const CommandResult r = run_command(kSim, args, dir);
-      INFO(c.what << ": stderr = " << r.err);
-      CHECK(r.exit_code == 2);
-      CHECK(r.err.find(c.expected) != std::string::npos);
-      CHECK_FALSE(fs::exists(dir / "out.json"));
+      expect_rejected(c);
     }
   }
 }

@@ -103,33 +103,39 @@ double Backstepping::altitude_thrust(const SynthesisState& X, const SignalSample
   return model_.mass / tilt * (h.acceleration - model_.a11 * X[11] + kGravity);
 }
 
-double Backstepping::lyapunov(const SynthesisState& X, const SignalSample& phi,
-                              const SignalSample& theta, const SignalSample& psi,
-                              const SignalSample& z) const {
+std::array<Backstepping::ErrorPair, 4> Backstepping::error_pairs(const SynthesisState& X,
+                                                                 const SignalSample& phi,
+                                                                 const SignalSample& theta,
+                                                                 const SignalSample& psi,
+                                                                 const SignalSample& z) const {
+  // Channels roll, pitch, yaw, altitude: state index of the angle/height and gain index.
   const SignalSample* refs[4] = {&phi, &theta, &psi, &z};
   const int pos[4] = {0, 2, 4, 10};
   const int gain[4] = {0, 1, 2, 5};
-  double v = 0.0;
+  std::array<ErrorPair, 4> out{};
   for (int c = 0; c < 4; ++c) {
-    const double e = X[pos[c]] - refs[c]->value;
-    const double zz = X[pos[c] + 1] - refs[c]->rate + k_.ka[gain[c]] * e;
-    v += 0.5 * e * e + 0.5 * zz * zz;
+    const double diff = X[pos[c]] - refs[c]->value;
+    const double e = c == 2 ? wrap_angle(diff) : diff;
+    out[c] = {e, X[pos[c] + 1] - refs[c]->rate + k_.ka[gain[c]] * e, k_.ka[gain[c]],
+              k_.kb[gain[c]]};
   }
+  return out;
+}
+
+double Backstepping::lyapunov(const SynthesisState& X, const SignalSample& phi,
+                              const SignalSample& theta, const SignalSample& psi,
+                              const SignalSample& z) const {
+  double v = 0.0;
+  for (const ErrorPair& p : error_pairs(X, phi, theta, psi, z)) v += 0.5 * (p.e * p.e + p.z * p.z);
   return v;
 }
 
 double Backstepping::lyapunov_rate(const SynthesisState& X, const SignalSample& phi,
                                    const SignalSample& theta, const SignalSample& psi,
                                    const SignalSample& z) const {
-  const SignalSample* refs[4] = {&phi, &theta, &psi, &z};
-  const int pos[4] = {0, 2, 4, 10};
-  const int gain[4] = {0, 1, 2, 5};
   double v = 0.0;
-  for (int c = 0; c < 4; ++c) {
-    const double e = X[pos[c]] - refs[c]->value;
-    const double zz = X[pos[c] + 1] - refs[c]->rate + k_.ka[gain[c]] * e;
-    v -= k_.ka[gain[c]] * e * e + k_.kb[gain[c]] * zz * zz;
-  }
+  for (const ErrorPair& p : error_pairs(X, phi, theta, psi, z))
+    v -= p.ka * p.e * p.e + p.kb * p.z * p.z;
   return v;
 }
 

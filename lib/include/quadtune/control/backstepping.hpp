@@ -64,6 +64,13 @@ class Backstepping : public QuadrotorControllerBase {
   const SynthesisModel& model() const { return model_; }
 
  private:
+  struct ErrorPair {
+    double e, z, ka, kb;  // tracking error, second error variable and the channel's gains
+  };
+  std::array<ErrorPair, 4> error_pairs(const SynthesisState& X, const SignalSample& phi,
+                                       const SignalSample& theta, const SignalSample& psi,
+                                       const SignalSample& z) const;
+
   SynthesisModel model_;
   BacksteppingGains k_;
   BacksteppingOptions opt_;

@@ -10,7 +10,7 @@ namespace quadtune {
 template <typename T>
 struct EulerTrig {
   T sphi, cphi, sth, cth, spsi, cpsi;
-  // Roll and pitch only (ψ terms set to ψ = 0), for code that needs no yaw rotation.
+  // Roll and pitch only (ψ terms as for ψ = 0), for code that needs no yaw rotation.
   EulerTrig(const T& phi, const T& theta) {
     using std::cos;
     using std::sin;
@@ -21,13 +21,9 @@ struct EulerTrig {
     spsi = T(0.0);
     cpsi = T(1.0);
   }
-  EulerTrig(const T& phi, const T& theta, const T& psi) {
+  EulerTrig(const T& phi, const T& theta, const T& psi) : EulerTrig(phi, theta) {
     using std::cos;
     using std::sin;
-    sphi = sin(phi);
-    cphi = cos(phi);
-    sth = sin(theta);
-    cth = cos(theta);
     spsi = sin(psi);
     cpsi = cos(psi);
   }

@@ -45,7 +45,7 @@ NamedGains Backstepping::default_gains() {
 
 SynthesisState synthesis_state(const QuadState<double>& s) {
   const Eigen::Vector3d eta_dot =
-      euler_rates(s[idx::phi], s[idx::theta], s[idx::p], s[idx::q], s[idx::r]);  // (2.11)
+      EulerTrig<double>(s[idx::phi], s[idx::theta]).euler_rates(s[idx::p], s[idx::q], s[idx::r]);
   return {s[idx::phi], eta_dot[0], s[idx::theta], eta_dot[1], s[idx::psi], eta_dot[2],
           s[idx::x],   s[idx::vx], s[idx::y],     s[idx::vy], s[idx::z],   s[idx::vz]};
 }
@@ -74,6 +74,14 @@ VirtualInputs<double> Backstepping::attitude_altitude_law(const SynthesisState& 
                                                           const SignalSample& theta,
                                                           const SignalSample& psi,
                                                           const SignalSample& z) const {
+  VirtualInputs<double> u = attitude_law(X, omega_bar, phi, theta, psi);
+  u.U1 = altitude_thrust(X, z);
+  return u;
+}
+
+VirtualInputs<double> Backstepping::attitude_law(const SynthesisState& X, double omega_bar,
+                                                 const SignalSample& phi, const SignalSample& theta,
+                                                 const SignalSample& psi) const {
   const SynthesisModel& m = model_;
   VirtualInputs<double> u;
   // Roll (3.27): φ̈ = a1 θ̇ψ̇ + a2 φ̇|φ̇| + a3 θ̇Ω̄ + b1 U2.
@@ -92,7 +100,6 @@ VirtualInputs<double> Backstepping::attitude_altitude_law(const SynthesisState& 
   const BackstepResult y =
       backstep(wrap_angle(X[4] - psi.value), X[5] - psi.rate, psi.accel, k_.ka[2], k_.kb[2]);
   u.U4 = (y.acceleration - m.a7 * X[1] * X[3] - m.a8 * X[5] * std::abs(X[5])) / m.b3;
-  u.U1 = altitude_thrust(X, z);
   return u;
 }
 
@@ -144,9 +151,10 @@ QuadInput<double> Backstepping::update(double t, const QuadState<double>& s, dou
   const SynthesisState X = synthesis_state(s);
   const double omega_bar = omega_bar_of(s);
   SignalSample phi_ref = r.phi, theta_ref = r.theta;
+  // Thrust first: it sets ux = m ẍcmd / U1 and does not depend on the attitude set-points.
+  const double thrust = altitude_thrust(X, r.z);
   if (!ref_.attitude_mode) {
-    // Thrust first: it sets ux = m ẍcmd / U1 and does not depend on the attitude set-points.
-    const double U1 = std::max(altitude_thrust(X, r.z), 1e-3);
+    const double U1 = std::max(thrust, 1e-3);
     const BackstepResult bx =
         backstep(X[6] - r.x.value, X[7] - r.x.rate, r.x.accel, k_.ka[3], k_.kb[3]);
     const BackstepResult by =
@@ -159,7 +167,8 @@ QuadInput<double> Backstepping::update(double t, const QuadState<double>& s, dou
   }
   phi_d_ = phi_ref.value;
   theta_d_ = theta_ref.value;
-  u_ = attitude_altitude_law(X, omega_bar, phi_ref, theta_ref, r.psi, r.z);
+  u_ = attitude_law(X, omega_bar, phi_ref, theta_ref, r.psi);
+  u_.U1 = thrust;
   return drive_rotors(s);
 }
 

@@ -64,6 +64,10 @@ class Backstepping : public QuadrotorControllerBase {
   const SynthesisModel& model() const { return model_; }
 
  private:
+  // Roll, pitch and yaw laws (U2, U3, U4; U1 left 0).
+  VirtualInputs<double> attitude_law(const SynthesisState& X, double omega_bar,
+                                     const SignalSample& phi, const SignalSample& theta,
+                                     const SignalSample& psi) const;
   struct ErrorPair {
     double e, z, ka, kb;  // tracking error, second error variable and the channel's gains
   };

@@ -25,7 +25,11 @@ class ReferencePrefilter {
   // Advance by dt [s] with the raw reference r held, return the filtered sample at the end.
   SignalSample step(double r, double dt) {
     const double e0 = value_ - r, de0 = rate_;
-    const double decay = std::exp(-wn_ * dt);
+    if (dt != cached_dt_) {  // the period is fixed in a run: one exp per run, not per tick
+      cached_dt_ = dt;
+      cached_decay_ = std::exp(-wn_ * dt);
+    }
+    const double decay = cached_decay_;
     const double a = de0 + wn_ * e0;
     const double e = (e0 + a * dt) * decay;  // exact solution of ë + 2ωn ė + ωn² e = 0
     const double de = (de0 - wn_ * a * dt) * decay;
@@ -44,6 +48,7 @@ class ReferencePrefilter {
   double wn_;
   double value_ = 0.0;
   double rate_ = 0.0;
+  double cached_dt_ = -1.0, cached_decay_ = 0.0;
 };
 
 }  // namespace quadtune

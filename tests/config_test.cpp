@@ -9,7 +9,8 @@ using namespace quadtune;
 TEST_CASE("A user scenario sets references, initial state and plant perturbations", "[io]") {
   const auto doc = nlohmann::json::parse(R"({
     "vehicle": {"mass": 0.52, "motor": {"max_voltage": 11.1}},
-    "controller": {"type": "backstepping", "allocation": "naive"},
+    "controller": {"type": "backstepping", "allocation": "naive", "max_tilt_deg": 25,
+                   "reference_bandwidth_rad_s": 1.5},
     "gains": {"roll.k1": 6},
     "scenario": {
       "name": "box", "duration_s": 12,
@@ -26,6 +27,9 @@ TEST_CASE("A user scenario sets references, initial state and plant perturbation
   CHECK(m.vehicle.motor.max_voltage == 11.1);
   CHECK(m.controller.kind == ControllerKind::kBackstepping);
   CHECK(m.controller.drive.allocation == AllocationMode::kNaiveClamp);
+  CHECK(m.controller.backstepping.reference_bandwidth_rad_s == 1.5);
+  CHECK(m.controller.backstepping.attitude_filter_bandwidth_rad_s == 20.0);
+  CHECK(m.controller.backstepping.max_tilt_deg == 25.0);
   REQUIRE(m.gains.size() == 1);
   CHECK(mission_gains(m).get("roll.k1") == 6.0);
   CHECK(mission_gains(m).get("roll.k2") == 8.0);  // the default stays

@@ -50,6 +50,13 @@ ControllerConfig parse_controller(const nlohmann::json& value, const std::string
   }
   base.drive.speed_gain_per_s = c.positive("rotor_speed_gain_per_s", base.drive.speed_gain_per_s);
   base.drive.ideal_rotors = c.boolean("ideal_rotors", base.drive.ideal_rotors);
+  // Backstepping and adaptive backstepping: reference pre-filter and attitude command filter.
+  BacksteppingOptions& b = base.backstepping;
+  b.max_tilt_deg = base.pid.max_tilt_deg;
+  b.reference_bandwidth_rad_s =
+      c.positive("reference_bandwidth_rad_s", b.reference_bandwidth_rad_s);
+  b.attitude_filter_bandwidth_rad_s =
+      c.positive("attitude_filter_bandwidth_rad_s", b.attitude_filter_bandwidth_rad_s);
   c.finish();
   return base;
 }

@@ -18,6 +18,9 @@ TEST_CASE("Sine and ramp derivatives equal central differences", "[reference]") 
           Approx((sine.at(t + h).rate - sine.at(t - h).rate) / (2 * h)).epsilon(1e-7));
   }
   CHECK(Signal::ramp(1.0).at(12.5).value == 12.5);  // helix-climb zd = t
+  for (const Signal& s : {sine, Signal::ramp(1.0, 2.0), Signal::pulse(1.0, 4.0),
+                          Signal::piecewise({1.0}, {0.0, 3.0})})
+    for (double t : {0.0, 0.7, 1.0, 2.5, 9.9}) CHECK(s.value(t) == s.at(t).value);
 }
 
 TEST_CASE("Pulse starts high and piecewise intervals are left-closed", "[reference]") {

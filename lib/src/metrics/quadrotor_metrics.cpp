@@ -39,8 +39,8 @@ void QuadrotorMetricsAccumulator::add(double t, const QuadState<double>& x,
                                       const QuadInput<double>& u, bool allocation_limited,
                                       double dt) {
   const QuadReference& ref = scenario_.reference;
-  const double e[3] = {x[idx::x] - ref.x.at(t).value, x[idx::y] - ref.y.at(t).value,
-                       x[idx::z] - ref.z.at(t).value};
+  const double e[3] = {x[idx::x] - ref.x.value(t), x[idx::y] - ref.y.value(t),
+                       x[idx::z] - ref.z.value(t)};
   double sq = 0.0;
   for (int a = 0; a < 3; ++a) {
     if (!m_.axis_tracked[a]) continue;
@@ -50,7 +50,7 @@ void QuadrotorMetricsAccumulator::add(double t, const QuadState<double>& x,
   last_position_error_ = std::sqrt(sq);
   m_.position.add(t, last_position_error_, dt);
   m_.final_position_error_m = last_position_error_;
-  m_.yaw.add(t, wrap_angle(x[idx::psi] - ref.psi.at(t).value), dt);
+  m_.yaw.add(t, wrap_angle(x[idx::psi] - ref.psi.value(t)), dt);
   // Only the step whose segment contains t can take the sample; steps of an axis are in order.
   for (int a = 0; a < 4; ++a) {
     size_t& k = cursor_[a];

@@ -77,6 +77,11 @@ SignalSample Signal::at(double t) const {
   return {};
 }
 
+double Signal::value(double t) const {
+  if (kind == Kind::kSine) return offset + amplitude * std::sin(frequency_rad_s * t + phase_rad);
+  return at(t).value;
+}
+
 std::vector<StepEvent> Signal::steps(double duration_s) const {
   std::vector<StepEvent> out;
   if (kind == Kind::kPiecewise) {

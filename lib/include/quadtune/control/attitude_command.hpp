@@ -27,8 +27,10 @@ inline TiltCommand attitude_from_thrust_direction(double ux, double uy, double p
     c.limited = true;
   }
   const double s = std::sin(psi_d), co = std::cos(psi_d);
-  c.phi_rad = std::asin(std::clamp(ux * s - uy * co, -1.0, 1.0));
-  c.theta_rad = std::asin(std::clamp((ux * co + uy * s) / std::cos(c.phi_rad), -1.0, 1.0));
+  const double sin_phi = std::clamp(ux * s - uy * co, -1.0, 1.0);
+  c.phi_rad = std::asin(sin_phi);
+  const double cos_phi = std::sqrt(1.0 - sin_phi * sin_phi);  // cos(asin(a)), φd in [−90°, 90°]
+  c.theta_rad = std::asin(std::clamp((ux * co + uy * s) / cos_phi, -1.0, 1.0));
   return c;
 }
 

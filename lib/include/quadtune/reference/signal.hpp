@@ -52,6 +52,8 @@ struct Signal {
                       double delay_s = 0.0);
 
   SignalSample at(double t) const;
+  // The value alone (cheaper for a sine: no cosine).
+  double value(double t) const;
   // True for signals with jumps (piecewise, pulse): derivatives need a pre-filter.
   bool has_steps() const { return kind == Kind::kPiecewise || kind == Kind::kPulse; }
   // The jumps of a piecewise or pulse signal up to duration_s (t > 0 only).

@@ -1,5 +1,7 @@
 #include "quadtune/sim/mission.hpp"
 
+#include <cassert>
+
 namespace quadtune {
 
 std::string_view controller_name(ControllerKind k) {
@@ -71,6 +73,7 @@ bool controller_flies(ControllerKind kind, const Scenario& s) {
 }
 
 QuadrotorRun run_mission(const Mission& m) {
+  assert(m.scenario.kind == ScenarioKind::kQuadrotor && "use run_tracking_mission");
   const QuadrotorPlant plant = [&] {
     QuadrotorPlant p = make_plant(m.vehicle, m.scenario);
     p.ideal_rotors = m.controller.drive.ideal_rotors;
@@ -101,6 +104,7 @@ QuadrotorRun run_mission(const Mission& m) {
 }
 
 TrackingRun run_tracking_mission(const Mission& m) {
+  assert(m.scenario.kind != ScenarioKind::kQuadrotor && "use run_mission");
   const NamedGains gains = mission_gains(m);
   const Scenario& s = m.scenario;
   if (s.kind == ScenarioKind::kMrac) {

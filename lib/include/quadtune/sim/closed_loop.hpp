@@ -10,6 +10,7 @@
 //             called at every step start and once at the end with dt = 0.
 #pragma once
 
+#include <cassert>
 #include <cmath>
 
 #include "quadtune/sim/dormand_prince.hpp"
@@ -22,6 +23,7 @@ template <typename Plant, typename Controller, typename State, typename Observer
 RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, double duration_s,
                           const SimulationOptions& opt, Observer&& observe) {
   using Input = decltype(controller.update(0.0, x, 0.0));
+  assert(opt.dt_s > 0.0 && opt.controller_period_steps >= 1 && duration_s >= 0.0);
   RunStatus status;
   const long n = std::lround(duration_s / opt.dt_s);
   const int period = opt.controller_period_steps;

@@ -150,7 +150,7 @@ TEST_CASE("Adaptive backstepping tracks the yaw sine better than the same law wi
   CHECK(estimate(frozen.estimates, "Kfaz") == Approx(6.354e-4).epsilon(1e-12));
 }
 
-TEST_CASE("Backstepping and the thesis PID both fly aerodrome; backstepping with lower ITAE",
+TEST_CASE("Backstepping and the thesis PID both fly aerodrome, backstepping with lower ITAE",
           "[backstepping][pid]") {
   const QuadrotorRun pid = fly(ControllerKind::kPid, "aerodrome");
   const QuadrotorRun bs = fly(ControllerKind::kBackstepping, "aerodrome");

@@ -213,3 +213,21 @@ TEST_CASE("quadtune-sim --help prints the usage and exits 0", "[cli][sim]") {
   CHECK(r.out.find("--scenario") != std::string::npos);
   CHECK(r.out.find("aerodrome") != std::string::npos);
 }
+
+TEST_CASE("quadtune-sim takes a user scenario from its own JSON file", "[cli][sim]") {
+  const fs::path dir = scratch_dir("sim-scenario-file");
+  write_text(dir / "hop.json", R"({"name": "hop", "duration_s": 10,
+      "reference": {"z": {"type": "piecewise", "times_s": [1], "values": [0, 2]}}})");
+  write_text(dir / "bad.json", R"({"name": "bad", "reference": {"z": {"type": "spiral"}}})");
+  CommandResult r = run_command(kSim, "--scenario hop.json --out o.json", dir);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(read_text(dir / "o.json"));
+  CHECK(j["scenario"] == "hop");
+  CHECK(j["simulation"]["steps"] == 10000);  // 10 s at 1 ms
+  REQUIRE(j["metrics"]["steps"].size() == 1);
+  CHECK(j["metrics"]["steps"][0]["to"] == 2.0);
+  r = run_command(kSim, "--scenario bad.json --out o2.json", dir);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("bad.json: /reference/z/type: unknown signal \"spiral\"") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "o2.json"));
+}

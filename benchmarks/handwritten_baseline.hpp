@@ -1,5 +1,5 @@
 // A plain hand-written loop of the same model and controller (thesis vehicle, Table 3.3 PID,
-// prioritized-free naive mixer, ISE only): no templates, no Eigen, no metrics machinery. It is
+// per-rotor clamp mixer, ISE only): no templates, no Eigen, no metrics machinery. It is
 // the yardstick for what the library's abstractions cost, not a second implementation to use.
 #pragma once
 

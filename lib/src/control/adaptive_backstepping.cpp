@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "quadtune/control/attitude_command.hpp"
 #include "quadtune/model/kinematics.hpp"
 
 namespace quadtune {
@@ -56,9 +55,8 @@ AdaptiveBackstepping::AdaptiveBackstepping(const VehicleParams& nominal,
       opt_(options),
       ref_(reference),
       shaper_(reference, options.reference_bandwidth_rad_s),
-      phi_filter_(options.attitude_filter_bandwidth_rad_s),
-      theta_filter_(options.attitude_filter_bandwidth_rad_s) {
-  sin_max_tilt_ = std::sin(options.max_tilt_deg * kDegToRad);
+      position_(gains.get("x.c7"), gains.get("x.c8"), gains.get("y.c9"), gains.get("y.c10"),
+                options.attitude_filter_bandwidth_rad_s, options.max_tilt_deg * kDegToRad) {
   for (int ch = 0; ch < 6; ++ch)
     for (int w = 0; w < 2; ++w) c_[2 * ch + w] = gains.get(design_gain(ch, w));
   gamma_ = {gains.get("gamma.phi"), gains.get("gamma.theta"), gains.get("gamma.psi"),
@@ -67,8 +65,7 @@ AdaptiveBackstepping::AdaptiveBackstepping(const VehicleParams& nominal,
 
 void AdaptiveBackstepping::reset(double t0, const QuadState<double>&) {
   shaper_.reset(t0);
-  phi_filter_.reset(0.0);
-  theta_filter_.reset(0.0);
+  position_.reset();
   const SynthesisModel& m = model_;
   // Start from the nominal model (the thesis's "table values").
   roll_ = {1.0 / m.b1, {m.a1 / m.b1, m.a2 / m.b1, m.a3 / m.b1}};
@@ -144,17 +141,9 @@ QuadInput<double> AdaptiveBackstepping::update(double t, const QuadState<double>
   const double Yz = r.z.accel + kGravity - c_[10] * (z12 - c_[10] * z11);
   u_.U1 = (-lambda11_ * X[11] - c_[11] * z12 - z11 + mass_ * Yz) / tilt;
   // x and y: non-adaptive backstepping, with the estimated mass.
-  SignalSample phi_ref = r.phi, theta_ref = r.theta;
-  if (!ref_.attitude_mode) {
-    const double U1 = std::max(u_.U1, 1e-3);
-    const BackstepResult bx = backstep(X[6] - r.x.value, X[7] - r.x.rate, r.x.accel, c_[6], c_[7]);
-    const BackstepResult by = backstep(X[8] - r.y.value, X[9] - r.y.rate, r.y.accel, c_[8], c_[9]);
-    const double ux = mass_ * (bx.acceleration - model_.a9 * X[7]) / U1;
-    const double uy = mass_ * (by.acceleration - model_.a10 * X[9]) / U1;
-    const TiltCommand cmd = attitude_from_thrust_direction(ux, uy, r.psi.value, sin_max_tilt_);
-    phi_ref = phi_filter_.step(cmd.phi_rad, dt);
-    theta_ref = theta_filter_.step(cmd.theta_rad, dt);
-  }
+  const AttitudeSetpoint sp = position_.update(X, r, ref_.attitude_mode, model_, mass_, u_.U1, dt);
+  const SignalSample& phi_ref = sp.phi;
+  const SignalSample& theta_ref = sp.theta;
   phi_d_ = phi_ref.value;
   theta_d_ = theta_ref.value;
   Channel roll_step{}, pitch_step{}, yaw_step{};

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "quadtune/control/attitude_command.hpp"
 #include "quadtune/model/kinematics.hpp"
 
 namespace quadtune {
@@ -58,15 +57,12 @@ Backstepping::Backstepping(const VehicleParams& nominal, const QuadReference& re
       opt_(options),
       ref_(reference),
       shaper_(reference, options.reference_bandwidth_rad_s),
-      phi_filter_(options.attitude_filter_bandwidth_rad_s),
-      theta_filter_(options.attitude_filter_bandwidth_rad_s) {
-  sin_max_tilt_ = std::sin(options.max_tilt_deg * kDegToRad);
-}
+      position_(k_.ka[3], k_.kb[3], k_.ka[4], k_.kb[4], options.attitude_filter_bandwidth_rad_s,
+                options.max_tilt_deg * kDegToRad) {}
 
 void Backstepping::reset(double t0, const QuadState<double>&) {
   shaper_.reset(t0);
-  phi_filter_.reset(0.0);
-  theta_filter_.reset(0.0);
+  position_.reset();
 }
 
 VirtualInputs<double> Backstepping::attitude_altitude_law(const SynthesisState& X, double omega_bar,
@@ -150,24 +146,13 @@ QuadInput<double> Backstepping::update(double t, const QuadState<double>& s, dou
   const SmoothReference& r = shaper_.update(t, dt);
   const SynthesisState X = synthesis_state(s);
   const double omega_bar = omega_bar_of(s);
-  SignalSample phi_ref = r.phi, theta_ref = r.theta;
   // Thrust first: it sets ux = m ẍcmd / U1 and does not depend on the attitude set-points.
   const double thrust = altitude_thrust(X, r.z);
-  if (!ref_.attitude_mode) {
-    const double U1 = std::max(thrust, 1e-3);
-    const BackstepResult bx =
-        backstep(X[6] - r.x.value, X[7] - r.x.rate, r.x.accel, k_.ka[3], k_.kb[3]);
-    const BackstepResult by =
-        backstep(X[8] - r.y.value, X[9] - r.y.rate, r.y.accel, k_.ka[4], k_.kb[4]);
-    const double ux = model_.mass * (bx.acceleration - model_.a9 * X[7]) / U1;
-    const double uy = model_.mass * (by.acceleration - model_.a10 * X[9]) / U1;
-    const TiltCommand tilt = attitude_from_thrust_direction(ux, uy, r.psi.value, sin_max_tilt_);
-    phi_ref = phi_filter_.step(tilt.phi_rad, dt);
-    theta_ref = theta_filter_.step(tilt.theta_rad, dt);
-  }
-  phi_d_ = phi_ref.value;
-  theta_d_ = theta_ref.value;
-  u_ = attitude_law(X, omega_bar, phi_ref, theta_ref, r.psi);
+  const AttitudeSetpoint sp =
+      position_.update(X, r, ref_.attitude_mode, model_, model_.mass, thrust, dt);
+  phi_d_ = sp.phi.value;
+  theta_d_ = sp.theta.value;
+  u_ = attitude_law(X, omega_bar, sp.phi, sp.theta, r.psi);
   u_.U1 = thrust;
   return drive_rotors(s);
 }

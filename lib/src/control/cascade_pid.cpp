@@ -42,7 +42,7 @@ CascadePid::CascadePid(const VehicleParams& nominal, const QuadReference& refere
   const double force_max = v_.lift_coefficient * w_max * w_max;         // |U2|, |U3| [N]
   const double yaw_max = 2.0 * v_.drag_coefficient * w_max * w_max;     // |U4| [N m]
   const double n_max = std::sin(opt_.max_tilt_deg * kDegToRad);
-  sin_max_tilt_ = n_max;
+  sin_max_tilt_ = n_max;  // the tilt limit's sine, for (3.5) on every tick
   const double weight = v_.mass * kGravity;
   const double z_lo = opt_.feedforward == GravityFeedforward::kNone ? 0.0 : -weight;
   const double z_hi =

@@ -77,7 +77,7 @@ class AdaptiveBackstepping : public QuadrotorControllerBase {
   BacksteppingOptions opt_;
   const QuadReference& ref_;
   ReferenceShaper shaper_;
-  ReferencePrefilter phi_filter_, theta_filter_;
+  PositionLoop position_;
   Channel roll_{}, pitch_{}, yaw_{};
   double lambda11_ = 0.0, mass_ = 0.0;  // −Kfdz and m estimates
   std::array<Compensator, 4> comp_{};   // roll, pitch, yaw, altitude

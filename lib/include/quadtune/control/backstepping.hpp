@@ -14,6 +14,7 @@
 #include <array>
 
 #include "quadtune/control/named_gains.hpp"
+#include "quadtune/control/position_loop.hpp"
 #include "quadtune/control/quadrotor_controller.hpp"
 #include "quadtune/control/reference_shaper.hpp"
 #include "quadtune/control/synthesis_model.hpp"
@@ -34,8 +35,6 @@ struct BacksteppingGains {
   static BacksteppingGains from(const NamedGains& g);
 };
 
-// The 12-element synthesis state X = (φ, φ̇, θ, θ̇, ψ, ψ̇, x, ẋ, y, ẏ, z, ż) of (3.1).
-using SynthesisState = std::array<double, 12>;
 SynthesisState synthesis_state(const QuadState<double>& s);
 
 class Backstepping : public QuadrotorControllerBase {
@@ -80,7 +79,7 @@ class Backstepping : public QuadrotorControllerBase {
   BacksteppingOptions opt_;
   const QuadReference& ref_;
   ReferenceShaper shaper_;
-  ReferencePrefilter phi_filter_, theta_filter_;
+  PositionLoop position_;
 };
 
 }  // namespace quadtune

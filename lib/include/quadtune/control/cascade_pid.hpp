@@ -48,6 +48,7 @@ class CascadePid : public QuadrotorControllerBase {
   const QuadReference& ref_;
   CascadePidOptions opt_;
   PidAxis x_, y_, z_, roll_, pitch_, yaw_;
+  double sin_max_tilt_ = 0.0;
 };
 
 }  // namespace quadtune

@@ -25,7 +25,6 @@ class QuadrotorControllerBase {
   RotorDrive drive_;
   VirtualInputs<double> u_;
   double phi_d_ = 0.0, theta_d_ = 0.0;
-  double sin_max_tilt_ = 0.5736;  // sin of the tilt limit (35° unless the law's options say)
 };
 
 }  // namespace quadtune

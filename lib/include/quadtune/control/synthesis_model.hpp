@@ -5,9 +5,14 @@
 // with the sign-correct friction x|x| and the arm length d in b1, b2 (SPEC §2, §4.2).
 #pragma once
 
+#include <array>
+
 #include "quadtune/model/vehicle.hpp"
 
 namespace quadtune {
+
+// The 12-element synthesis state X = (φ, φ̇, θ, θ̇, ψ, ψ̇, x, ẋ, y, ẏ, z, ż) of (3.1).
+using SynthesisState = std::array<double, 12>;
 
 struct SynthesisModel {
   double a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11;

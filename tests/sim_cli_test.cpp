@@ -231,3 +231,16 @@ TEST_CASE("quadtune-sim takes a user scenario from its own JSON file", "[cli][si
   CHECK(r.err.find("bad.json: /reference/z/type: unknown signal \"spiral\"") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "o2.json"));
 }
+
+TEST_CASE("quadtune-sim exits 130 on SIGINT and leaves no output", "[cli][sim]") {
+  // A 20 000 s mission (about 8 s of computing) interrupted after 0.5 s (DESIGN: exit 130).
+  const fs::path dir = scratch_dir("sim-sigint");
+  write_text(dir / "long.json",
+             R"({"scenario": {"name": "hover", "duration_s": 20000, "reference": {"z": 1}}})");
+  const std::string cmd = "cd '" + dir.string() + "' && ('" + kSim +
+                          "' --config long.json --out o.json & pid=$!; sleep 0.5; kill -INT $pid;"
+                          " wait $pid; echo $? > rc.txt)";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  CHECK(read_text(dir / "rc.txt") == "130\n");
+  CHECK_FALSE(fs::exists(dir / "o.json"));
+}

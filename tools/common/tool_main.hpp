@@ -2,7 +2,10 @@
 // and the wrapper that maps exceptions to them.
 #pragma once
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -16,9 +19,17 @@ inline constexpr int kExitInternal = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInterrupted = 130;
 
+// SIGINT before anything is finished: leave at once with 130. Outputs are staged and renamed
+// only at the end (io/files.hpp), so no half-written file appears. (Long-running tools that
+// keep a best-so-far result install their own handler.)
+inline void exit_on_interrupt(int) {
+  ::_exit(kExitInterrupted);
+}
+
 // Parses argv with `app`, then runs `body`; InputError and CLI errors exit 2 with one message on
-// stderr, anything else exits 1.
+// stderr, anything else exits 1; SIGINT exits 130.
 inline int run_tool(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  std::signal(SIGINT, exit_on_interrupt);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include "handwritten_baseline.hpp"
+#include "quadtune/autodiff.hpp"
 #include "quadtune/control/cascade_pid.hpp"
 #include "quadtune/model/trim.hpp"
 #include "quadtune/sim/mission.hpp"
@@ -87,5 +88,36 @@ BENCHMARK_CAPTURE(mission, Mrac_mrac_sine, ControllerKind::kAdaptive, "mrac-sine
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(mission, RotorAsmc_rotor_asmc, ControllerKind::kAdaptive, "rotor-asmc", 0)
     ->Unit(benchmark::kMillisecond);
+
+// The gradient of the aerodrome position ISE with respect to all 18 PID gains, by forward-mode
+// ceres::Jet through the whole closed loop (one mission, no finite differences).
+static void PidGradient_aerodrome(benchmark::State& state) {
+  const Scenario s = *builtin_scenario("aerodrome");
+  const VehicleParams v = thesis_vehicle();
+  const QuadrotorPlant plant = make_plant(v, s);
+  const NamedGains defaults = CascadePid::default_gains();
+  std::array<PidGainJet, 18> g;
+  for (int k = 0; k < 18; ++k) g[k] = PidGainJet(defaults.specs()[k].value, k);
+  long steps = 0;
+  for (auto _ : state) {
+    CascadePidT<PidGainJet> pid(v, s.reference, g);
+    QuadState<PidGainJet> x = initial_state(plant, s).cast<PidGainJet>();
+    pid.reset(0.0, x);
+    PidGainJet ise(0.0);
+    auto observe = [&](double t, const QuadState<PidGainJet>& st, const QuadInput<PidGainJet>&,
+                       double dt) {
+      const PidGainJet ex = st[idx::x] - s.reference.x.value(t);
+      const PidGainJet ey = st[idx::y] - s.reference.y.value(t);
+      const PidGainJet ez = st[idx::z] - s.reference.z.value(t);
+      ise += (ex * ex + ey * ey + ez * ez) * dt;
+      return FailureKind::kNone;
+    };
+    steps += run_closed_loop(plant, pid, x, s.duration_s, SimulationOptions{}, observe).steps;
+    benchmark::DoNotOptimize(ise.v);
+  }
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(PidGradient_aerodrome)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

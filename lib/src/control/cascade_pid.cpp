@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "quadtune/autodiff.hpp"
 #include "quadtune/control/attitude_command.hpp"
 #include "quadtune/model/kinematics.hpp"
 
@@ -10,10 +11,6 @@ namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-PidGains gains_of(const NamedGains& g, const std::string& loop) {
-  return {g.get(loop + ".kp"), g.get(loop + ".ki"), g.get(loop + ".kd")};
-}
-
 void add_loop(std::vector<GainSpec>& specs, const std::string& loop, PidGains value, PidGains upper,
               const std::string& unit) {
   specs.push_back({loop + ".kp", value.kp, 0.0, upper.kp, unit + "/unit error"});
@@ -21,9 +18,18 @@ void add_loop(std::vector<GainSpec>& specs, const std::string& loop, PidGains va
   specs.push_back({loop + ".kd", value.kd, 0.0, upper.kd, unit + "/(unit error/s)"});
 }
 
+template <typename T>
+std::array<T, 18> gain_vector(const NamedGains& g) {
+  std::array<T, 18> out;
+  const NamedGains defaults = CascadePidT<double>::default_gains();
+  for (size_t i = 0; i < defaults.size(); ++i) out[i] = T(g.get(defaults.specs()[i].name));
+  return out;
+}
+
 }  // namespace
 
-NamedGains CascadePid::default_gains() {
+template <typename T>
+NamedGains CascadePidT<T>::default_gains() {
   std::vector<GainSpec> s;
   add_loop(s, "x", {0.07, 0.0, 0.5}, {2.0, 1.0, 5.0}, "1");        // ux per m
   add_loop(s, "y", {0.1, 0.0, 0.7}, {2.0, 1.0, 5.0}, "1");         // uy per m
@@ -34,10 +40,19 @@ NamedGains CascadePid::default_gains() {
   return NamedGains(std::move(s));
 }
 
-CascadePid::CascadePid(const VehicleParams& nominal, const QuadReference& reference,
-                       const NamedGains& gains, CascadePidOptions options)
-    : QuadrotorControllerBase(nominal, options.drive), v_(nominal), ref_(reference), opt_(options) {
-  const double w_max = drive_.max_speed();
+template <typename T>
+CascadePidT<T>::CascadePidT(const VehicleParams& nominal, const QuadReference& reference,
+                            const NamedGains& gains, CascadePidOptions options)
+    : CascadePidT(nominal, reference, gain_vector<T>(gains), options) {}
+
+template <typename T>
+CascadePidT<T>::CascadePidT(const VehicleParams& nominal, const QuadReference& reference,
+                            const std::array<T, kGains>& g, CascadePidOptions options)
+    : QuadrotorControllerBaseT<T>(nominal, options.drive),
+      v_(nominal),
+      ref_(reference),
+      opt_(options) {
+  const double w_max = this->drive_.max_speed();
   const double thrust_max = 4.0 * v_.lift_coefficient * w_max * w_max;  // [N]
   const double force_max = v_.lift_coefficient * w_max * w_max;         // |U2|, |U3| [N]
   const double yaw_max = 2.0 * v_.drag_coefficient * w_max * w_max;     // |U4| [N m]
@@ -47,52 +62,62 @@ CascadePid::CascadePid(const VehicleParams& nominal, const QuadReference& refere
   const double z_lo = opt_.feedforward == GravityFeedforward::kNone ? 0.0 : -weight;
   const double z_hi =
       opt_.feedforward == GravityFeedforward::kNone ? thrust_max : thrust_max - weight;
-  x_ = PidAxis(gains_of(gains, "x"), -n_max, n_max);
-  y_ = PidAxis(gains_of(gains, "y"), -n_max, n_max);
-  z_ = PidAxis(gains_of(gains, "U1"), z_lo, z_hi);
-  roll_ = PidAxis(gains_of(gains, "U2"), -force_max, force_max);
-  pitch_ = PidAxis(gains_of(gains, "U3"), -force_max, force_max);
-  yaw_ = PidAxis(gains_of(gains, "U4"), -yaw_max, yaw_max);
+  auto loop = [&](int k) { return PidGainsT<T>{g[3 * k], g[3 * k + 1], g[3 * k + 2]}; };
+  x_ = PidAxisT<T>(loop(0), -n_max, n_max);
+  y_ = PidAxisT<T>(loop(1), -n_max, n_max);
+  z_ = PidAxisT<T>(loop(2), z_lo, z_hi);
+  roll_ = PidAxisT<T>(loop(3), -force_max, force_max);
+  pitch_ = PidAxisT<T>(loop(4), -force_max, force_max);
+  yaw_ = PidAxisT<T>(loop(5), -yaw_max, yaw_max);
 }
 
-void CascadePid::reset(double, const QuadState<double>&) {
-  for (PidAxis* a : {&x_, &y_, &z_, &roll_, &pitch_, &yaw_}) a->reset();
+template <typename T>
+void CascadePidT<T>::reset(double, const QuadState<T>&) {
+  for (PidAxisT<T>* a : {&x_, &y_, &z_, &roll_, &pitch_, &yaw_}) a->reset();
 }
 
-QuadInput<double> CascadePid::update(double t, const QuadState<double>& s, double dt) {
+template <typename T>
+QuadInput<T> CascadePidT<T>::update(double t, const QuadState<T>& s, double dt) {
   const SignalSample psi_ref = ref_.psi.at(t);
   if (ref_.attitude_mode) {
-    phi_d_ = ref_.phi.at(t).value;
-    theta_d_ = ref_.theta.at(t).value;
+    this->phi_d_ = T(ref_.phi.at(t).value);
+    this->theta_d_ = T(ref_.theta.at(t).value);
   } else {
     const SignalSample xr = ref_.x.at(t), yr = ref_.y.at(t);  // (3.11a-b)
-    const double ux = x_.update(xr.value - s[idx::x], xr.rate - s[idx::vx], dt);
-    const double uy = y_.update(yr.value - s[idx::y], yr.rate - s[idx::vy], dt);
-    const TiltCommand tilt = attitude_from_thrust_direction(ux, uy, psi_ref.value, sin_max_tilt_);
-    phi_d_ = tilt.phi_rad;
-    theta_d_ = tilt.theta_rad;
+    const T ux = x_.update(T(xr.value) - s[idx::x], T(xr.rate) - s[idx::vx], dt);
+    const T uy = y_.update(T(yr.value) - s[idx::y], T(yr.rate) - s[idx::vy], dt);
+    const TiltCommandT<T> tilt =
+        attitude_from_thrust_direction(ux, uy, psi_ref.value, sin_max_tilt_);
+    this->phi_d_ = tilt.phi_rad;
+    this->theta_d_ = tilt.theta_rad;
   }
   const SignalSample zr = ref_.z.at(t);  // (3.11c)
-  const double u1_pid = z_.update(zr.value - s[idx::z], zr.rate - s[idx::vz], dt);
-  const double weight = v_.mass * kGravity;
-  const EulerTrig<double> trig(s[idx::phi], s[idx::theta]);
-  const double cos_tilt = std::max(trig.cphi * trig.cth, 0.1);  // floor: no thrust blow-up
+  const T u1_pid = z_.update(T(zr.value) - s[idx::z], T(zr.rate) - s[idx::vz], dt);
+  const T weight(v_.mass * kGravity);
+  const EulerTrig<T> trig(s[idx::phi], s[idx::theta]);
+  const T tilt_cos = trig.cphi * trig.cth;
+  const T cos_tilt = tilt_cos < T(0.1) ? T(0.1) : tilt_cos;  // floor: no thrust blow-up
+  VirtualInputs<T>& u = this->u_;
   switch (opt_.feedforward) {
     case GravityFeedforward::kNone:
-      u_.U1 = u1_pid;
+      u.U1 = u1_pid;
       break;
     case GravityFeedforward::kConstant:
-      u_.U1 = weight + u1_pid;
+      u.U1 = weight + u1_pid;
       break;
     case GravityFeedforward::kTiltCompensated:
-      u_.U1 = (weight + u1_pid) / cos_tilt;
+      u.U1 = (weight + u1_pid) / cos_tilt;
       break;
   }
-  const Eigen::Vector3d eta_dot = trig.euler_rates(s[idx::p], s[idx::q], s[idx::r]);  // (2.11)
-  u_.U2 = roll_.update(phi_d_ - s[idx::phi], -eta_dot[0], dt);                        // (3.10a)
-  u_.U3 = pitch_.update(theta_d_ - s[idx::theta], -eta_dot[1], dt);                   // (3.10b)
-  u_.U4 = yaw_.update(wrap_angle(psi_ref.value - s[idx::psi]), psi_ref.rate - eta_dot[2], dt);
-  return drive_rotors(s);
+  const Eigen::Matrix<T, 3, 1> eta_dot = trig.euler_rates(s[idx::p], s[idx::q], s[idx::r]);
+  u.U2 = roll_.update(this->phi_d_ - s[idx::phi], -eta_dot[0], dt);       // (3.10a)
+  u.U3 = pitch_.update(this->theta_d_ - s[idx::theta], -eta_dot[1], dt);  // (3.10b)
+  u.U4 = yaw_.update(wrap_angle(T(T(psi_ref.value) - s[idx::psi])), T(psi_ref.rate) - eta_dot[2],
+                     dt);  // (3.10c)
+  return this->drive_rotors(s);
 }
+
+template class CascadePidT<double>;
+template class CascadePidT<PidGainJet>;
 
 }  // namespace quadtune

@@ -8,29 +8,36 @@
 #include <algorithm>
 #include <cmath>
 
+#include "quadtune/scalar.hpp"
+
 namespace quadtune {
 
-struct TiltCommand {
-  double phi_rad = 0.0;
-  double theta_rad = 0.0;
+template <typename T>
+struct TiltCommandT {
+  T phi_rad{0.0};
+  T theta_rad{0.0};
   bool limited = false;
 };
+using TiltCommand = TiltCommandT<double>;
 
 // sin_max_tilt is sin of the tilt limit (precomputed by the caller: this runs every tick).
-inline TiltCommand attitude_from_thrust_direction(double ux, double uy, double psi_d,
-                                                  double sin_max_tilt) {
-  TiltCommand c;
-  const double n = std::sqrt(ux * ux + uy * uy), n_max = sin_max_tilt;
-  if (n > n_max) {
-    ux *= n_max / n;
-    uy *= n_max / n;
+template <typename T>
+TiltCommandT<T> attitude_from_thrust_direction(T ux, T uy, double psi_d, double sin_max_tilt) {
+  using std::asin;
+  using std::sqrt;
+  TiltCommandT<T> c;
+  const T n2 = ux * ux + uy * uy;
+  if (n2 > T(sin_max_tilt * sin_max_tilt)) {
+    const T scale = T(sin_max_tilt) / sqrt(n2);
+    ux *= scale;
+    uy *= scale;
     c.limited = true;
   }
   const double s = std::sin(psi_d), co = std::cos(psi_d);
-  const double sin_phi = std::clamp(ux * s - uy * co, -1.0, 1.0);
-  c.phi_rad = std::asin(sin_phi);
-  const double cos_phi = std::sqrt(1.0 - sin_phi * sin_phi);  // cos(asin(a)), φd in [−90°, 90°]
-  c.theta_rad = std::asin(std::clamp((ux * co + uy * s) / cos_phi, -1.0, 1.0));
+  const T sin_phi = clamp_value(T(ux * s - uy * co), -1.0, 1.0);
+  c.phi_rad = asin(sin_phi);
+  const T cos_phi = sqrt(T(1.0) - sin_phi * sin_phi);  // cos(asin(a)), φd in [−90°, 90°]
+  c.theta_rad = asin(clamp_value(T((ux * co + uy * s) / cos_phi), -1.0, 1.0));
   return c;
 }
 

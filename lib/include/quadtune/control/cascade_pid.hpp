@@ -11,6 +11,8 @@
 // U3.* (pitch), U4.* (yaw).
 #pragma once
 
+#include <array>
+
 #include "quadtune/control/named_gains.hpp"
 #include "quadtune/control/pid_axis.hpp"
 #include "quadtune/control/quadrotor_controller.hpp"
@@ -30,25 +32,33 @@ struct CascadePidOptions {
   RotorDriveOptions drive;
 };
 
-class CascadePid : public QuadrotorControllerBase {
+// Written for any scalar T (DESIGN principle 1): with T = ceres::Jet the gains carry derivatives
+// and so does everything they touch, which gives exact gradients of a cost with respect to the
+// gains. CascadePid is the double instance; explicit instances: double and PidGainJet.
+template <typename T>
+class CascadePidT : public QuadrotorControllerBaseT<T> {
  public:
+  static constexpr int kGains = 18;  // in default_gains() order: x, y, U1, U2, U3, U4 × kp ki kd
   // Table 3.3.
   static NamedGains default_gains();
 
-  CascadePid(const VehicleParams& nominal, const QuadReference& reference, const NamedGains& gains,
-             CascadePidOptions options = {});
+  CascadePidT(const VehicleParams& nominal, const QuadReference& reference, const NamedGains& gains,
+              CascadePidOptions options = {});
+  CascadePidT(const VehicleParams& nominal, const QuadReference& reference,
+              const std::array<T, kGains>& gains, CascadePidOptions options = {});
 
   // Resets integrators (call before a run).
-  void reset(double t0, const QuadState<double>& x0);
+  void reset(double t0, const QuadState<T>& x0);
   // Plant input (voltages) for state x at time t; dt is the controller period [s].
-  QuadInput<double> update(double t, const QuadState<double>& x, double dt);
+  QuadInput<T> update(double t, const QuadState<T>& x, double dt);
 
  private:
   VehicleParams v_;
   const QuadReference& ref_;
   CascadePidOptions opt_;
-  PidAxis x_, y_, z_, roll_, pitch_, yaw_;
+  PidAxisT<T> x_, y_, z_, roll_, pitch_, yaw_;
   double sin_max_tilt_ = 0.0;
 };
+using CascadePid = CascadePidT<double>;
 
 }  // namespace quadtune

@@ -4,51 +4,56 @@
 //
 // Anti-windup by conditional integration: when the output would exceed [lower, upper] and the
 // error pushes it further out, the integrator holds its value (PX4's rate controller does the
-// same). Non-finite errors never enter the integrator.
+// same). Non-finite errors never enter the integrator. Written for any scalar T (double, or a
+// ceres::Jet that carries derivatives with respect to the gains).
 #pragma once
 
 #include <cmath>
 
+#include "quadtune/scalar.hpp"
+
 namespace quadtune {
 
-struct PidGains {
-  double kp = 0.0;
-  double ki = 0.0;
-  double kd = 0.0;
+template <typename T>
+struct PidGainsT {
+  T kp{0.0};
+  T ki{0.0};
+  T kd{0.0};
 };
+using PidGains = PidGainsT<double>;
 
-class PidAxis {
+template <typename T>
+class PidAxisT {
  public:
-  PidAxis() = default;
-  PidAxis(PidGains g, double lower, double upper) : g_(g), lower_(lower), upper_(upper) {}
+  PidAxisT() = default;
+  PidAxisT(PidGainsT<T> g, double lower, double upper) : g_(g), lower_(lower), upper_(upper) {}
 
-  void reset() { integral_ = 0.0; }
-  void set_gains(PidGains g) { g_ = g; }
-  void set_limits(double lower, double upper) {
-    lower_ = lower;
-    upper_ = upper;
-  }
+  void reset() { integral_ = T(0.0); }
+  void set_gains(PidGainsT<T> g) { g_ = g; }
 
   // Output for error e and error rate e_rate over the controller period dt [s], clamped.
-  double update(double e, double e_rate, double dt) {
-    const double unsat = g_.kp * e + g_.kd * e_rate;
-    if (g_.ki != 0.0 && std::isfinite(e)) {
-      const double trial = integral_ + e * dt;
-      const double out = unsat + g_.ki * trial;
+  T update(const T& e, const T& e_rate, double dt) {
+    using std::isfinite;
+    const T unsat = g_.kp * e + g_.kd * e_rate;
+    // The integral runs even at ki = 0: its output share is then 0, and a Jet still gets the
+    // derivative with respect to ki.
+    if (isfinite(e)) {
+      const T trial = integral_ + e * dt;
+      const T out = unsat + g_.ki * trial;
       const bool pushes_out =
-          (out > upper_ && e * g_.ki > 0.0) || (out < lower_ && e * g_.ki < 0.0);
+          (out > T(upper_) && e * g_.ki > T(0.0)) || (out < T(lower_) && e * g_.ki < T(0.0));
       if (!pushes_out) integral_ = trial;
     }
-    const double u = unsat + g_.ki * integral_;
-    return u < lower_ ? lower_ : (u > upper_ ? upper_ : u);
+    return clamp_value(T(unsat + g_.ki * integral_), lower_, upper_);
   }
 
-  double integral() const { return integral_; }
+  const T& integral() const { return integral_; }
 
  private:
-  PidGains g_;
+  PidGainsT<T> g_;
   double lower_ = -1e300, upper_ = 1e300;
-  double integral_ = 0.0;
+  T integral_{0.0};
 };
+using PidAxis = PidAxisT<double>;
 
 }  // namespace quadtune

@@ -8,23 +8,25 @@
 
 namespace quadtune {
 
-class QuadrotorControllerBase {
+template <typename T>
+class QuadrotorControllerBaseT {
  public:
   bool allocation_limited() const { return drive_.allocation_limited(); }
-  const VirtualInputs<double>& virtual_inputs() const { return u_; }
-  double desired_roll() const { return phi_d_; }     // [rad]
-  double desired_pitch() const { return theta_d_; }  // [rad]
-  const RotorDrive& drive() const { return drive_; }
+  const VirtualInputs<T>& virtual_inputs() const { return u_; }
+  const T& desired_roll() const { return phi_d_; }     // [rad]
+  const T& desired_pitch() const { return theta_d_; }  // [rad]
+  const RotorDriveT<T>& drive() const { return drive_; }
 
  protected:
-  QuadrotorControllerBase(const VehicleParams& nominal, const RotorDriveOptions& drive)
+  QuadrotorControllerBaseT(const VehicleParams& nominal, const RotorDriveOptions& drive)
       : drive_(nominal, drive) {}
   // Allocates the current virtual inputs u_ and returns the plant input.
-  QuadInput<double> drive_rotors(const QuadState<double>& x) { return drive_.command(u_, x); }
+  QuadInput<T> drive_rotors(const QuadState<T>& x) { return drive_.command(u_, x); }
 
-  RotorDrive drive_;
-  VirtualInputs<double> u_;
-  double phi_d_ = 0.0, theta_d_ = 0.0;
+  RotorDriveT<T> drive_;
+  VirtualInputs<T> u_;
+  T phi_d_{0.0}, theta_d_{0.0};
 };
+using QuadrotorControllerBase = QuadrotorControllerBaseT<double>;
 
 }  // namespace quadtune

@@ -21,44 +21,48 @@ struct RotorDriveOptions {
   bool ideal_rotors = false;       // output commanded speeds [rad/s] instead of voltages
 };
 
-class RotorDrive {
+// Written for any scalar T; RotorDrive is the double instance.
+template <typename T>
+class RotorDriveT {
  public:
-  RotorDrive(const VehicleParams& nominal, RotorDriveOptions opt)
+  RotorDriveT(const VehicleParams& nominal, RotorDriveOptions opt)
       : v_(nominal), opt_(opt), max_speed_(max_rotor_speed(nominal.motor)) {}
 
   // Plant input for virtual inputs u at state x; records whether the allocation limited.
-  QuadInput<double> command(const VirtualInputs<double>& u, const QuadState<double>& x) {
-    const AllocationResult<double> a = allocate(v_, u, max_speed_ * max_speed_, opt_.allocation);
+  QuadInput<T> command(const VirtualInputs<T>& u, const QuadState<T>& x) {
+    using std::sqrt;
+    const AllocationResult<T> a = allocate(v_, u, max_speed_ * max_speed_, opt_.allocation);
     limited_ = a.limited;
     voltage_saturated_ = false;
-    QuadInput<double> out;
+    QuadInput<T> out;
+    const MotorParams& m = v_.motor;
     for (int i = 0; i < 4; ++i) {
-      const double wd = std::sqrt(a.omega_squared[i]);
+      // sqrt has an infinite slope at 0: a rotor commanded to rest gets exactly 0.
+      const T wd = a.omega_squared[i] > T(0.0) ? sqrt(a.omega_squared[i]) : T(0.0);
       commanded_[i] = wd;
       if (opt_.ideal_rotors) {
         out[i] = wd;
         continue;
       }
-      const double w = std::max(x[idx::w1 + i], 0.0);
-      const double v = (opt_.speed_gain_per_s * (wd - w) + v_.motor.beta0 + v_.motor.beta1 * w +
-                        v_.motor.beta2 * w * w) /
-                       v_.motor.b;
-      out[i] = std::clamp(v, 0.0, v_.motor.max_voltage);
-      voltage_saturated_ = voltage_saturated_ || out[i] != v;
+      const T w = x[idx::w1 + i] > T(0.0) ? x[idx::w1 + i] : T(0.0);
+      const T v =
+          (opt_.speed_gain_per_s * (wd - w) + m.beta0 + m.beta1 * w + m.beta2 * w * w) / m.b;
+      out[i] = clamp_value(v, 0.0, m.max_voltage);
+      voltage_saturated_ = voltage_saturated_ || v < T(0.0) || v > T(m.max_voltage);
     }
     return out;
   }
 
   // Virtual inputs the rotors deliver at state x (2.41 on the measured speeds, nominal model).
-  VirtualInputs<double> delivered(const QuadState<double>& x) const {
-    RotorVector<double> w;
-    for (int i = 0; i < 4; ++i) w[i] = std::max(x[idx::w1 + i], 0.0);
+  VirtualInputs<T> delivered(const QuadState<T>& x) const {
+    RotorVector<T> w;
+    for (int i = 0; i < 4; ++i) w[i] = x[idx::w1 + i] > T(0.0) ? x[idx::w1 + i] : T(0.0);
     return virtual_inputs(v_, w);
   }
   bool allocation_limited() const { return limited_; }
   // True when a rotor voltage was clamped to [0, Vmax] at the last command.
   bool voltage_saturated() const { return voltage_saturated_; }
-  const RotorVector<double>& commanded_speeds() const { return commanded_; }
+  const RotorVector<T>& commanded_speeds() const { return commanded_; }
   double max_speed() const { return max_speed_; }
   const RotorDriveOptions& options() const { return opt_; }
 
@@ -68,7 +72,8 @@ class RotorDrive {
   double max_speed_;
   bool limited_ = false;
   bool voltage_saturated_ = false;
-  RotorVector<double> commanded_ = RotorVector<double>::Zero();
+  RotorVector<T> commanded_ = RotorVector<T>::Zero();
 };
+using RotorDrive = RotorDriveT<double>;
 
 }  // namespace quadtune

@@ -59,7 +59,16 @@ Eigen::Matrix<T, 3, 1> euler_rates(const T& phi, const T& theta, const T& p, con
   return {p + sphi * tth * q + cphi * tth * r, cphi * q - sphi * r, (sphi * q + cphi * r) / cth};
 }
 
-// Angle difference a − b wrapped to (−π, π].
+// An angle wrapped to (−π, π], for any scalar (the derivative passes through).
+template <typename T>
+T wrap_angle(T a) {
+  constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+  while (a > T(kTwoPi / 2.0)) a -= T(kTwoPi);
+  while (a <= T(-kTwoPi / 2.0)) a += T(kTwoPi);
+  return a;
+}
+
+// An angle wrapped to (−π, π].
 inline double wrap_angle(double a) {
   constexpr double kPi = 3.14159265358979323846;
   if (a > -kPi && a <= kPi) return a;  // the common case, without fmod

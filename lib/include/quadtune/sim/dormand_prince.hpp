@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "quadtune/scalar.hpp"
+
 namespace quadtune {
 
 struct AdaptiveOptions {
@@ -61,11 +63,13 @@ AdaptiveStats dormand_prince(const Plant& plant, double t0, double t1, State& x,
     const State x_new = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
     const State k7 = plant.derivative(t + h, x_new, u);
     const State err = h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
-    double norm = 0.0;  // RMS of the scaled error (Hairer's norm)
+    double norm = 0.0;  // RMS of the scaled error (Hairer's norm), on the values
     for (int i = 0; i < x.size(); ++i) {
-      const double sc = opt.absolute_tolerance +
-                        opt.relative_tolerance * std::max(std::abs(x[i]), std::abs(x_new[i]));
-      norm += (err[i] / sc) * (err[i] / sc);
+      const double sc =
+          opt.absolute_tolerance +
+          opt.relative_tolerance * std::max(std::abs(value_of(x[i])), std::abs(value_of(x_new[i])));
+      const double e = value_of(err[i]) / sc;
+      norm += e * e;
     }
     norm = std::sqrt(norm / static_cast<double>(x.size()));
     if (norm <= 1.0) {

@@ -244,3 +244,23 @@ TEST_CASE("quadtune-sim exits 130 on SIGINT and leaves no output", "[cli][sim]")
   CHECK(read_text(dir / "rc.txt") == "130\n");
   CHECK_FALSE(fs::exists(dir / "o.json"));
 }
+
+TEST_CASE("quadtune-sim --list-gains prints each law's named gains with defaults and bounds",
+          "[cli][sim]") {
+  const fs::path dir = scratch_dir("sim-list-gains");
+  CommandResult r = run_command(kSim, "--list-gains", dir);
+  REQUIRE(r.exit_code == 0);
+  auto j = nlohmann::json::parse(r.out);
+  CHECK(j["law"] == "cascade-pid");
+  CHECK(j["gains"].size() == 18);
+  CHECK(j["gains"]["U3.kd"]["default"] == 4.0);  // Table 3.3
+  CHECK(j["gains"]["U3.kd"]["lower"] == 0.0);
+  r = run_command(kSim, "--controller adaptive --list-gains", dir);
+  REQUIRE(r.exit_code == 0);
+  j = nlohmann::json::parse(r.out);
+  CHECK(j["gains"].size() == 16);  // c1..c12 and four adaptation gains
+  CHECK(j["gains"].contains("gamma.psi"));
+  r = run_command(kSim, "--scenario mrac-sine --list-gains", dir);
+  REQUIRE(r.exit_code == 0);
+  CHECK(nlohmann::json::parse(r.out)["gains"]["gamma"]["default"] == 2.0);  // SPEC §4.4
+}

@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "accepted for symmetry with the other tools");
   app.add_option("--seed", seed, "accepted for symmetry with the other tools");
+  bool list_gains = false;
+  app.add_flag("--list-gains", list_gains,
+               "print the controller's named gains (value, tuner bounds, unit) as JSON and exit");
   app.footer(
       "Built-in scenarios: helix, helix-climb, aerodrome, adaptive-yaw, adaptive-altitude,\n"
       "mrac-constant, mrac-sine, rotor-asmc. Exit codes: 0 ok, 1 internal error,\n"
@@ -58,6 +61,17 @@ int main(int argc, char** argv) {
       throw InputError("--controller: the " + std::string(controller_name(m.controller.kind)) +
                        " controller cannot fly scenario \"" + m.scenario.name +
                        "\" (it is flown by --controller adaptive)");
+    if (list_gains) {
+      nlohmann::ordered_json out = {{"controller", controller_name(m.controller.kind)},
+                                    {"law", law_name(m.controller.kind, m.scenario.kind)},
+                                    {"gains", nlohmann::ordered_json::object()}};
+      const NamedGains gains = default_gains(m.controller.kind, m.scenario.kind);
+      for (const GainSpec& g : gains.specs())
+        out["gains"][g.name] = {
+            {"default", g.value}, {"lower", g.lower}, {"upper", g.upper}, {"unit", g.unit}};
+      std::cout << out.dump(2) << "\n";
+      return tools::kExitOk;
+    }
     // Gains are read once controller and scenario are final: their names depend on both.
     m.gains = cfg.gains_json.is_null() ? decltype(m.gains){}
                                        : parse_gains(cfg.gains_json, config_path, m.controller.kind,

@@ -90,22 +90,22 @@ int main(int argc, char** argv) {
                                      : m.simulation.log_every_steps > 0
                                          ? m.simulation.log_every_steps
                                          : 10;
-    std::string report, csv, summary;
+    std::string report, csv;
     char line[256];
+    // The report, the CSV and a one-line summary of either kind of run.
+    auto render = [&](const auto& run, const char* what, const char* unit, double final_error,
+                      double rms) {
+      report = sim_report(m, run).dump(2) + "\n";
+      if (!trajectory_path.empty()) csv = trajectory_csv(run.trajectory);
+      std::snprintf(line, sizeof line, "%s, final %s error %.3g%s, %s RMS %.3g%s",
+                    run.status.failed ? "FAILED" : "ok", what, final_error, unit, what, rms, unit);
+    };
     if (m.scenario.kind == ScenarioKind::kQuadrotor) {
       const QuadrotorRun run = run_mission(m);
-      report = sim_report(m, run).dump(2) + "\n";
-      if (!trajectory_path.empty()) csv = trajectory_csv(run.trajectory);
-      std::snprintf(line, sizeof line, "%s, final position error %.3f m, position RMS %.3f m",
-                    run.status.failed ? "FAILED" : "ok", run.metrics.final_position_error_m,
-                    run.metrics.position.rms());
+      render(run, "position", " m", run.metrics.final_position_error_m, run.metrics.position.rms());
     } else {
       const TrackingRun run = run_tracking_mission(m);
-      report = sim_report(m, run).dump(2) + "\n";
-      if (!trajectory_path.empty()) csv = trajectory_csv(run.trajectory);
-      std::snprintf(line, sizeof line, "%s, final tracking error %.3g, tracking RMS %.3g",
-                    run.status.failed ? "FAILED" : "ok", run.metrics.final_error,
-                    run.metrics.error.rms());
+      render(run, "tracking", "", run.metrics.final_error, run.metrics.error.rms());
     }
     AtomicOutputs outputs;  // the JSON and the CSV appear together or not at all
     if (!trajectory_path.empty()) outputs.add(trajectory_path, csv);

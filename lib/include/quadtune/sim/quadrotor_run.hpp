@@ -35,6 +35,17 @@ struct QuadrotorRun {
   std::vector<Estimate> estimates;
 };
 
+// A controller's estimates at the end of a run, next to the plant's true values at t_end.
+template <typename Controller, typename Plant>
+std::vector<Estimate> collect_estimates(const Controller& c, const Plant& plant, double t_end) {
+  const auto& names = c.estimate_names();
+  const auto values = c.estimate_values();
+  const auto truth = c.true_estimates(plant, t_end);
+  std::vector<Estimate> out;
+  for (size_t i = 0; i < names.size(); ++i) out.push_back({names[i], values[i], truth[i]});
+  return out;
+}
+
 // Controllers may expose estimates: estimate_names(), estimate_values(), true_estimates(plant).
 template <typename C>
 concept HasEstimates = requires(const C& c) {
@@ -105,13 +116,8 @@ QuadrotorRun simulate_quadrotor(const QuadrotorPlant& plant, Controller& control
   run.status = run_closed_loop(plant, controller, x, scenario.duration_s, opt, observe);
   run.metrics = metrics.metrics();
   run.final_state = x;
-  if constexpr (HasEstimates<Controller>) {
-    const auto names = controller.estimate_names();
-    const auto values = controller.estimate_values();
-    const auto truth = controller.true_estimates(plant, scenario.duration_s);
-    for (size_t i = 0; i < names.size(); ++i)
-      run.estimates.push_back({names[i], values[i], truth[i]});
-  }
+  if constexpr (HasEstimates<Controller>)
+    run.estimates = collect_estimates(controller, plant, scenario.duration_s);
   return run;
 }
 

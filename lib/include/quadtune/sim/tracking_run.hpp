@@ -62,10 +62,7 @@ TrackingRun simulate_tracking(const Plant& plant, Controller& controller, const 
   };
   run.status = run_closed_loop(plant, controller, x, s.duration_s, opt, observe);
   run.final_state = x[0];
-  const auto values = controller.estimate_values();
-  const auto truth = controller.true_estimates(plant, s.duration_s);
-  for (size_t i = 0; i < names.size(); ++i)
-    run.estimates.push_back({names[i], values[i], truth[i]});
+  run.estimates = collect_estimates(controller, plant, s.duration_s);
   return run;
 }
 

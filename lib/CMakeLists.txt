@@ -3,5 +3,5 @@ file(GLOB_RECURSE QUADTUNE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_library(quadtune STATIC ${QUADTUNE_SOURCES})
 add_library(quadtune::quadtune ALIAS quadtune)
 target_include_directories(quadtune PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(quadtune PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
+target_link_libraries(quadtune PUBLIC Eigen3::Eigen Ceres::ceres NLopt::nlopt PkgConfig::IPOPT nlohmann_json::nlohmann_json
                                       OpenMP::OpenMP_CXX)

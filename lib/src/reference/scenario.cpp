@@ -114,6 +114,9 @@ QuadrotorPlant make_plant(const VehicleParams& nominal, const Scenario& s) {
     if (f) f->ref(plant.params) *= factor;  // names were validated where the scenario was read
   }
   plant.mass = s.plant.mass.value_or(MassProfile::constant(plant.params.mass));
+  plant.mass.initial_kg *= s.plant.mass_scale;
+  plant.mass.final_kg *= s.plant.mass_scale;
+  plant.motor_efficiency = s.plant.motor_efficiency;
   plant.params.mass = plant.mass.at(0.0);
   return plant;
 }

@@ -7,6 +7,8 @@
 // while a controller keeps its nominal VehicleParams (DESIGN principle 3).
 #pragma once
 
+#include <array>
+
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/model/mass_profile.hpp"
 #include "quadtune/model/rotor.hpp"
@@ -63,12 +65,18 @@ struct QuadrotorPlant {
   // Ideal rotors: the input is the commanded rotor speed [rad/s] and ω follows it at once
   // (12-state rigid body); for analysis only, never the default.
   bool ideal_rotors = false;
+  // Fraction of the commanded voltage each motor turns into torque (1 = healthy); a weakened
+  // motor of robust tuning has less (e.g. 0.8). Not applied with ideal rotors.
+  std::array<double, 4> motor_efficiency{1.0, 1.0, 1.0, 1.0};
 
   static constexpr int kStates = kStateSize;
   static constexpr int kInputs = kInputSize;
 
   static QuadrotorPlant nominal(const VehicleParams& v) {
-    return QuadrotorPlant{v, MassProfile::constant(v.mass), false};
+    QuadrotorPlant p;
+    p.params = v;
+    p.mass = MassProfile::constant(v.mass);
+    return p;
   }
 
   // dx/dt at time t [s] for input u (voltages [V], or rotor speeds [rad/s] with ideal rotors).
@@ -80,8 +88,9 @@ struct QuadrotorPlant {
     QuadState<T> ds = rigid_body_derivative<T>(params, mass.at(t), s, omega);
     // The motor driver cannot apply more than [0, Vmax] whatever it is asked (SPEC §2).
     for (int i = 0; i < 4; ++i)
-      ds[idx::w1 + i] = rotor_acceleration(params.motor, omega[i],
-                                           clamp_value(u[i], 0.0, params.motor.max_voltage));
+      ds[idx::w1 + i] = rotor_acceleration(
+          params.motor, omega[i],
+          motor_efficiency[i] * clamp_value(u[i], 0.0, params.motor.max_voltage));
     return ds;
   }
 

@@ -6,6 +6,7 @@
 //   QuadrotorPlant plant = make_plant(thesis_vehicle(), s);   // perturbed plant
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <utility>
@@ -34,6 +35,8 @@ struct QuadReference {
 struct PlantPerturbation {
   std::vector<std::pair<std::string, double>> scale;  // e.g. {"Iy", 1.3}, {"Kfaz", 3.0}
   std::optional<MassProfile> mass;
+  double mass_scale = 1.0;  // multiplies the whole mass profile (robust sampling)
+  std::array<double, 4> motor_efficiency{1.0, 1.0, 1.0, 1.0};  // see QuadrotorPlant
 };
 
 struct InitialCondition {

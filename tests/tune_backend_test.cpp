@@ -1,0 +1,141 @@
+// Issue 4: every optimizer back end reaches the known minimum of a small problem through the
+// same TuningProblem interface, and stops on its budget.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "quadtune/tune/optimizer.hpp"
+
+using namespace quadtune;
+
+namespace {
+
+// Rosenbrock's function in least-squares form, r = (1 − x, 10 (y − x²)): J = Σ r²,
+// minimum J = 0 at (1, 1) (Rosenbrock 1960; Nocedal & Wright, Numerical Optimization, ex. 2.1).
+class Rosenbrock : public TuningProblem {
+ public:
+  int dimension() const override { return 2; }
+  std::vector<double> lower() const override { return {-2.0, -2.0}; }
+  std::vector<double> upper() const override { return {2.0, 2.0}; }
+  std::vector<double> start() const override { return {-1.2, 1.0}; }
+  double cost(const double* x, double* g) override {
+    double r[2], J[4];
+    residuals(x, r, J);
+    if (g) {
+      g[0] = 2.0 * (r[0] * J[0] + r[1] * J[2]);
+      g[1] = 2.0 * (r[0] * J[1] + r[1] * J[3]);
+    }
+    return r[0] * r[0] + r[1] * r[1];
+  }
+  int num_residuals() const override { return 2; }
+  void residuals(const double* x, double* r, double* J) override {
+    r[0] = 1.0 - x[0];
+    r[1] = 10.0 * (x[1] - x[0] * x[0]);
+    if (J) J[0] = -1.0, J[1] = 0.0, J[2] = -20.0 * x[0], J[3] = 10.0;
+  }
+};
+
+// min (x − 2)² + (y − 1)²  s.t.  x + y <= 2: the projection of (2, 1) on the half plane,
+// (1.5, 0.5) with J = 0.5 (KKT: multiplier 1).
+class ConstrainedQuadratic : public TuningProblem {
+ public:
+  int dimension() const override { return 2; }
+  std::vector<double> lower() const override { return {-5.0, -5.0}; }
+  std::vector<double> upper() const override { return {5.0, 5.0}; }
+  std::vector<double> start() const override { return {0.0, 0.0}; }
+  double cost(const double* x, double* g) override {
+    if (g) g[0] = 2.0 * (x[0] - 2.0), g[1] = 2.0 * (x[1] - 1.0);
+    return (x[0] - 2.0) * (x[0] - 2.0) + (x[1] - 1.0) * (x[1] - 1.0);
+  }
+  const std::vector<ConstraintSpec>& constraints() const override { return specs_; }
+  void constraint_values(const double* x, double* c, double* J) override {
+    c[0] = x[0] + x[1];
+    if (J) J[0] = 1.0, J[1] = 1.0;
+  }
+
+ private:
+  std::vector<ConstraintSpec> specs_{{"x+y", 2.0, true}};
+};
+
+OptimizerOptions options(const std::string& name, int evals = 2000) {
+  OptimizerOptions o;
+  std::string why;
+  REQUIRE(parse_optimizer(name, &o, &why));
+  o.max_evaluations = evals;
+  o.relative_tolerance = 1e-10;
+  o.seed = 1;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("Every back end finds Rosenbrock's minimum at (1, 1)", "[tune][backend]") {
+  for (const char* name : {"nlopt:LN_BOBYQA", "nlopt:LN_NELDERMEAD", "nlopt:LD_LBFGS",
+                           "nlopt:LD_SLSQP", "nlopt:GN_CRS2_LM", "ceres", "ipopt"}) {
+    Rosenbrock p;
+    const OptimizerOptions o = options(name, 20000);
+    std::string why;
+    REQUIRE(check_compatible(o, p, &why));
+    const OptimizerResult r = optimize(p, o, RunControl{});
+    INFO(name << ": " << r.message << ", " << r.evaluations << " evaluations, J " << r.best_cost);
+    CHECK(r.best_x[0] == Approx(1.0).margin(1e-3));
+    CHECK(r.best_x[1] == Approx(1.0).margin(2e-3));
+    CHECK(r.best_cost < 1e-6);
+    CHECK(r.start_cost == Approx(24.2));  // J(−1.2, 1) = 2.2² + 10²·0.44²·... = 24.2 (N&W)
+    CHECK(r.history.size() == static_cast<size_t>(r.evaluations));
+  }
+}
+
+TEST_CASE("Constrained back ends stop on the constraint x + y <= 2 at (1.5, 0.5)",
+          "[tune][backend]") {
+  for (const char* name :
+       {"ipopt", "nlopt:LN_COBYLA", "nlopt:LD_SLSQP", "nlopt:LD_MMA", "nlopt:GN_ISRES"}) {
+    ConstrainedQuadratic p;
+    const OptimizerOptions o = options(name, 20000);
+    std::string why;
+    REQUIRE(check_compatible(o, p, &why));
+    const OptimizerResult r = optimize(p, o, RunControl{});
+    INFO(name << ": " << r.message << ", " << r.evaluations << " evaluations");
+    const double tol = std::string(name) == "nlopt:GN_ISRES" ? 2e-2 : 1e-4;
+    CHECK(r.best_x[0] == Approx(1.5).margin(tol));
+    CHECK(r.best_x[1] == Approx(0.5).margin(tol));
+    CHECK(r.best_cost == Approx(0.5).margin(2 * tol));
+    CHECK(r.feasible);
+    REQUIRE(r.best_constraints.size() == 1);
+    CHECK(r.best_constraints[0] <= 2.0 + 1e-6);
+  }
+}
+
+TEST_CASE("Back ends refuse what they cannot do, with the reason", "[tune][backend]") {
+  ConstrainedQuadratic constrained;
+  std::string why;
+  CHECK_FALSE(check_compatible(options("nlopt:LN_BOBYQA"), constrained, &why));
+  CHECK(why.find("LN_COBYLA") != std::string::npos);
+  CHECK_FALSE(check_compatible(options("ceres"), constrained, &why));
+  OptimizerOptions o;
+  CHECK_FALSE(parse_optimizer("nlopt:LN_NOPE", &o, &why));
+  CHECK(why.find("LN_NOPE") != std::string::npos);
+  CHECK_FALSE(parse_optimizer("scipy", &o, &why));
+}
+
+TEST_CASE("The evaluation budget and an interrupt stop every back end", "[tune][backend]") {
+  for (const char* name : {"nlopt:LN_BOBYQA", "nlopt:GN_CRS2_LM", "ceres", "ipopt"}) {
+    Rosenbrock p;
+    OptimizerOptions o = options(name, 12);
+    const OptimizerResult r = optimize(p, o, RunControl{});
+    INFO(name << ": " << r.message);
+    CHECK(r.evaluations <= 12 + 2);  // Ceres and Ipopt finish the evaluation in progress
+    CHECK(r.termination == Termination::kMaxEvaluations);
+    CHECK(r.best_cost <= r.start_cost);
+  }
+  std::atomic<bool> stop{false};
+  Rosenbrock p;
+  RunControl control;
+  control.interrupt = &stop;
+  control.on_progress = [&](const Progress& pr) {
+    if (pr.evaluations >= 5) stop = true;  // as SIGINT would
+  };
+  const OptimizerResult r = optimize(p, options("nlopt:LN_BOBYQA"), control);
+  CHECK(r.termination == Termination::kInterrupted);
+  CHECK(r.evaluations == 5);
+  CHECK(r.best_cost <= r.start_cost);
+}

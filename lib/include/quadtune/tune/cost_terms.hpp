@@ -96,6 +96,7 @@ class CostTermsAccumulator {
     sq += ez * ez;
     // |e| with a zero-safe derivative (sqrt'(0) is infinite).
     const T e = value_of(sq) > 0.0 ? sqrt(sq) : T(0.0);
+    last_error_ = e;
     last_error_m_ = value_of(e);
     c_.position_ise += sq * dt;
     c_.position_iae += e * dt;
@@ -121,6 +122,7 @@ class CostTermsAccumulator {
   }
 
   double last_position_error_m() const { return last_error_m_; }
+  const T& last_position_error() const { return last_error_; }
 
   CostTerms<T> terms() const {
     using std::acos;
@@ -144,6 +146,7 @@ class CostTermsAccumulator {
   double saturated_s_ = 0.0, duration_s_ = 0.0, last_error_m_ = 0.0;
   double min_cos_ = 1.0;
   T min_cos_tilt_ = T(1.0);
+  T last_error_ = T(0.0);
 };
 
 }  // namespace quadtune

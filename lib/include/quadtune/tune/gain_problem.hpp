@@ -1,0 +1,154 @@
+// Gain tuning as a TuningProblem (issue 4): the free gains of a controller, scaled to [0, 1]
+// between their bounds, against J = Σ_s w_s · A_p J(s, p), the weighted cost of every scenario s
+// aggregated (mean or worst, RobustOptions) over the plants p: the nominal one and the samples.
+//
+// Gradients are exact for the cascade PID: the whole simulation runs in ceres::Jet with one
+// derivative per free gain (DESIGN principle 1). The backstepping laws are written for double
+// only, so their gradients are central differences of the scaled variables — exact_gradient()
+// says which. Cases (scenario × plant) and finite-difference candidates run in parallel with
+// OpenMP; every sum is taken in a fixed order, so results do not depend on the thread count.
+//
+//   GainTuningOptions o;                       // thesis vehicle, PID, aerodrome
+//   o.scenarios = {{builtin_scenario("aerodrome").value(), 1.0}};
+//   GainProblem problem(o);
+//   OptimizerResult r = optimize(problem, OptimizerOptions{}, RunControl{});
+//   NamedGains tuned = problem.gains_at(r.best_x.data());
+#pragma once
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "quadtune/sim/mission.hpp"
+#include "quadtune/tune/cost_terms.hpp"
+#include "quadtune/tune/plant_sampling.hpp"
+#include "quadtune/tune/problem.hpp"
+
+namespace quadtune {
+
+struct TuningScenario {
+  Scenario scenario;
+  double weight = 1.0;
+};
+
+struct GainBound {
+  std::string name;
+  double lower = 0.0, upper = 0.0;
+};
+
+// Where one case's residual samples go and how they are weighed (least-squares form).
+struct ResidualLayout {
+  int every_steps = 50;                          // one sample every this many integration steps
+  int rows = 0;                                  // samples of the case
+  int per_row = 4;                               // x, y, z, ψ (z, ψ in attitude mode)
+  double position_scale = 0.0, yaw_scale = 0.0;  // √(weight Δ / T) per component
+  double failed_position_error_m = 100.0;        // what an unflown sample counts as
+};
+
+struct GainTuningOptions {
+  Mission base;  // vehicle, controller, starting gains (base.gains over the defaults), simulation
+  std::vector<TuningScenario> scenarios;  // quadrotor scenarios, at least one
+  std::vector<std::string> free;          // gains the tuner may move; empty: all of them
+  std::vector<GainBound> bounds;          // replace the default bounds of these gains
+  CostWeights weights;
+  RobustOptions robust;
+  // Constraints on the worst case over every scenario and plant; names from
+  // constraint_quantities().
+  std::vector<ConstraintSpec> constraints;
+  double residual_interval_s = 0.05;  // least-squares form: one error sample per interval
+};
+
+// Names a constraint may take: "max_tilt_deg", "saturation_fraction",
+// "final_position_error_m", "position_rms_m", "yaw_rms_rad".
+const std::vector<std::string>& constraint_quantities();
+
+// True when the options describe a problem (names exist, bounds are ordered and hold the start,
+// scenarios are quadrotor scenarios the controller flies, weights finite and >= 0); otherwise
+// false with the reason.
+bool validate(const GainTuningOptions& o, std::string* why);
+
+// One scenario on one plant, as flown at a point.
+struct CaseResult {
+  size_t scenario = 0, plant = 0;
+  double cost = 0.0;  // J of the case (failure penalty if failed)
+  bool failed = false;
+  double failure_time_s = -1.0;
+  CostTerms<double> terms;
+  double position_rms_m = 0.0, yaw_rms_rad = 0.0, final_position_error_m = 0.0;
+};
+
+struct GainEvaluation {
+  double cost = 0.0;
+  std::vector<CaseResult> cases;  // scenario-major: s * plants + p
+  std::vector<double> scenario_mean, scenario_worst;
+  std::vector<double> constraints;  // worst case of each constraint quantity
+  int failures = 0;
+};
+
+class GainProblem : public TuningProblem {
+ public:
+  explicit GainProblem(GainTuningOptions o);  // o must validate()
+
+  int dimension() const override { return static_cast<int>(free_.size()); }
+  std::vector<double> lower() const override { return std::vector<double>(free_.size(), 0.0); }
+  std::vector<double> upper() const override { return std::vector<double>(free_.size(), 1.0); }
+  std::vector<double> start() const override { return start_; }
+  double cost(const double* z, double* gradient) override;
+  void cost_batch(const std::vector<std::vector<double>>& zs, std::vector<double>* out) override;
+  int num_residuals() const override { return num_residuals_; }
+  void residuals(const double* z, double* r, double* jacobian) override;
+  const std::vector<ConstraintSpec>& constraints() const override { return options_.constraints; }
+  void constraint_values(const double* z, double* c, double* jacobian) override;
+  bool exact_gradient() const override {
+    return options_.base.controller.kind == ControllerKind::kPid;
+  }
+
+  // Everything about one point (double, no derivatives).
+  GainEvaluation evaluate(const double* z);
+  // The full gain set at z (fixed gains at their start values).
+  NamedGains gains_at(const double* z) const;
+  NamedGains start_gains() const { return gains_; }
+  const std::vector<std::string>& free_names() const { return free_names_; }
+  const std::vector<PlantSample>& plants() const { return plants_; }
+  const GainTuningOptions& options() const { return options_; }
+  // Scaled variables of a gain set.
+  std::vector<double> variables_of(const NamedGains& g) const;
+
+ private:
+  // One case at one point: its result, constraint quantities and residuals, with their
+  // derivatives d/dz (n per value) when they were asked for.
+  struct CaseOutput {
+    CaseResult result;
+    std::array<double, 5> q{};  // constraint_quantities() order
+    std::vector<double> grad, q_grad, r, r_jac;
+  };
+  CaseOutput fly(size_t i, const double* z, bool derivatives, bool residuals) const;
+  // Every case at every point, in parallel (point-major); derivatives only on the Jet path.
+  std::vector<CaseOutput> fly_all(const std::vector<std::vector<double>>& zs, bool derivatives,
+                                  bool residuals) const;
+  void aggregate(const CaseOutput* cases, size_t n_cases, GainEvaluation* e,
+                 std::vector<double>* grad, std::vector<double>* constraint_jac) const;
+  // Makes sure the values (and derivatives, residuals) at z are in the cache.
+  void ensure(const double* z, bool derivatives, bool residuals);
+
+  GainTuningOptions options_;
+  NamedGains gains_;  // start values and bounds (overrides applied)
+  std::vector<size_t> free_;
+  std::vector<std::string> free_names_;
+  std::vector<double> start_;
+  std::vector<PlantSample> plants_;
+  std::vector<Mission> cases_;  // scenario-major: s * plants + p
+  std::vector<ResidualLayout> layouts_;
+  std::vector<int> residual_offset_;
+  int num_residuals_ = 0;
+
+  // The last point flown and what was computed there.
+  std::vector<double> at_;
+  bool have_values_ = false, have_derivatives_ = false, have_residuals_ = false,
+       have_residual_jacobian_ = false;
+  GainEvaluation eval_;
+  std::vector<double> grad_, constraint_jac_, r_, rj_;
+};
+
+}  // namespace quadtune

@@ -5,6 +5,7 @@ add_executable(quadtune-tests main.cpp ${QUADTUNE_TESTS})
 target_link_libraries(quadtune-tests PRIVATE quadtune Catch2::Catch2)
 target_compile_definitions(quadtune-tests PRIVATE
   QUADTUNE_SIM_BINARY="$<TARGET_FILE:quadtune-sim>"
+  QUADTUNE_TUNE_BINARY="$<TARGET_FILE:quadtune-tune>"
   QUADTUNE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-add_dependencies(quadtune-tests quadtune-sim)
+add_dependencies(quadtune-tests quadtune-sim quadtune-tune)
 catch_discover_tests(quadtune-tests)

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/mission_args.hpp"
 #include "../common/tool_main.hpp"
 #include "quadtune/io/config.hpp"
 #include "quadtune/io/files.hpp"
@@ -44,17 +45,10 @@ int main(int argc, char** argv) {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
     Mission& m = cfg.mission;
-    if (!controller.empty() && !parse_controller_name(controller, &m.controller.kind))
-      throw InputError("--controller: unknown controller \"" + controller +
-                       "\" (expected pid, backstepping or adaptive)");
+    tools::select_controller(controller, m);
     if (scenarios.size() > 1)
       throw InputError("--scenario: quadtune-sim flies one scenario (quadtune-bench runs batches)");
-    if (!scenarios.empty()) {
-      const std::string& s = scenarios.front();
-      const bool is_file = s.size() > 5 && s.substr(s.size() - 5) == ".json";
-      m.scenario = is_file ? parse_scenario(read_json_file(s), s, "")
-                           : parse_scenario(nlohmann::json(s), "--scenario", "");
-    }
+    if (!scenarios.empty()) m.scenario = tools::scenario_argument(scenarios.front());
     if (controller.empty() && !cfg.controller_given && m.scenario.kind != ScenarioKind::kQuadrotor)
       m.controller.kind = ControllerKind::kAdaptive;  // the examples fly their own adaptive law
     if (!controller_flies(m.controller.kind, m.scenario))
@@ -72,19 +66,7 @@ int main(int argc, char** argv) {
       std::cout << out.dump(2) << "\n";
       return tools::kExitOk;
     }
-    // Gains are read once controller and scenario are final: their names depend on both.
-    m.gains = cfg.gains_json.is_null() ? decltype(m.gains){}
-                                       : parse_gains(cfg.gains_json, config_path, m.controller.kind,
-                                                     m.scenario.kind, "/gains");
-    if (!gains_path.empty()) {
-      for (auto& g : parse_gains(read_json_file(gains_path), gains_path, m.controller.kind,
-                                 m.scenario.kind)) {
-        bool replaced = false;
-        for (auto& existing : m.gains)
-          if (existing.first == g.first) existing.second = g.second, replaced = true;
-        if (!replaced) m.gains.push_back(g);
-      }
-    }
+    tools::load_gains(cfg, config_path, gains_path, m);
     if (!trajectory_path.empty())
       m.simulation.log_every_steps = log_every > 0 ? log_every
                                      : m.simulation.log_every_steps > 0

@@ -3,6 +3,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 #include <algorithm>
+#include <string>
 
 #include "backends.hpp"
 
@@ -96,7 +97,7 @@ class GainNlp : public Ipopt::TNLP {
   std::vector<double> c_;
 };
 
-const char* status_name(Ipopt::ApplicationReturnStatus s) {
+std::string status_name(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
     case Ipopt::Solve_Succeeded:
       return "Solve_Succeeded";
@@ -116,8 +117,12 @@ const char* status_name(Ipopt::ApplicationReturnStatus s) {
       return "Error_In_Step_Computation";
     case Ipopt::Maximum_CpuTime_Exceeded:
       return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
     default:
-      return "Ipopt_Failure";
+      return "Ipopt status " + std::to_string(static_cast<int>(s));
   }
 }
 
@@ -148,7 +153,11 @@ OptimizerResult run_ipopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
     t = Termination::kMaxEvaluations;
   else if (s == Ipopt::Maximum_CpuTime_Exceeded)
     t = Termination::kMaxTime;
-  return rec.result(t, status_name(s));
+  // A stop by the budget or an interrupt makes the callbacks refuse: Ipopt then reports that.
+  const std::string message =
+      rec.should_stop() ? std::string("stopped by the budget (Ipopt: ") + status_name(s) + ")"
+                        : status_name(s);
+  return rec.result(t, message);
 }
 
 }  // namespace quadtune

@@ -1,0 +1,40 @@
+// The tune report (DESIGN "tune"): schema quadtune.tune/1.
+//   {"schema", "controller", "law", "scenarios": [{"name", "weight"}], "optimizer", "seed",
+//    "threads", "evaluations", "elapsed_s", "termination": {"reason", "message"},
+//    "gradient": "jet" | "central-difference" | "none", "free": [names],
+//    "objective": {"weights", "robust", "plants": [descriptions]},
+//    "initial": {"gains", "cost", "metrics"}, "best": {"gains", "cost", "metrics", "margins",
+//    "robust": {"scenario_mean", "scenario_worst", "cases": [...]}},
+//    "constraints": [{"name", "sense", "bound", "value", "met"}],
+//    "history": [[evaluation, cost, best_so_far], ...]}
+// "metrics" maps each scenario to its flight on the nominal plant: {"failed", "failure_time_s",
+// "metrics" (as in the sim report)}. "margins" is null until linearization joins the tuner.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "quadtune/tune/gain_problem.hpp"
+#include "quadtune/tune/optimizer.hpp"
+
+namespace quadtune {
+
+inline constexpr const char* kTuneSchema = "quadtune.tune/1";
+
+struct TuneOutcome {
+  const GainProblem* problem = nullptr;
+  OptimizerOptions optimizer;
+  OptimizerResult result;
+  int threads = 1;
+  GainEvaluation initial, best;                       // at the start and best points, every case
+  std::vector<QuadrotorRun> initial_runs, best_runs;  // each scenario on the nominal plant
+};
+
+nlohmann::ordered_json tune_report(const TuneOutcome& o);
+
+// The best gains as a config fragment: {"schema": "quadtune.config/1", "controller": {"type"},
+// "gains": {...}} — a valid --config or --gains for every tool.
+nlohmann::ordered_json gains_fragment(ControllerKind kind, const NamedGains& gains);
+
+}  // namespace quadtune

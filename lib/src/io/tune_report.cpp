@@ -1,0 +1,128 @@
+#include "quadtune/io/tune_report.hpp"
+
+#include "quadtune/io/sim_report.hpp"
+#include "quadtune/io/tune_config.hpp"
+
+namespace quadtune {
+namespace {
+
+using ojson = nlohmann::ordered_json;
+
+ojson flights(const GainProblem& p, const std::vector<QuadrotorRun>& runs) {
+  ojson out = ojson::object();
+  for (size_t s = 0; s < runs.size(); ++s) {
+    const RunStatus& st = runs[s].status;
+    out[p.options().scenarios[s].scenario.name] = {
+        {"failed", st.failed},
+        {"failure_time_s", st.failed ? ojson(st.failure_time_s) : ojson(nullptr)},
+        {"metrics", metrics_to_json(runs[s].metrics)}};
+  }
+  return out;
+}
+
+ojson cases_json(const GainProblem& p, const GainEvaluation& e) {
+  ojson cases = ojson::array();
+  for (const CaseResult& c : e.cases)
+    cases.push_back({{"scenario", p.options().scenarios[c.scenario].scenario.name},
+                     {"plant", c.plant},
+                     {"cost", c.cost},
+                     {"failed", c.failed},
+                     {"position_rms_m", c.position_rms_m},
+                     {"max_tilt_deg", c.terms.max_tilt_deg}});
+  return {{"scenario_mean", e.scenario_mean},
+          {"scenario_worst", e.scenario_worst},
+          {"failures", e.failures},
+          {"cases", cases}};
+}
+
+}  // namespace
+
+ojson gains_fragment(ControllerKind kind, const NamedGains& gains) {
+  return {{"schema", "quadtune.config/1"},
+          {"controller", {{"type", controller_name(kind)}}},
+          {"gains", gains_to_json(gains)}};
+}
+
+ojson tune_report(const TuneOutcome& o) {
+  const GainProblem& p = *o.problem;
+  const GainTuningOptions& opt = p.options();
+  const OptimizerResult& r = o.result;
+  ojson scenarios = ojson::array();
+  for (const TuningScenario& s : opt.scenarios)
+    scenarios.push_back({{"name", s.scenario.name}, {"weight", s.weight}});
+  const CostWeights& w = opt.weights;
+  const RobustOptions& ro = opt.robust;
+  ojson plants = ojson::array();
+  for (const PlantSample& s : p.plants()) plants.push_back(describe(s));
+  const bool uses_gradient = o.optimizer.backend != Backend::kNlopt ||
+                             o.optimizer.algorithm.rfind("LD_", 0) == 0 ||
+                             o.optimizer.algorithm.rfind("GD_", 0) == 0;
+  ojson constraints = ojson::array();
+  for (size_t k = 0; k < opt.constraints.size(); ++k) {
+    const ConstraintSpec& c = opt.constraints[k];
+    const double v = k < r.best_constraints.size() ? r.best_constraints[k] : 0.0;
+    constraints.push_back({{"name", c.name},
+                           {"sense", c.at_most ? "<=" : ">="},
+                           {"bound", c.bound},
+                           {"value", v},
+                           {"met", constraint_violation(c, v) <= 1e-6}});
+  }
+  ojson history = ojson::array();
+  for (const HistoryEntry& h : r.history) history.push_back({h.evaluation, h.cost, h.best_so_far});
+  ojson free = ojson::array();
+  for (const std::string& f : p.free_names()) free.push_back(f);
+  const ControllerKind kind = opt.base.controller.kind;
+  return {{"schema", kTuneSchema},
+          {"controller", controller_name(kind)},
+          {"law", law_name(kind, ScenarioKind::kQuadrotor)},
+          {"scenarios", scenarios},
+          {"optimizer", o.optimizer.name()},
+          {"seed", o.optimizer.seed},
+          {"threads", o.threads},
+          {"evaluations", r.evaluations},
+          {"elapsed_s", r.elapsed_s},
+          {"termination", {{"reason", termination_name(r.termination)}, {"message", r.message}}},
+          {"gradient", !uses_gradient       ? "none"
+                       : p.exact_gradient() ? "jet"
+                                            : "central-difference"},
+          {"free", free},
+          {"objective",
+           {{"weights",
+             {{"position_itae", w.position_itae},
+              {"position_ise", w.position_ise},
+              {"position_iae", w.position_iae},
+              {"yaw_itae", w.yaw_itae},
+              {"yaw_ise", w.yaw_ise},
+              {"yaw_iae", w.yaw_iae},
+              {"effort", w.effort},
+              {"saturation", w.saturation},
+              {"max_tilt_deg", w.max_tilt_deg},
+              {"failure_penalty", w.failure_penalty}}},
+            {"robust",
+             {{"samples", ro.samples},
+              {"seed", ro.seed},
+              {"mass", ro.mass},
+              {"inertia", ro.inertia},
+              {"drag", ro.drag},
+              {"lift", ro.lift},
+              {"rotor", ro.rotor},
+              {"weak_motor", ro.weak_motor},
+              {"aggregate", ro.aggregate == RobustAggregate::kMean ? "mean" : "worst"}}},
+            {"plants", plants}}},
+          {"initial",
+           {{"gains", gains_to_json(p.start_gains())},
+            {"cost", o.initial.cost},
+            {"metrics", flights(p, o.initial_runs)},
+            {"robust", cases_json(p, o.initial)}}},
+          {"best",
+           {{"gains", gains_to_json(p.gains_at(r.best_x.data()))},
+            {"cost", r.best_cost},
+            {"feasible", r.feasible},
+            {"metrics", flights(p, o.best_runs)},
+            {"margins", nullptr},
+            {"robust", cases_json(p, o.best)}}},
+          {"constraints", constraints},
+          {"history", history}};
+}
+
+}  // namespace quadtune

@@ -1,0 +1,176 @@
+// Issue 4: quadtune-tune as a user runs it — the default run, bad input, SIGINT, threads.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+
+using namespace quadtune::testing;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kTune = QUADTUNE_TUNE_BINARY;
+const std::string kSim = QUADTUNE_SIM_BINARY;
+}  // namespace
+
+TEST_CASE("quadtune-tune with no arguments cuts J by 30 % or more and the gains fly helix",
+          "[cli][tune]") {
+  const fs::path dir = scratch_dir("tune-default");
+  const CommandResult r = run_command(kTune, "", dir);  // the report goes to stdout
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["schema"] == "quadtune.tune/1");
+  CHECK(j["controller"] == "pid");
+  CHECK(j["optimizer"] == "nlopt:LN_BOBYQA");
+  CHECK(j["scenarios"][0]["name"] == "aerodrome");
+  const double j0 = j["initial"]["cost"], j1 = j["best"]["cost"];
+  INFO("J " << j0 << " -> " << j1);
+  CHECK(j1 <= 0.7 * j0);  // issue 4: at least 30 % below Table 3.3
+  // The start is Table 3.3 and its J is what the sim's metrics give (ITAE 6150 m s² → 4.92 m).
+  CHECK(j["initial"]["gains"]["U3.kd"] == 4.0);
+  const double itae0 = j["initial"]["metrics"]["aerodrome"]["metrics"]["position"]["itae"];
+  CHECK(itae0 == Approx(6150.0).epsilon(2e-3));
+  CHECK(j["best"]["metrics"]["aerodrome"]["failed"] == false);
+  CHECK(j["evaluations"] == j["history"].size());
+  double best = j0;
+  for (const auto& h : j["history"]) {
+    CHECK(h[2].get<double>() <= best);  // best so far never rises
+    best = h[2];
+  }
+  CHECK(best == j1);
+  // The tune report is a --gains for quadtune-sim: the tuned PID flies helix without failure,
+  // and flies aerodrome as the report says.
+  write_text(dir / "t.json", r.out);
+  CommandResult s = run_command(kSim, "--gains t.json --scenario helix --out h.json", dir);
+  REQUIRE(s.exit_code == 0);
+  CHECK(nlohmann::json::parse(read_text(dir / "h.json"))["failed"] == false);
+  s = run_command(kSim, "--gains t.json --out a.json", dir);
+  REQUIRE(s.exit_code == 0);
+  const auto a = nlohmann::json::parse(read_text(dir / "a.json"));
+  CHECK(a["metrics"]["position"]["itae"].get<double>() ==
+        Approx(j["best"]["metrics"]["aerodrome"]["metrics"]["position"]["itae"].get<double>())
+            .epsilon(1e-12));
+}
+
+TEST_CASE("quadtune-tune writes the best gains as a config fragment other tools accept",
+          "[cli][tune]") {
+  const fs::path dir = scratch_dir("tune-fragment");
+  const CommandResult r = run_command(
+      kTune, "--free x.kp,x.kd --free y.kp --max-evals 30 --out t.json --gains-out g.json", dir);
+  REQUIRE(r.exit_code == 0);
+  const auto t = nlohmann::json::parse(read_text(dir / "t.json"));
+  const auto g = nlohmann::json::parse(read_text(dir / "g.json"));
+  CHECK(t["free"] == nlohmann::json({"x.kp", "x.kd", "y.kp"}));
+  CHECK(g["gains"] == t["best"]["gains"]);
+  CHECK(g["gains"]["U1.kp"] == 18.0);  // not free: stays at Table 3.3
+  CHECK(t["evaluations"].get<int>() <= 30);
+  CHECK(run_command(kSim, "--config g.json --out s1.json", dir).exit_code == 0);
+  CHECK(run_command(kSim, "--gains g.json --out s2.json", dir).exit_code == 0);
+  CHECK(read_text(dir / "s1.json") == read_text(dir / "s2.json"));
+}
+
+TEST_CASE("quadtune-tune gives the same result on 1 and 2 threads", "[cli][tune][threads]") {
+  const fs::path dir = scratch_dir("tune-threads");
+  const std::string args =
+      "--scenario helix --free x.kp,x.kd,U3.kp --samples 3 --seed 5 --max-evals 20 --out ";
+  REQUIRE(run_command(kTune, args + "one.json --threads 1", dir).exit_code == 0);
+  REQUIRE(run_command(kTune, args + "two.json --threads 2", dir).exit_code == 0);
+  auto one = nlohmann::json::parse(read_text(dir / "one.json"));
+  auto two = nlohmann::json::parse(read_text(dir / "two.json"));
+  CHECK(one["threads"] == 1);
+  CHECK(two["threads"] == 2);
+  CHECK(one["best"]["gains"] == two["best"]["gains"]);
+  CHECK(one["history"] == two["history"]);
+  CHECK(one["best"]["robust"] == two["best"]["robust"]);
+  // Robust mode reports the worst case over its 1 + 3 plants.
+  const auto& cases = one["best"]["robust"]["cases"];
+  REQUIRE(cases.size() == 4);
+  double worst = 0.0;
+  for (const auto& c : cases) worst = std::max(worst, c["cost"].get<double>());
+  CHECK(one["best"]["robust"]["scenario_worst"][0] == worst);
+  CHECK(one["objective"]["plants"].size() == 4);
+}
+
+TEST_CASE("quadtune-tune honours a constraint and reports it", "[cli][tune]") {
+  const fs::path dir = scratch_dir("tune-constraint");
+  const CommandResult r =
+      run_command(kTune,
+                  "--optimizer nlopt:LN_COBYLA --free x.kp,x.kd,y.kp,y.kd --max-evals 150 "
+                  "--constraint 'max_tilt_deg<=15' --out t.json",
+                  dir);
+  REQUIRE(r.exit_code == 0);
+  const auto t = nlohmann::json::parse(read_text(dir / "t.json"));
+  REQUIRE(t["constraints"].size() == 1);
+  const auto& c = t["constraints"][0];
+  CHECK(c["name"] == "max_tilt_deg");
+  CHECK(c["sense"] == "<=");
+  CHECK(c["met"] == true);
+  // Table 3.3 peaks at 12.1° on aerodrome and the unconstrained optimum leans harder, so the
+  // bound is active at the end: met, and close.
+  CHECK(c["value"].get<double>() <= 15.0 + 1e-6);
+  CHECK(c["value"].get<double>() >= 14.0);
+  // ... and the value is the peak tilt quadtune-sim measures for those gains.
+  CHECK(c["value"].get<double>() ==
+        Approx(t["best"]["metrics"]["aerodrome"]["metrics"]["max_tilt_deg"].get<double>())
+            .epsilon(1e-9));
+  CHECK(t["best"]["cost"].get<double>() < t["initial"]["cost"].get<double>());
+}
+
+TEST_CASE("quadtune-tune refuses bad input with exit 2 and writes nothing", "[cli][tune]") {
+  const fs::path dir = scratch_dir("tune-bad");
+  write_text(dir / "unknown.json", R"({"tuning": {"optimiser": "ceres"}})");
+  write_text(dir / "bounds.json", R"({"tuning": {"bounds": {"x.kp": [1, 0]}}})");
+  write_text(dir / "outside.json", R"({"tuning": {"bounds": {"x.kp": [0.5, 1]}}})");
+  write_text(dir / "free.json", R"({"tuning": {"free": "x.kp"}})");
+  write_text(dir / "mass.json", R"({"tuning": {"robust": {"mass": 1.2}}})");
+  write_text(dir / "broken.json", R"({"tuning": {)");
+  struct Case {
+    std::string args, message;
+  };
+  const Case cases[] = {
+      {"--optimizer nlopt:LN_NOPE", "unknown NLopt algorithm \"LN_NOPE\""},
+      {"--optimizer scipy", "unknown optimizer \"scipy\""},
+      {"--free x.kp,x.nope", "no gain named \"x.nope\""},
+      {"--constraint 'tilt<=3'", "unknown quantity \"tilt\""},
+      {"--constraint 'max_tilt_deg<=abc'", "is not a finite number"},
+      {"--constraint 'max_tilt_deg<=30'", "takes no constraints"},
+      {"--optimizer ceres --constraint 'max_tilt_deg<=30'", "ceres handles bounds only"},
+      {"--scenario mrac-sine", "single-state example"},
+      {"--aggregate median", "expected mean or worst"},
+      {"--weak-motor 1.5", "expected a fraction in [0, 1)"},
+      {"--controller lqr", "unknown controller \"lqr\""},
+      {"--config unknown.json", "unknown.json: /tuning/optimiser: unknown key"},
+      {"--config bounds.json", "bounds.json: /tuning/bounds/x.kp: lower bound above upper"},
+      {"--config outside.json", "lies outside its bounds"},
+      {"--config free.json", "free.json: /tuning/free: expected an array of strings"},
+      {"--config mass.json", "mass.json: /tuning/robust/mass: expected a fraction in [0, 1)"},
+      {"--config broken.json", "broken.json"},
+      {"--samples -2", "--samples"},
+  };
+  for (const Case& c : cases) {
+    const CommandResult r = run_command(kTune, c.args + " --out o.json --gains-out g.json", dir);
+    INFO(c.args << " -> " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(c.message) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one message
+    CHECK_FALSE(fs::exists(dir / "o.json"));
+    CHECK_FALSE(fs::exists(dir / "g.json"));
+  }
+}
+
+TEST_CASE("quadtune-tune on SIGINT writes the best so far and exits 130", "[cli][tune]") {
+  const fs::path dir = scratch_dir("tune-sigint");
+  const std::string cmd = "cd '" + dir.string() + "' && ('" + kTune +
+                          "' --max-evals 100000 --optimizer nlopt:GN_CRS2_LM --out t.json"
+                          " --gains-out g.json 2>err.txt & pid=$!; sleep 2; kill -INT $pid;"
+                          " wait $pid; echo $? > rc.txt)";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  CHECK(read_text(dir / "rc.txt") == "130\n");
+  REQUIRE(fs::exists(dir / "t.json"));
+  REQUIRE(fs::exists(dir / "g.json"));
+  const auto t = nlohmann::json::parse(read_text(dir / "t.json"));
+  CHECK(t["termination"]["reason"] == "interrupted");
+  CHECK(t["evaluations"].get<int>() > 1);
+  CHECK(t["evaluations"].get<int>() < 100000);
+  CHECK(t["best"]["cost"].get<double>() <= t["initial"]["cost"].get<double>());
+  CHECK(nlohmann::json::parse(read_text(dir / "g.json"))["gains"] == t["best"]["gains"]);
+}

@@ -1,0 +1,43 @@
+// Options every tool reads the same way: the controller, scenarios given by name or file, and
+// gains from the config and from --gains (a gains object, a config fragment or a tune report).
+#pragma once
+
+#include <string>
+
+#include "quadtune/io/config.hpp"
+#include "quadtune/io/files.hpp"
+
+namespace quadtune::tools {
+
+// A built-in scenario name, or a scenario JSON file (ends in .json).
+inline Scenario scenario_argument(const std::string& s) {
+  const bool is_file = s.size() > 5 && s.substr(s.size() - 5) == ".json";
+  return is_file ? parse_scenario(read_json_file(s), s, "")
+                 : parse_scenario(nlohmann::json(s), "--scenario", "");
+}
+
+// --controller NAME onto m (empty: keep the config's).
+inline void select_controller(const std::string& name, Mission& m) {
+  if (!name.empty() && !parse_controller_name(name, &m.controller.kind))
+    throw InputError("--controller: unknown controller \"" + name +
+                     "\" (expected pid, backstepping or adaptive)");
+}
+
+// The config's gains, then those of --gains FILE over them. Read once controller and scenario
+// are final: gain names depend on both.
+inline void load_gains(const Config& cfg, const std::string& config_path,
+                       const std::string& gains_path, Mission& m) {
+  m.gains = cfg.gains_json.is_null() ? decltype(m.gains){}
+                                     : parse_gains(cfg.gains_json, config_path, m.controller.kind,
+                                                   m.scenario.kind, "/gains");
+  if (gains_path.empty()) return;
+  for (auto& g :
+       parse_gains(read_json_file(gains_path), gains_path, m.controller.kind, m.scenario.kind)) {
+    bool replaced = false;
+    for (auto& existing : m.gains)
+      if (existing.first == g.first) existing.second = g.second, replaced = true;
+    if (!replaced) m.gains.push_back(g);
+  }
+}
+
+}  // namespace quadtune::tools

@@ -1,0 +1,202 @@
+// quadtune-tune: tunes the free gains of a controller on one or more scenarios, optionally
+// robust over sampled plants and under constraints → tune report JSON (and the best gains as a
+// config fragment). With no arguments: the thesis PID on `aerodrome` with nlopt:LN_BOBYQA.
+#include <omp.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../common/mission_args.hpp"
+#include "../common/progress_line.hpp"
+#include "../common/tool_main.hpp"
+#include "quadtune/io/tune_config.hpp"
+#include "quadtune/io/tune_report.hpp"
+
+using namespace quadtune;
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+// First SIGINT: stop the optimizer and write the best so far; a second one leaves at once.
+void on_interrupt(int) {
+  if (g_interrupted.exchange(true)) ::_exit(tools::kExitInterrupted);
+}
+
+std::vector<std::string> split_commas(const std::vector<std::string>& items) {
+  std::vector<std::string> out;
+  for (const std::string& item : items) {
+    std::stringstream ss(item);
+    for (std::string part; std::getline(ss, part, ',');)
+      if (!part.empty()) out.push_back(part);
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "quadtune-tune: tune a controller's gains in simulation (NLopt, Ceres or Ipopt).\n"
+      "With no arguments it tunes the thesis PID on `aerodrome` with nlopt:LN_BOBYQA.",
+      "quadtune-tune"};
+  std::string config_path, controller, gains_path, out_path, gains_out, optimizer, aggregate;
+  std::vector<std::string> scenarios, free, constraints;
+  int threads = omp_get_max_threads(), max_evals = 0, samples = -1;
+  double max_time = -1.0;
+  unsigned long seed = 0;
+  bool progress = false;
+  double mass = -1, inertia = -1, drag = -1, lift = -1, rotor = -1, weak_motor = -1;
+  app.add_option("--config", config_path, "configuration JSON (vehicle, controller, tuning, ...)");
+  app.add_option("--controller", controller, "pid | backstepping | adaptive");
+  app.add_option("--scenario", scenarios, "scenario name or JSON file; repeat for several");
+  app.add_option("--gains", gains_path, "starting gains: a gains object or a tune report");
+  app.add_option("--out", out_path, "write the tune report here (default: stdout)");
+  app.add_option("--gains-out", gains_out, "write the best gains here as a config fragment");
+  app.add_option("--optimizer", optimizer,
+                 "nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA, nlopt:GN_CRS2_LM, nlopt:LD_SLSQP), "
+                 "ceres or ipopt");
+  app.add_option("--max-evals", max_evals, "evaluation budget (default 400)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-time", max_time, "wall-clock budget [s] (default: none)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--free", free, "gains the tuner may move (comma-separated or repeated)");
+  app.add_option("--constraint", constraints,
+                 "e.g. max_tilt_deg<=30 or saturation_fraction<=0.05 (repeatable)");
+  app.add_option("--threads", threads, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
+  auto* seed_opt = app.add_option("--seed", seed, "seed of the plant samples and of NLopt");
+  app.add_option("--samples", samples, "robust tuning: sampled plants besides the nominal one")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--aggregate", aggregate, "robust tuning: mean | worst over the plants");
+  app.add_option("--mass", mass, "robust spread of the mass (default 0.2 = ±20 %)");
+  app.add_option("--inertia", inertia, "robust spread of Ix, Iy, Iz (default 0.2)");
+  app.add_option("--drag", drag, "robust spread of Kfax ... Kfdz (default 0.3)");
+  app.add_option("--lift", lift, "robust spread of the lift coefficient (default 0.1)");
+  app.add_option("--rotor", rotor, "robust spread of C_D and the motor gain b (default 0.1)");
+  app.add_option("--weak-motor", weak_motor,
+                 "robust: one motor per sample delivers 1 − this of its voltage (default 0)");
+  app.add_flag("--progress", progress, "show the progress line even when stderr is no terminal");
+  app.footer(
+      "The cost J is the weighted sum over scenarios of time-averaged ITAE, ISE, IAE of position\n"
+      "and yaw error, effort, saturation and peak tilt (see README). Exit codes: 0 ok, 1 internal\n"
+      "error, 2 bad input (nothing written), 130 interrupted (the best so far is written).");
+
+  return tools::run_tool(app, argc, argv, [&]() -> int {
+    Config cfg = config_path.empty() ? default_config()
+                                     : parse_config(read_json_file(config_path), config_path);
+    Mission& m = cfg.mission;
+    tools::select_controller(controller, m);
+    std::vector<Scenario> list = cfg.scenarios;
+    if (!scenarios.empty()) {
+      list.clear();
+      for (const std::string& s : scenarios) list.push_back(tools::scenario_argument(s));
+    }
+    for (const Scenario& s : list)
+      if (s.kind != ScenarioKind::kQuadrotor)
+        throw InputError("--scenario: \"" + s.name +
+                         "\" is a single-state example; quadtune-tune tunes quadrotor controllers");
+    m.scenario = list.front();
+    tools::load_gains(cfg, config_path, gains_path, m);
+
+    TuningSettings settings;
+    settings.problem.base = m;
+    for (const Scenario& s : list) settings.problem.scenarios.push_back({s, 1.0});
+    if (!cfg.tuning.is_null()) parse_tuning(cfg.tuning, config_path, "/tuning", &settings);
+    GainTuningOptions& problem = settings.problem;
+    OptimizerOptions& opt = settings.optimizer;
+    std::string why;
+    if (!optimizer.empty() && !parse_optimizer(optimizer, &opt, &why))
+      throw InputError("--optimizer: " + why);
+    if (max_evals > 0) opt.max_evaluations = max_evals;
+    if (max_time >= 0.0) opt.max_time_s = max_time;
+    if (!free.empty()) problem.free = split_commas(free);
+    if (seed_opt->count() > 0) opt.seed = problem.robust.seed = seed;
+    if (samples >= 0) problem.robust.samples = samples;
+    if (!aggregate.empty()) {
+      if (aggregate != "mean" && aggregate != "worst")
+        throw InputError("--aggregate: expected mean or worst, got \"" + aggregate + "\"");
+      problem.robust.aggregate =
+          aggregate == "mean" ? RobustAggregate::kMean : RobustAggregate::kWorst;
+    }
+    for (auto [flag, value, field] :
+         {std::tuple{"--mass", mass, &problem.robust.mass},
+          std::tuple{"--inertia", inertia, &problem.robust.inertia},
+          std::tuple{"--drag", drag, &problem.robust.drag},
+          std::tuple{"--lift", lift, &problem.robust.lift},
+          std::tuple{"--rotor", rotor, &problem.robust.rotor},
+          std::tuple{"--weak-motor", weak_motor, &problem.robust.weak_motor}}) {
+      if (value == -1) continue;
+      if (!(value >= 0.0 && value < 1.0))
+        throw InputError(std::string(flag) + ": expected a fraction in [0, 1)");
+      *field = value;
+    }
+    for (const std::string& text : constraints) {
+      ConstraintSpec c;
+      if (!parse_constraint(text, &c, &why)) throw InputError("--constraint: " + why);
+      problem.constraints.push_back(c);
+    }
+    if (!validate(problem, &why)) throw InputError("tuning: " + why);
+    GainProblem tuning(problem);
+    if (!check_compatible(opt, tuning, &why)) throw InputError("--optimizer: " + why);
+
+    omp_set_num_threads(threads);
+    std::signal(SIGINT, on_interrupt);
+    tools::ProgressLine line(progress);
+    double start_cost = 0.0;
+    RunControl control;
+    control.interrupt = &g_interrupted;
+    control.on_progress = [&](const Progress& p) {
+      if (p.evaluations == 1) start_cost = p.best_cost;
+      line.update(p.evaluations, p.max_evaluations, p.best_cost, start_cost, p.elapsed_s);
+    };
+    std::fprintf(
+        stderr,
+        "quadtune-tune: %s, %zu free gains, %zu scenario(s) x %zu plant(s), %s, %d thread(s)\n",
+        std::string(law_name(m.controller.kind, ScenarioKind::kQuadrotor)).c_str(),
+        tuning.free_names().size(), problem.scenarios.size(), tuning.plants().size(),
+        opt.name().c_str(), threads);
+    TuneOutcome outcome;
+    outcome.problem = &tuning;
+    outcome.optimizer = opt;
+    outcome.threads = threads;
+    outcome.result = optimize(tuning, opt, control);
+    line.finish();
+    // Verify: every case at the start and the best point, and each scenario flown by
+    // quadtune-sim's own path (run_mission) for the sim-style metrics.
+    const OptimizerResult& r = outcome.result;
+    const std::vector<double> z0 = tuning.start();
+    outcome.initial = tuning.evaluate(z0.data());
+    outcome.best = tuning.evaluate(r.best_x.data());
+    const NamedGains best = tuning.gains_at(r.best_x.data());
+    for (const TuningScenario& ts : problem.scenarios) {
+      Mission flown = m;
+      flown.scenario = ts.scenario;
+      outcome.initial_runs.push_back(run_mission(flown));
+      flown.gains.clear();
+      for (const GainSpec& g : best.specs()) flown.gains.emplace_back(g.name, g.value);
+      outcome.best_runs.push_back(run_mission(flown));
+    }
+    const std::string report = tune_report(outcome).dump(2) + "\n";
+    AtomicOutputs outputs;  // the report and the fragment appear together or not at all
+    if (!gains_out.empty())
+      outputs.add(gains_out, gains_fragment(m.controller.kind, best).dump(2) + "\n");
+    if (!out_path.empty()) outputs.add(out_path, report);
+    outputs.commit();
+    if (out_path.empty()) std::cout << report;
+    int failed = 0;
+    for (const QuadrotorRun& run : outcome.best_runs) failed += run.status.failed ? 1 : 0;
+    std::fprintf(stderr,
+                 "quadtune-tune: J %.6g -> %.6g (%.1f %% lower) in %d evaluations, %.2f s, %s; "
+                 "best gains fly %zu/%zu scenario(s)%s%s\n",
+                 r.start_cost, r.best_cost, 100.0 * (1.0 - r.best_cost / r.start_cost),
+                 r.evaluations, r.elapsed_s, termination_name(r.termination),
+                 outcome.best_runs.size() - failed, outcome.best_runs.size(),
+                 out_path.empty() ? "" : " -> ", out_path.c_str());
+    return r.termination == Termination::kInterrupted ? tools::kExitInterrupted : tools::kExitOk;
+  });
+}

@@ -49,7 +49,7 @@ void EvaluationRecorder::record(const double* x, double j) {
     best_violation_ = v;
     best_c_ = c_;
   }
-  history_.push_back({evaluations_, j, best_cost_});
+  history_.push_back({evaluations_, j, best_cost_, elapsed_s()});
   if (control_.on_progress)
     control_.on_progress({evaluations_, options_.max_evaluations, best_cost_, elapsed_s()});
 }

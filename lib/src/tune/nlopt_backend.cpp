@@ -1,6 +1,7 @@
 // NLopt back end: any algorithm by name; a global algorithm spends global_fraction of the
 // budget and the local algorithm polishes its best with the rest.
 #include <algorithm>
+#include <cmath>
 #include <nlopt.hpp>
 
 #include "backends.hpp"
@@ -109,6 +110,20 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
       global ? std::max(1, static_cast<int>(o.global_fraction * o.max_evaluations))
              : o.max_evaluations;
   std::string message = run_one(o.algorithm, p, o, rec, x, global_budget, &converged);
+  // A local search that converged on this rugged landscape (saturations, clamps) often improves
+  // again when restarted with a fresh trust region at its best point: restart while a run gains
+  // more than the tolerance and budget remains.
+  for (int restart = 1; !global && converged && !rec.should_stop() &&
+                        rec.remaining_evaluations() > 2 * p.dimension();
+       ++restart) {
+    const double before = rec.result(Termination::kConverged, "").best_cost;
+    x = rec.result(Termination::kConverged, "").best_x;
+    const std::string again =
+        run_one(o.algorithm, p, o, rec, x, rec.remaining_evaluations(), &converged);
+    const double after = rec.result(Termination::kConverged, "").best_cost;
+    message += "; restart " + std::to_string(restart) + ": " + again;
+    if (!(after < before - o.relative_tolerance * std::abs(before))) break;
+  }
   if (global && !rec.should_stop() && !o.local_algorithm.empty()) {
     // Polish the global search's best point (a constrained problem needs a constrained polish).
     std::string local = o.local_algorithm;

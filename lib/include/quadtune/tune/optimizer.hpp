@@ -57,6 +57,7 @@ struct HistoryEntry {
   int evaluation = 0;
   double cost = 0.0;
   double best_so_far = 0.0;
+  double elapsed_s = 0.0;  // wall time since the start of optimize()
 };
 
 enum class Termination {

@@ -139,3 +139,19 @@ TEST_CASE("The evaluation budget and an interrupt stop every back end", "[tune][
   CHECK(r.evaluations == 5);
   CHECK(r.best_cost <= r.start_cost);
 }
+
+TEST_CASE("A stochastic NLopt search with the same seed gives the same result", "[tune][backend]") {
+  auto run = [](unsigned long seed) {
+    Rosenbrock p;
+    OptimizerOptions o = options("nlopt:GN_CRS2_LM", 300);
+    o.seed = seed;
+    return optimize(p, o, RunControl{});
+  };
+  const OptimizerResult a = run(1), b = run(1), c = run(2);
+  CHECK(a.best_x == b.best_x);
+  CHECK(a.history.size() == b.history.size());
+  bool differs = a.history.size() != c.history.size();
+  for (size_t i = 0; !differs && i < a.history.size(); ++i)
+    differs = a.history[i].cost != c.history[i].cost;
+  CHECK(differs);  // and another seed searches elsewhere
+}

@@ -67,6 +67,7 @@ std::string run_one(const std::string& algorithm, TuningProblem& p, const Optimi
   for (unsigned i = 0; i < n; ++i) step[i] = std::max(1e-12, o.initial_step * (hi[i] - lo[i]));
   opt.set_initial_step(step);
   for (unsigned i = 0; i < n; ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
+  nlopt::srand(o.seed);  // stochastic algorithms: the same seed gives the same search
   double f = 0.0;
   *converged = false;
   try {

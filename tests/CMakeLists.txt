@@ -6,6 +6,7 @@ target_link_libraries(quadtune-tests PRIVATE quadtune Catch2::Catch2)
 target_compile_definitions(quadtune-tests PRIVATE
   QUADTUNE_SIM_BINARY="$<TARGET_FILE:quadtune-sim>"
   QUADTUNE_TUNE_BINARY="$<TARGET_FILE:quadtune-tune>"
+  QUADTUNE_LINEARIZE_BINARY="$<TARGET_FILE:quadtune-linearize>"
   QUADTUNE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-add_dependencies(quadtune-tests quadtune-sim quadtune-tune)
+add_dependencies(quadtune-tests quadtune-sim quadtune-tune quadtune-linearize)
 catch_discover_tests(quadtune-tests)

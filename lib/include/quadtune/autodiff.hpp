@@ -13,4 +13,8 @@ using LinearizationJet = ceres::Jet<double, kStateSize + kInputSize>;
 // Derivatives with respect to the 18 gains of the cascade PID: gradients of a mission cost.
 using PidGainJet = ceres::Jet<double, 18>;
 
+// Derivatives with respect to the closed loop of plant and PID: 16 states, 6 integrators and up
+// to 4 signals injected where loops are broken (linear/closed_loop_model.hpp).
+using ClosedLoopJet = ceres::Jet<double, 26>;
+
 }  // namespace quadtune

@@ -77,6 +77,24 @@ void CascadePidT<T>::reset(double, const QuadState<T>&) {
 }
 
 template <typename T>
+std::array<T, 6> CascadePidT<T>::integrals() const {
+  return {x_.integral(),    y_.integral(),     z_.integral(),
+          roll_.integral(), pitch_.integral(), yaw_.integral()};
+}
+
+template <typename T>
+void CascadePidT<T>::set_integrals(const std::array<T, 6>& v) {
+  PidAxisT<T>* axes[6] = {&x_, &y_, &z_, &roll_, &pitch_, &yaw_};
+  for (int i = 0; i < 6; ++i) axes[i]->set_integral(v[i]);
+}
+
+template <typename T>
+std::array<T, 6> CascadePidT<T>::integrated_errors() const {
+  return {x_.last_error(),    y_.last_error(),     z_.last_error(),
+          roll_.last_error(), pitch_.last_error(), yaw_.last_error()};
+}
+
+template <typename T>
 QuadInput<T> CascadePidT<T>::update(double t, const QuadState<T>& s, double dt) {
   const SignalSample psi_ref = ref_.psi.at(t);
   if (ref_.attitude_mode) {
@@ -84,8 +102,10 @@ QuadInput<T> CascadePidT<T>::update(double t, const QuadState<T>& s, double dt) 
     this->theta_d_ = T(ref_.theta.at(t).value);
   } else {
     const SignalSample xr = ref_.x.at(t), yr = ref_.y.at(t);  // (3.11a-b)
-    const T ux = x_.update(T(xr.value) - s[idx::x], T(xr.rate) - s[idx::vx], dt);
-    const T uy = y_.update(T(yr.value) - s[idx::y], T(yr.rate) - s[idx::vy], dt);
+    const T ux =
+        this->pass(LoopPoint::kUx, x_.update(T(xr.value) - s[idx::x], T(xr.rate) - s[idx::vx], dt));
+    const T uy =
+        this->pass(LoopPoint::kUy, y_.update(T(yr.value) - s[idx::y], T(yr.rate) - s[idx::vy], dt));
     const TiltCommandT<T> tilt =
         attitude_from_thrust_direction(ux, uy, psi_ref.value, sin_max_tilt_);
     this->phi_d_ = tilt.phi_rad;
@@ -109,15 +129,19 @@ QuadInput<T> CascadePidT<T>::update(double t, const QuadState<T>& s, double dt) 
       u.U1 = (weight + u1_pid) / cos_tilt;
       break;
   }
+  u.U1 = this->pass(LoopPoint::kU1, u.U1);
   const Eigen::Matrix<T, 3, 1> eta_dot = trig.euler_rates(s[idx::p], s[idx::q], s[idx::r]);
-  u.U2 = roll_.update(this->phi_d_ - s[idx::phi], -eta_dot[0], dt);       // (3.10a)
-  u.U3 = pitch_.update(this->theta_d_ - s[idx::theta], -eta_dot[1], dt);  // (3.10b)
-  u.U4 = yaw_.update(wrap_angle(T(T(psi_ref.value) - s[idx::psi])), T(psi_ref.rate) - eta_dot[2],
-                     dt);  // (3.10c)
+  u.U2 = this->pass(LoopPoint::kU2,
+                    roll_.update(this->phi_d_ - s[idx::phi], -eta_dot[0], dt));  // (3.10a)
+  u.U3 = this->pass(LoopPoint::kU3,
+                    pitch_.update(this->theta_d_ - s[idx::theta], -eta_dot[1], dt));  // (3.10b)
+  u.U4 = this->pass(LoopPoint::kU4, yaw_.update(wrap_angle(T(T(psi_ref.value) - s[idx::psi])),
+                                                T(psi_ref.rate) - eta_dot[2], dt));  // (3.10c)
   return this->drive_rotors(s);
 }
 
 template class CascadePidT<double>;
 template class CascadePidT<PidGainJet>;
+template class CascadePidT<ClosedLoopJet>;
 
 }  // namespace quadtune

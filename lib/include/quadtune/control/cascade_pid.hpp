@@ -52,6 +52,14 @@ class CascadePidT : public QuadrotorControllerBaseT<T> {
   // Plant input (voltages) for state x at time t; dt is the controller period [s].
   QuadInput<T> update(double t, const QuadState<T>& x, double dt);
 
+  // Linearization (linear/closed_loop_model.hpp): the six integrators x, y, U1 … U4 as states,
+  // and the errors they integrate at the last update (their time derivatives). update() with
+  // dt = 0 gives the output at the integrators' current values.
+  static constexpr int kIntegrators = 6;
+  std::array<T, kIntegrators> integrals() const;
+  void set_integrals(const std::array<T, kIntegrators>& v);
+  std::array<T, kIntegrators> integrated_errors() const;
+
  private:
   VehicleParams v_;
   const QuadReference& ref_;

@@ -34,6 +34,7 @@ class PidAxisT {
   // Output for error e and error rate e_rate over the controller period dt [s], clamped.
   T update(const T& e, const T& e_rate, double dt) {
     using std::isfinite;
+    last_error_ = e;
     const T unsat = g_.kp * e + g_.kd * e_rate;
     // The integral runs even at ki = 0: its output share is then 0, and a Jet still gets the
     // derivative with respect to ki.
@@ -48,11 +49,15 @@ class PidAxisT {
   }
 
   const T& integral() const { return integral_; }
+  // Linearization: the integrator as a state, and the error it integrates (its derivative).
+  void set_integral(const T& v) { integral_ = v; }
+  const T& last_error() const { return last_error_; }
 
  private:
   PidGainsT<T> g_;
   double lower_ = -1e300, upper_ = 1e300;
   T integral_{0.0};
+  T last_error_{0.0};
 };
 using PidAxis = PidAxisT<double>;
 

@@ -4,13 +4,29 @@
 //   QuadInput<double> update(double t, const QuadState<double>& x, double period_s);
 #pragma once
 
+#include <array>
+
 #include "quadtune/control/rotor_drive.hpp"
 
 namespace quadtune {
 
+// Points where a loop can be broken for margins (SPEC §6): the virtual inputs U1 … U4 and the
+// outer loops' thrust-direction outputs ux, uy.
+enum class LoopPoint { kU1 = 0, kU2, kU3, kU4, kUx, kUy };
+inline constexpr int kLoopPoints = 6;
+
 template <typename T>
 class QuadrotorControllerBaseT {
  public:
+  // Breaks the loop at p: the plant side receives `injected` there, and loop_signal(p) keeps
+  // what the controller computed (linear/closed_loop_model.hpp). Several points may be open.
+  void break_loop(LoopPoint p, const T& injected) {
+    open_ |= 1u << static_cast<int>(p);
+    injected_[static_cast<int>(p)] = injected;
+  }
+  void close_loops() { open_ = 0; }
+  const T& loop_signal(LoopPoint p) const { return signal_[static_cast<int>(p)]; }
+
   bool allocation_limited() const { return drive_.allocation_limited(); }
   const VirtualInputs<T>& virtual_inputs() const { return u_; }
   const T& desired_roll() const { return phi_d_; }     // [rad]
@@ -23,9 +39,19 @@ class QuadrotorControllerBaseT {
   // Allocates the current virtual inputs u_ and returns the plant input.
   QuadInput<T> drive_rotors(const QuadState<T>& x) { return drive_.command(u_, x); }
 
+  // The value that goes on from point p: the controller's own, or the injection if p is open.
+  T pass(LoopPoint p, const T& own) {
+    const int k = static_cast<int>(p);
+    if (!(open_ & (1u << k))) return own;
+    signal_[k] = own;
+    return injected_[k];
+  }
+
   RotorDriveT<T> drive_;
   VirtualInputs<T> u_;
   T phi_d_{0.0}, theta_d_{0.0};
+  unsigned open_ = 0;  // bit k: LoopPoint k is open
+  std::array<T, kLoopPoints> injected_{}, signal_{};
 };
 using QuadrotorControllerBase = QuadrotorControllerBaseT<double>;
 

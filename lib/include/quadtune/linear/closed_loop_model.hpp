@@ -1,0 +1,45 @@
+// The closed loop of plant, rotor-speed loop and cascade PID linearized about hover, with loops
+// broken where asked (SPEC §6). States: the 16 plant states, then the PID's six integrators
+// ∫e of x, y, z (U1), roll (U2), pitch (U3), yaw (U4). For each open point k there is an input
+// d_k (what the plant side receives there, as a deviation from trim) and an output y_k (what the
+// controller computed there). The loop transfer at k with the others closed is
+// L(s) = −(C (sI − A)⁻¹ B + D) of the model opened at k alone (loop_transfer()).
+//
+// The Jacobians are exact (ceres::Jet through plant, allocation, rotor loop and PID). The PID
+// runs every dt, zero-order hold; the model is its continuous-time limit (ξ̇ = e).
+//
+//   ClosedLoopModel m = pid_closed_loop(thesis_vehicle(), plant, CascadePid::default_gains(),
+//                                       {}, HoverPoint{}, {LoopPoint::kU2});
+//   StateSpace L = loop_transfer(m);              // roll loop broken at U2
+#pragma once
+
+#include <string_view>
+#include <vector>
+
+#include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/linear/hover_model.hpp"
+
+namespace quadtune {
+
+struct ClosedLoopModel {
+  HoverTrim trim;
+  StateSpace sys;
+  std::vector<LoopPoint> open;
+  double equilibrium_residual = 0.0;  // max |ẋ| at trim with the loops closed
+};
+
+// Loop names of the margins report: z (U1), roll (U2), pitch (U3), yaw (U4), x (ux), y (uy).
+std::string_view loop_name(LoopPoint p);
+std::string_view break_point_name(LoopPoint p);  // "U1" … "U4", "ux", "uy"
+inline constexpr LoopPoint kAllLoopPoints[kLoopPoints] = {
+    LoopPoint::kU1, LoopPoint::kU2, LoopPoint::kU3, LoopPoint::kU4, LoopPoint::kUx, LoopPoint::kUy};
+
+// `nominal` is the controller's model, `plant` the flown one.
+ClosedLoopModel pid_closed_loop(const VehicleParams& nominal, const QuadrotorPlant& plant,
+                                const NamedGains& gains, const CascadePidOptions& options,
+                                const HoverPoint& at, const std::vector<LoopPoint>& open);
+
+// −(the model's map from injections to returned signals): L(s) for negative feedback 1/(1 + L).
+StateSpace loop_transfer(const ClosedLoopModel& m);
+
+}  // namespace quadtune

@@ -1,0 +1,193 @@
+// Issue 5: linear models about hover against the physics, against central differences of the
+// nonlinear model, and against the nonlinear simulation.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "quadtune/linear/loop_analysis.hpp"
+#include "quadtune/sim/closed_loop.hpp"
+
+using namespace quadtune;
+
+namespace {
+
+const VehicleParams kV = thesis_vehicle();
+
+// The closed loop of plant + PID as a double function of (x, ξ) (the oracle for the Jet
+// Jacobian): dt = 0 output at the integrators, ξ̇ = the integrated errors.
+Eigen::VectorXd closed_loop_rate(const Eigen::VectorXd& X, const NamedGains& g) {
+  QuadReference ref;
+  const QuadrotorPlant plant = QuadrotorPlant::nominal(kV);
+  CascadePid pid(kV, ref, g);
+  std::array<double, 6> xi{};
+  for (int i = 0; i < 6; ++i) xi[i] = X[16 + i];
+  pid.set_integrals(xi);
+  const QuadState<double> x = X.head<16>();
+  const QuadInput<double> u = pid.update(0.0, x, 0.0);
+  Eigen::VectorXd out(22);
+  out.head<16>() = plant.derivative(0.0, x, u);
+  const auto e = pid.integrated_errors();
+  for (int i = 0; i < 6; ++i) out[16 + i] = e[i];
+  return out;
+}
+
+// Table 3.3 with every ki non-zero, so that all six integrators are states.
+NamedGains all_integrators() {
+  NamedGains g = CascadePid::default_gains();
+  for (const char* n : {"x.ki", "y.ki", "U2.ki", "U3.ki", "U4.ki"}) g.set(n, 0.01);
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("Hover Jacobians are the physics of SPEC §2", "[linear]") {
+  const QuadrotorPlant plant = QuadrotorPlant::nominal(kV);
+  const OpenLoopModel m = open_loop_model(plant, HoverPoint{1.0, 2.0, 5.0, 0.0});
+  const Eigen::MatrixXd& A = m.sys.A;
+  CHECK(m.equilibrium_residual < 1e-9);
+  CHECK(A.rows() == 16);
+  // ẍ = (cφ sθ cψ + sφ sψ) U1/m, ÿ = (cφ sθ sψ − sφ cψ) U1/m with U1 = m g at hover, ψ = 0.
+  CHECK(A(idx::vx, idx::theta) == Approx(kGravity).epsilon(1e-12));
+  CHECK(A(idx::vy, idx::phi) == Approx(-kGravity).epsilon(1e-12));
+  CHECK(A(idx::vx, idx::phi) == Approx(0.0).margin(1e-12));
+  // Position drag −Kfd v/m: zero at rest; the rotor: ∂ω̇/∂ω = −(β1 + 2 β2 ωh) = −1/τ with
+  // τ = 91 ms at hover (SPEC §3), ∂ω̇/∂V = b.
+  const double tau = 1.0 / (kV.motor.beta1 + 2.0 * kV.motor.beta2 * m.trim.rotor_speed_rad_s);
+  CHECK(A(idx::w1, idx::w1) == Approx(-1.0 / tau).epsilon(1e-12));
+  CHECK(tau == Approx(0.091).epsilon(1e-2));
+  CHECK(m.sys.B(idx::w1 + 1, 1) == Approx(kV.motor.b).epsilon(1e-12));
+  // At ψ = π/2 the roles of φ and θ swap: ẍ = sφ U1/m.
+  const OpenLoopModel turned = open_loop_model(plant, HoverPoint{0, 0, 0, 1.5707963267948966});
+  CHECK(turned.sys.A(idx::vx, idx::phi) == Approx(kGravity).epsilon(1e-9));
+  // Ideal rotors, inputs ω: ∂ṗ/∂ω3 = d ∂U2/∂ω3 / Ix = 2 d Kp ωh / Ix (U2 = Kp(ω3² − ω1²)), and
+  // ∂v̇z/∂ωi = 2 Kp ωh / m.
+  const OpenLoopModel ideal = open_loop_model(plant, HoverPoint{}, true);
+  REQUIRE(ideal.sys.A.rows() == 12);
+  const double wh = ideal.trim.rotor_speed_rad_s;
+  const double dU2 = 2.0 * kV.lift_coefficient * wh;
+  CHECK(ideal.sys.B(idx::p, 2) == Approx(kV.arm_length * dU2 / kV.Ix).epsilon(1e-12));
+  CHECK(ideal.sys.B(idx::p, 0) == Approx(-kV.arm_length * dU2 / kV.Ix).epsilon(1e-12));
+  CHECK(ideal.sys.B(idx::vz, 3) == Approx(dU2 / kV.mass).epsilon(1e-12));
+}
+
+TEST_CASE("The closed-loop Jacobian equals central differences of the nonlinear loop",
+          "[linear][autodiff]") {
+  const NamedGains g = all_integrators();
+  const ClosedLoopModel m =
+      pid_closed_loop(kV, QuadrotorPlant::nominal(kV), g, {}, HoverPoint{}, {});
+  REQUIRE(m.sys.A.rows() == 22);
+  CHECK(m.equilibrium_residual < 1e-9);
+  Eigen::VectorXd X0 = Eigen::VectorXd::Zero(22);
+  X0.head<16>() = m.trim.state;
+  double worst = 0.0;
+  for (int c = 0; c < 22; ++c) {
+    const double h = 1e-6 * std::max(1.0, std::abs(X0[c]));
+    Eigen::VectorXd up = X0, down = X0;
+    up[c] += h;
+    down[c] -= h;
+    const Eigen::VectorXd fd = (closed_loop_rate(up, g) - closed_loop_rate(down, g)) / (2 * h);
+    for (int r = 0; r < 22; ++r) {
+      const double scale = std::max(1.0, std::abs(fd[r]));
+      worst = std::max(worst, std::abs(m.sys.A(r, c) - fd[r]) / scale);
+    }
+  }
+  INFO("worst scaled difference " << worst);
+  CHECK(worst < 1e-6);
+  // Integrators with ki = 0 act on nothing and are left out: Table 3.3 has one (U1.ki = 8).
+  const ClosedLoopModel table = pid_closed_loop(kV, QuadrotorPlant::nominal(kV),
+                                                CascadePid::default_gains(), {}, HoverPoint{}, {});
+  CHECK(table.sys.A.rows() == 17);
+  CHECK(table.sys.state_names.back() == "int_z");
+}
+
+TEST_CASE("Table 3.3's x loop grows slowly, as SPEC §4.1 says, at the rate the eigenvalues give",
+          "[linear][pid]") {
+  const LoopAnalysis a =
+      analyze_pid(kV, QuadrotorPlant::nominal(kV), CascadePid::default_gains(), {}, HoverPoint{});
+  REQUIRE_FALSE(a.stable);
+  const std::complex<double> l = a.eigenvalues.front();  // largest real part
+  INFO("least stable eigenvalue " << l);
+  CHECK(l.real() > 0.0);
+  CHECK(l.real() < 0.02);                                    // slow: a time constant of minutes
+  CHECK(std::abs(l.imag()) == Approx(0.784).epsilon(1e-2));  // ~8 s period
+  // Only that pair is unstable, and breaking the x loop shows a phase margin just below 0 at the
+  // same frequency.
+  CHECK(a.eigenvalues[2].real() < 0.0);
+  const LoopMargins& x = a.loops[4].margins;
+  CHECK(a.loops[4].point == LoopPoint::kUx);
+  CHECK(x.phase_margin_deg < 0.0);
+  CHECK(x.phase_margin_deg > -5.0);
+  CHECK(x.gain_crossover_rad_s == Approx(std::abs(l.imag())).epsilon(2e-2));
+  // The nonlinear simulation: hover with x 1 cm off; successive peaks of x(t) over 60–200 s
+  // grow as exp(Re λ · period) and come every 2π/Im λ.
+  Scenario s;
+  s.duration_s = 200.0;
+  s.initial.position = {0.01, 0.0, 0.0};
+  const QuadrotorPlant plant = make_plant(kV, s);
+  CascadePid pid(kV, s.reference, CascadePid::default_gains());
+  QuadState<double> x0 = initial_state(plant, s);
+  std::vector<std::pair<double, double>> peaks;
+  double prev2 = 0.0, prev1 = 0.0, t_prev = 0.0;
+  pid.reset(0.0, x0);
+  SimulationOptions o;
+  run_closed_loop(plant, pid, x0, s.duration_s, o,
+                  [&](double t, const QuadState<double>& st, const QuadInput<double>&, double) {
+                    const double v = st[idx::x];
+                    if (t > 60.0 && prev1 > prev2 && prev1 >= v && prev1 > 0.0)
+                      peaks.push_back({t_prev, prev1});
+                    prev2 = prev1;
+                    prev1 = v;
+                    t_prev = t;
+                    return FailureKind::kNone;
+                  });
+  REQUIRE(peaks.size() >= 10);
+  const auto& first = peaks.front();
+  const auto& last = peaks.back();
+  const double periods = static_cast<double>(peaks.size() - 1);
+  const double period = (last.first - first.first) / periods;
+  const double growth = std::log(last.second / first.second) / (last.first - first.first);
+  INFO("simulated period " << period << " s, growth " << growth << " 1/s");
+  CHECK(period == Approx(2.0 * 3.14159265358979 / std::abs(l.imag())).epsilon(5e-3));
+  CHECK(growth == Approx(l.real()).epsilon(5e-2));
+}
+
+TEST_CASE("The linear closed loop follows the nonlinear one after a small perturbation",
+          "[linear]") {
+  // A 0.02 rad roll and 0.1 m/s climb from hover; the linear model integrated by the same RK4.
+  const NamedGains g = all_integrators();
+  const QuadrotorPlant plant = QuadrotorPlant::nominal(kV);
+  const ClosedLoopModel m = pid_closed_loop(kV, plant, g, {}, HoverPoint{}, {});
+  QuadReference ref;
+  CascadePid pid(kV, ref, g);
+  QuadState<double> x = m.trim.state;
+  x[idx::phi] += 0.02;
+  x[idx::vz] += 0.1;
+  Eigen::VectorXd dX = Eigen::VectorXd::Zero(22);
+  dX[idx::phi] = 0.02;
+  dX[idx::vz] = 0.1;
+  const double dt = 1e-3, T = 3.0;
+  pid.reset(0.0, x);
+  SimulationOptions o;
+  double worst = 0.0, peak = 0.0;
+  long k = 0;
+  run_closed_loop(plant, pid, x, T, o,
+                  [&](double, const QuadState<double>& st, const QuadInput<double>&, double h) {
+                    const Eigen::VectorXd nonlinear = st - m.trim.state;
+                    for (int i : {idx::phi, idx::p, idx::z, idx::vz, idx::y}) {
+                      worst = std::max(worst, std::abs(nonlinear[i] - dX[i]));
+                      peak = std::max(peak, std::abs(dX[i]));
+                    }
+                    if (h > 0.0) {  // RK4 step of the linear model
+                      const Eigen::VectorXd k1 = m.sys.A * dX, k2 = m.sys.A * (dX + 0.5 * h * k1),
+                                            k3 = m.sys.A * (dX + 0.5 * h * k2),
+                                            k4 = m.sys.A * (dX + h * k3);
+                      dX += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+                    }
+                    ++k;
+                    return FailureKind::kNone;
+                  });
+  INFO("worst difference " << worst << " against a peak deviation of " << peak);
+  CHECK(k == std::lround(T / dt) + 1);
+  // Second-order terms of the perturbation and the 1 ms sample-and-hold of the PID: measured
+  // 2.2 % of the peak deviation over 3 s.
+  CHECK(worst < 0.03 * peak);
+}

@@ -1,0 +1,89 @@
+// quadtune-linearize: trim at hover, open- and closed-loop linear models, and the margins of
+// each loop broken in turn → linearize report JSON. With no arguments: the thesis vehicle and
+// the thesis PID gains (Table 3.3) at hover at the origin.
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../common/mission_args.hpp"
+#include "../common/tool_main.hpp"
+#include "quadtune/io/linearize_report.hpp"
+
+using namespace quadtune;
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "quadtune-linearize: linearize the closed loop about hover and report eigenvalues and the\n"
+      "gain, phase, delay and disk margins of each loop (U1 … U4, ux, uy), with L(s) exported.\n"
+      "With no arguments: the thesis vehicle with the thesis PID gains, hovering at the origin.",
+      "quadtune-linearize"};
+  std::string config_path, controller, gains_path, out_path, scenario, hover = "0,0,0,0";
+  int threads = 1;
+  unsigned seed = 0;
+  app.add_option("--config", config_path, "configuration JSON (vehicle, controller, gains, ...)");
+  app.add_option("--controller", controller, "pid (backstepping and adaptive: not yet)");
+  app.add_option("--gains", gains_path, "gains JSON: a gains object or a tune report");
+  app.add_option("--scenario", scenario,
+                 "linearize the plant of this scenario (its perturbation; default: nominal)");
+  app.add_option("--hover", hover, "hover point x,y,z [m],psi [rad] (default 0,0,0,0)");
+  app.add_option("--out", out_path, "write the report here (default: stdout)");
+  app.add_option("--threads", threads, "accepted for symmetry with the other tools");
+  app.add_option("--seed", seed, "accepted for symmetry with the other tools");
+  app.footer("Exit codes: 0 ok, 1 internal error, 2 bad input (nothing written).");
+
+  return tools::run_tool(app, argc, argv, [&]() -> int {
+    Config cfg = config_path.empty() ? default_config()
+                                     : parse_config(read_json_file(config_path), config_path);
+    Mission& m = cfg.mission;
+    tools::select_controller(controller, m);
+    if (m.controller.kind != ControllerKind::kPid)
+      throw InputError("--controller: linearization covers the cascade PID so far; " +
+                       std::string(controller_name(m.controller.kind)) + " is not linearized yet");
+    if (!scenario.empty()) m.scenario = tools::scenario_argument(scenario);
+    if (m.scenario.kind != ScenarioKind::kQuadrotor)
+      throw InputError("--scenario: \"" + m.scenario.name + "\" is not a quadrotor scenario");
+    tools::load_gains(cfg, config_path, gains_path, m);
+    HoverPoint at;
+    {
+      std::stringstream ss(hover);
+      std::vector<double> v;
+      for (std::string part; std::getline(ss, part, ',');) {
+        char* end = nullptr;
+        const double x = std::strtod(part.c_str(), &end);
+        if (part.empty() || *end != '\0' || !std::isfinite(x))
+          throw InputError("--hover: \"" + hover + "\": expected four numbers x,y,z,psi");
+        v.push_back(x);
+      }
+      if (v.size() != 4) throw InputError("--hover: \"" + hover + "\": expected x,y,z,psi");
+      at = {v[0], v[1], v[2], v[3]};
+    }
+    // Without --scenario the plant is the nominal vehicle; with one, that scenario's plant.
+    QuadrotorPlant plant =
+        scenario.empty() ? QuadrotorPlant::nominal(m.vehicle) : make_plant(m.vehicle, m.scenario);
+    const NamedGains gains = mission_gains(m);
+    CascadePidOptions o = m.controller.pid;
+    o.drive = m.controller.drive;
+    if (o.drive.ideal_rotors)
+      throw InputError(
+          "controller.ideal_rotors: the closed loop is linearized with rotor dynamics");
+    const LoopAnalysis a = analyze_pid(m.vehicle, plant, gains, o, at);
+    const std::string report = linearize_report(m, gains, at, a).dump(2) + "\n";
+    AtomicOutputs outputs;
+    if (!out_path.empty()) outputs.add(out_path, report);
+    outputs.commit();
+    if (out_path.empty()) std::cout << report;
+    std::string summary;
+    char buf[160];
+    for (const BrokenLoop& b : a.loops) {
+      std::snprintf(buf, sizeof buf, " %s PM %.1f°", std::string(loop_name(b.point)).c_str(),
+                    b.margins.phase_margin_deg);
+      summary += buf;
+    }
+    std::fprintf(stderr, "quadtune-linearize: closed loop %s (largest Re λ = %.4g 1/s);%s%s%s\n",
+                 a.stable ? "stable" : "UNSTABLE", a.eigenvalues.front().real(), summary.c_str(),
+                 out_path.empty() ? "" : " -> ", out_path.c_str());
+    return tools::kExitOk;
+  });
+}

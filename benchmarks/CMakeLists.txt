@@ -1,5 +1,6 @@
 find_package(benchmark REQUIRED)
-add_executable(quadtune-benchmarks closed_loop_benchmark.cpp handwritten_baseline.cpp)
+add_executable(quadtune-benchmarks closed_loop_benchmark.cpp handwritten_baseline.cpp
+                                   linear_benchmark.cpp)
 target_link_libraries(quadtune-benchmarks PRIVATE quadtune benchmark::benchmark)
 add_executable(quadtune-tune-benchmark tune_benchmark.cpp)
 target_link_libraries(quadtune-tune-benchmark PRIVATE quadtune)

@@ -145,6 +145,8 @@ TEST_CASE("quadtune-tune refuses bad input with exit 2 and writes nothing", "[cl
       {"--config mass.json", "mass.json: /tuning/robust/mass: expected a fraction in [0, 1)"},
       {"--config broken.json", "broken.json"},
       {"--samples -2", "--samples"},
+      {"--constraint 'roll.phase_margn_deg>=40'", "unknown quantity \"roll.phase_margn_deg\""},
+      {"--controller backstepping --constraint 'roll.phase_margin_deg>=40'", "PID only"},
   };
   for (const Case& c : cases) {
     const CommandResult r = run_command(kTune, c.args + " --out o.json --gains-out g.json", dir);
@@ -173,4 +175,57 @@ TEST_CASE("quadtune-tune on SIGINT writes the best so far and exits 130", "[cli]
   CHECK(t["evaluations"].get<int>() < 100000);
   CHECK(t["best"]["cost"].get<double>() <= t["initial"]["cost"].get<double>());
   CHECK(nlohmann::json::parse(read_text(dir / "g.json"))["gains"] == t["best"]["gains"]);
+}
+
+TEST_CASE("A phase-margin constraint active at the optimum ends met", "[cli][tune][margins]") {
+  // Table 3.3's x loop has PM −1.1° (the growing oscillation), and the unconstrained tuning
+  // leaves it below 30°: tuning for position error pushes the margin down, so PM >= 35° binds.
+  const fs::path dir = scratch_dir("tune-pm");
+  const CommandResult r = run_command(kTune,
+                                      "--optimizer nlopt:LN_COBYLA "
+                                      "--constraint 'x.phase_margin_deg>=35' --max-evals 400 "
+                                      "--out t.json",
+                                      dir);
+  REQUIRE(r.exit_code == 0);
+  const auto t = nlohmann::json::parse(read_text(dir / "t.json"));
+  const auto& c = t["constraints"][0];
+  CHECK(c["name"] == "x.phase_margin_deg");
+  CHECK(c["met"] == true);
+  CHECK(c["value"].get<double>() >= 35.0 - 1e-6);
+  CHECK(c["value"].get<double>() <= 36.0);  // active
+  CHECK(t["initial"]["margins"]["loops"][4]["phase_margin_deg"].get<double>() < 0.0);
+  CHECK(t["best"]["margins"]["loops"][4]["name"] == "x");
+  CHECK(t["best"]["margins"]["loops"][4]["phase_margin_deg"].get<double>() ==
+        Approx(c["value"].get<double>()).epsilon(1e-9));
+}
+
+TEST_CASE("Tuning with PM >= 40° and GM >= 6 dB on every loop ends stable with all met",
+          "[cli][tune][margins]") {
+  const fs::path dir = scratch_dir("tune-all-margins");
+  std::string constraints;
+  for (const char* loop : {"z", "roll", "pitch", "yaw", "x", "y"})
+    constraints += std::string(" --constraint ") + loop + ".phase_margin_deg'>='40 --constraint " +
+                   loop + ".gain_margin_db'>='6";
+  const CommandResult r = run_command(
+      kTune, "--optimizer nlopt:LN_COBYLA --max-evals 600 --out t.json" + constraints, dir);
+  REQUIRE(r.exit_code == 0);
+  const auto t = nlohmann::json::parse(read_text(dir / "t.json"));
+  REQUIRE(t["constraints"].size() == 12);
+  for (const auto& c : t["constraints"]) {
+    INFO(c["name"] << " = " << c["value"]);
+    CHECK(c["met"] == true);
+  }
+  CHECK(t["best"]["margins"]["stable"] == true);
+  CHECK(t["best"]["margins"]["max_real_eigenvalue"].get<double>() < 0.0);
+  // quadtune-linearize, on its own path, finds the same margins for the tuned gains.
+  REQUIRE(run_command(QUADTUNE_LINEARIZE_BINARY, "--gains t.json --out l.json", dir).exit_code ==
+          0);
+  const auto l = nlohmann::json::parse(read_text(dir / "l.json"));
+  CHECK(l["closed_loop"]["stable"] == true);
+  for (int k = 0; k < 6; ++k) {
+    CHECK(l["loops"][k]["phase_margin_deg"].get<double>() >= 40.0 - 1e-6);
+    CHECK(l["loops"][k]["phase_margin_deg"].get<double>() ==
+          Approx(t["best"]["margins"]["loops"][k]["phase_margin_deg"].get<double>()).epsilon(1e-9));
+  }
+  CHECK(t["best"]["cost"].get<double>() < t["initial"]["cost"].get<double>());
 }

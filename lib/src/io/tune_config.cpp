@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "quadtune/io/json_object.hpp"
+#include "quadtune/tune/margin_constraints.hpp"
 
 namespace quadtune {
 namespace {
@@ -49,10 +50,12 @@ bool parse_constraint(const std::string& text, ConstraintSpec* out, std::string*
   }
   const std::string name = trim(text.substr(0, at)), bound = trim(text.substr(at + 2));
   const auto& q = constraint_quantities();
-  if (std::find(q.begin(), q.end(), name) == q.end()) {
+  MarginQuantity margin;
+  if (std::find(q.begin(), q.end(), name) == q.end() && !parse_margin_quantity(name, &margin)) {
     std::string list;
     for (const std::string& n : q) list += (list.empty() ? "" : ", ") + n;
-    *why = "constraint \"" + text + "\": unknown quantity \"" + name + "\" (expected " + list + ")";
+    *why = "constraint \"" + text + "\": unknown quantity \"" + name + "\" (expected " + list +
+           ", " + margin_quantity_help() + ")";
     return false;
   }
   char* end = nullptr;

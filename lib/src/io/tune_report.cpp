@@ -1,5 +1,6 @@
 #include "quadtune/io/tune_report.hpp"
 
+#include "quadtune/io/linearize_report.hpp"
 #include "quadtune/io/sim_report.hpp"
 #include "quadtune/io/tune_config.hpp"
 
@@ -36,6 +37,15 @@ ojson cases_json(const GainProblem& p, const GainEvaluation& e) {
 }
 
 }  // namespace
+
+ojson margins_json(const LoopAnalysis& a) {
+  ojson loops = ojson::array();
+  for (const BrokenLoop& b : a.loops) loops.push_back(loop_to_json(b, false));
+  return {{"stable", a.stable},
+          {"max_real_eigenvalue", a.eigenvalues.front().real()},
+          {"loops", loops},
+          {"multiloop_disk_margin_alpha", a.multiloop.alpha}};
+}
 
 ojson gains_fragment(ControllerKind kind, const NamedGains& gains) {
   return {{"schema", "quadtune.config/1"},
@@ -113,13 +123,14 @@ ojson tune_report(const TuneOutcome& o) {
            {{"gains", gains_to_json(p.start_gains())},
             {"cost", o.initial.cost},
             {"metrics", flights(p, o.initial_runs)},
+            {"margins", o.initial_analysis ? margins_json(*o.initial_analysis) : ojson(nullptr)},
             {"robust", cases_json(p, o.initial)}}},
           {"best",
            {{"gains", gains_to_json(p.gains_at(r.best_x.data()))},
             {"cost", r.best_cost},
             {"feasible", r.feasible},
             {"metrics", flights(p, o.best_runs)},
-            {"margins", nullptr},
+            {"margins", o.best_analysis ? margins_json(*o.best_analysis) : ojson(nullptr)},
             {"robust", cases_json(p, o.best)}}},
           {"constraints", constraints},
           {"history", history}};

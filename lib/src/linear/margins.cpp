@@ -17,20 +17,28 @@ std::vector<double> log_grid(const MarginOptions& o) {
   return w;
 }
 
-// Root of f between a and b (f(a), f(b) of opposite signs), by bisection in log ω.
+// Root of f between a and b (f(a), f(b) of opposite signs): the Illinois variant of regula
+// falsi in log ω, to 1e-12 relative (superlinear: about ten evaluations).
 double bisect(const std::function<double(double)>& f, double a, double b) {
-  double fa = f(a);
-  for (int k = 0; k < 60 && b / a - 1.0 > 1e-13; ++k) {
-    const double m = std::sqrt(a * b);
-    const double fm = f(m);
-    if ((fm < 0.0) == (fa < 0.0)) {
-      a = m;
-      fa = fm;
+  double la = std::log(a), lb = std::log(b), fa = f(a), fb = f(b);
+  int side = 0;
+  for (int k = 0; k < 100 && lb - la > 1e-12; ++k) {
+    const double lc = (la * fb - lb * fa) / (fb - fa);
+    const double fc = f(std::exp(lc));
+    if (fc == 0.0) return std::exp(lc);
+    if ((fc < 0.0) == (fb < 0.0)) {
+      lb = lc;
+      fb = fc;
+      if (side == -1) fa *= 0.5;
+      side = -1;
     } else {
-      b = m;
+      la = lc;
+      fa = fc;
+      if (side == 1) fb *= 0.5;
+      side = 1;
     }
   }
-  return std::sqrt(a * b);
+  return std::exp(0.5 * (la + lb));
 }
 
 // Maximum of f on [a, c] around b (golden section in log ω).
@@ -39,7 +47,7 @@ double golden_max(const std::function<double(double)>& f, double a, double c, do
   double la = std::log(a), lc = std::log(c);
   double l1 = lc - g * (lc - la), l2 = la + g * (lc - la);
   double f1 = f(std::exp(l1)), f2 = f(std::exp(l2));
-  for (int k = 0; k < 60 && lc - la > 1e-12; ++k) {
+  for (int k = 0; k < 60 && lc - la > 1e-7; ++k) {
     if (f1 > f2) {
       lc = l2;
       l2 = l1;

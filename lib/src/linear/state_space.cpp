@@ -74,7 +74,33 @@ Eigen::MatrixXcd FrequencyResponse::at(double w) const {
 
 std::complex<double> FrequencyResponse::siso(double w) const {
   assert(Bq_.cols() == 1 && Cq_.rows() == 1);
-  return at(w)(0, 0);
+  using C = std::complex<double>;
+  const int n = static_cast<int>(H_.rows());
+  if (n == 0) return D_(0, 0);
+  // The same elimination as solve(), on raw column-major storage: no temporaries.
+  C* M = work_.data();
+  C* x = rhs_.data();
+  const double* h = H_.data();
+  for (int k = 0; k < n * n; ++k) M[k] = -h[k];
+  for (int i = 0; i < n; ++i) M[i + i * n] += C(0.0, w), x[i] = Bq_(i, 0);
+  for (int k = 0; k + 1 < n; ++k) {
+    if (std::norm(M[k + 1 + k * n]) > std::norm(M[k + k * n])) {
+      for (int j = k; j < n; ++j) std::swap(M[k + j * n], M[k + 1 + j * n]);
+      std::swap(x[k], x[k + 1]);
+    }
+    if (M[k + k * n] == 0.0) continue;
+    const C l = M[k + 1 + k * n] / M[k + k * n];
+    for (int j = k + 1; j < n; ++j) M[k + 1 + j * n] -= l * M[k + j * n];
+    x[k + 1] -= l * x[k];
+  }
+  C g = D_(0, 0);
+  for (int k = n - 1; k >= 0; --k) {
+    C v = x[k];
+    for (int j = k + 1; j < n; ++j) v -= M[k + j * n] * x[j];
+    x[k] = v / M[k + k * n];
+    g += Cq_(0, k) * x[k];
+  }
+  return g;
 }
 
 }  // namespace quadtune

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "case_flight.hpp"
 #include "quadtune/autodiff.hpp"
+#include "quadtune/tune/margin_constraints.hpp"
 
 namespace quadtune {
 namespace {
@@ -83,8 +85,16 @@ bool validate(const GainTuningOptions& o, std::string* why) {
       return *why = "robust spreads and weak_motor must lie in [0, 1)", false;
   for (const ConstraintSpec& c : o.constraints) {
     const auto& q = constraint_quantities();
-    if (std::find(q.begin(), q.end(), c.name) == q.end())
+    MarginQuantity mq;
+    const bool margin = parse_margin_quantity(c.name, &mq);
+    if (std::find(q.begin(), q.end(), c.name) == q.end() && !margin)
       return *why = "constraint on unknown quantity \"" + c.name + "\"", false;
+    if (margin && o.base.controller.kind != ControllerKind::kPid)
+      return *why = "constraint " + c.name + ": margins are linearized for the PID only so far",
+             false;
+    if (margin && o.base.controller.drive.ideal_rotors)
+      return *why = "constraint " + c.name + ": margins need the rotor dynamics (ideal_rotors off)",
+             false;
     if (!std::isfinite(c.bound)) return *why = "constraint " + c.name + ": bound not finite", false;
   }
   if (!(o.residual_interval_s >= o.base.simulation.dt_s))
@@ -105,6 +115,13 @@ GainProblem::GainProblem(GainTuningOptions o) : options_(std::move(o)) {
   }
   for (size_t i : free_) free_names_.push_back(gains_.specs()[i].name);
   start_ = variables_of(gains_);
+  for (const ConstraintSpec& c : options_.constraints) {
+    MarginQuantity q;
+    const bool margin = parse_margin_quantity(c.name, &q);
+    margin_constraint_.push_back(margin);
+    margin_quantity_.push_back(q);
+    needs_multiloop_ = needs_multiloop_ || (margin && q.kind == MarginQuantity::Kind::kMultiloop);
+  }
   plants_ = sample_plants(options_.robust);
   const CostWeights& w = options_.weights;
   const double pos_w = w.position_itae + w.position_ise + w.position_iae;
@@ -301,6 +318,10 @@ void GainProblem::aggregate(const CaseOutput* cases, size_t n_cases, GainEvaluat
   if (constraint_jac) constraint_jac->assign(options_.constraints.size() * n, 0.0);
   for (size_t k = 0; k < options_.constraints.size(); ++k) {
     const ConstraintSpec& spec = options_.constraints[k];
+    if (margin_constraint_[k]) {  // filled by margin_values()
+      e->constraints.push_back(std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
     const size_t q =
         static_cast<size_t>(std::find(names.begin(), names.end(), spec.name) - names.begin());
     size_t pick = 0;  // the case that binds: the largest value (<=) or the smallest (>=)
@@ -403,6 +424,57 @@ void GainProblem::constraint_values(const double* z, double* c, double* jacobian
   ensure(z, jacobian != nullptr, false);
   std::copy(eval_.constraints.begin(), eval_.constraints.end(), c);
   if (jacobian) std::copy(constraint_jac_.begin(), constraint_jac_.end(), jacobian);
+  if (std::find(margin_constraint_.begin(), margin_constraint_.end(), true) ==
+      margin_constraint_.end())
+    return;
+  const size_t n = free_.size(), m = options_.constraints.size();
+  const std::vector<double> v = margin_values(z);
+  for (size_t k = 0; k < m; ++k)
+    if (margin_constraint_[k]) c[k] = v[k];
+  if (!jacobian) return;
+  // Central differences of the margins in the scaled gains (the eigen- and frequency analysis is
+  // double only); 2n analyses per plant.
+  for (size_t j = 0; j < n; ++j) {
+    std::vector<double> up(z, z + n), down(z, z + n);
+    up[j] = std::min(1.0, z[j] + kFdStep);
+    down[j] = std::max(0.0, z[j] - kFdStep);
+    const std::vector<double> vu = margin_values(up.data()), vd = margin_values(down.data());
+    for (size_t k = 0; k < m; ++k)
+      if (margin_constraint_[k]) jacobian[k * n + j] = (vu[k] - vd[k]) / (up[j] - down[j]);
+  }
+  margin_values(z);  // leave the cache at z
+}
+
+LoopAnalysis GainProblem::analyze(const double* z, size_t plant) const {
+  const Mission& m = cases_[plant];  // scenario 0 on that plant
+  CascadePidOptions o = m.controller.pid;
+  o.drive = m.controller.drive;
+  AnalysisOptions ao;
+  ao.open_loop_models = false;
+  ao.multiloop = needs_multiloop_;
+  return analyze_pid(m.vehicle, make_plant(m.vehicle, m.scenario), gains_at(z), o, HoverPoint{},
+                     ao);
+}
+
+std::vector<double> GainProblem::margin_values(const double* z) {
+  const size_t n = free_.size(), m = options_.constraints.size(), P = plants_.size();
+  if (margin_cache_valid_ && std::equal(z, z + n, margin_at_.begin())) return margin_cache_;
+  std::vector<LoopAnalysis> analyses(P);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long p = 0; p < static_cast<long>(P); ++p) analyses[p] = analyze(z, static_cast<size_t>(p));
+  std::vector<double> out(m, std::numeric_limits<double>::quiet_NaN());
+  for (size_t k = 0; k < m; ++k) {
+    if (!margin_constraint_[k]) continue;
+    const ConstraintSpec& spec = options_.constraints[k];
+    for (size_t p = 0; p < P; ++p) {  // the worst plant binds
+      const double v = margin_value(analyses[p], margin_quantity_[k]);
+      if (p == 0 || (spec.at_most ? v > out[k] : v < out[k])) out[k] = v;
+    }
+  }
+  margin_at_.assign(z, z + n);
+  margin_cache_ = out;
+  margin_cache_valid_ = true;
+  return out;
 }
 
 }  // namespace quadtune

@@ -8,13 +8,16 @@
 //    "constraints": [{"name", "sense", "bound", "value", "met"}],
 //    "history": [[evaluation, cost, best_so_far], ...]}
 // "metrics" maps each scenario to its flight on the nominal plant: {"failed", "failure_time_s",
-// "metrics" (as in the sim report)}. "margins" is null until linearization joins the tuner.
+// "metrics" (as in the sim report)}. "margins" (initial and best) are the PID's at hover on the
+// nominal plant (margins_json), null for the other controllers.
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "quadtune/linear/loop_analysis.hpp"
 #include "quadtune/tune/gain_problem.hpp"
 #include "quadtune/tune/optimizer.hpp"
 
@@ -29,7 +32,12 @@ struct TuneOutcome {
   int threads = 1;
   GainEvaluation initial, best;                       // at the start and best points, every case
   std::vector<QuadrotorRun> initial_runs, best_runs;  // each scenario on the nominal plant
+  std::optional<LoopAnalysis> initial_analysis, best_analysis;  // PID: margins at hover
 };
+
+// {"stable", "max_real_eigenvalue", "loops": [... as in the linearize report, without
+// loop_transfer], "multiloop_disk_margin_alpha"}.
+nlohmann::ordered_json margins_json(const LoopAnalysis& a);
 
 nlohmann::ordered_json tune_report(const TuneOutcome& o);
 

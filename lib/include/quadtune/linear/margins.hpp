@@ -11,7 +11,7 @@
 //                "An introduction to disk margins", IEEE Control Systems 2020): the loop stays
 //                stable for any simultaneous gain in [(2 − α)/(2 + α), (2 + α)/(2 − α)] and
 //                phase within ±2 atan(α/2).
-// Frequencies come from a log grid, refined by bisection to 1e-12 relative; a quantity that does
+// Frequencies come from a log grid, refined by regula falsi to 1e-12 relative; a quantity that does
 // not exist (no crossover) is +∞ (its frequency NaN).
 #pragma once
 
@@ -25,7 +25,7 @@ namespace quadtune {
 struct MarginOptions {
   double min_frequency_rad_s = 1e-4;
   double max_frequency_rad_s = 1e4;
-  int points_per_decade = 30;
+  int points_per_decade = 15;  // crossings closer than a factor 10^(1/15) = 1.17 may be missed
 };
 
 struct Crossing {

@@ -22,6 +22,7 @@
 
 #include "quadtune/sim/mission.hpp"
 #include "quadtune/tune/cost_terms.hpp"
+#include "quadtune/tune/margin_constraints.hpp"
 #include "quadtune/tune/plant_sampling.hpp"
 #include "quadtune/tune/problem.hpp"
 
@@ -59,8 +60,9 @@ struct GainTuningOptions {
   double residual_interval_s = 0.05;  // least-squares form: one error sample per interval
 };
 
-// Names a constraint may take: "max_tilt_deg", "saturation_fraction",
-// "final_position_error_m", "position_rms_m", "yaw_rms_rad".
+// Names a time-domain constraint may take: "max_tilt_deg", "saturation_fraction",
+// "final_position_error_m", "position_rms_m", "yaw_rms_rad" (worst over every case); margin
+// constraints (tune/margin_constraints.hpp) hold on the worst plant at hover.
 const std::vector<std::string>& constraint_quantities();
 
 // True when the options describe a problem (names exist, bounds are ordered and hold the start,
@@ -131,6 +133,19 @@ class GainProblem : public TuningProblem {
                  std::vector<double>* grad, std::vector<double>* constraint_jac) const;
   // Makes sure the values (and derivatives, residuals) at z are in the cache.
   void ensure(const double* z, bool derivatives, bool residuals);
+
+ public:
+  // The linear analysis of the gains at z on plant p (scenario 0's perturbation of it), and the
+  // margin constraints' values (worst plant; NaN for the other constraints).
+  LoopAnalysis analyze(const double* z, size_t plant = 0) const;
+  std::vector<double> margin_values(const double* z);
+
+ private:
+  std::vector<bool> margin_constraint_;
+  std::vector<MarginQuantity> margin_quantity_;
+  bool needs_multiloop_ = false;
+  std::vector<double> margin_at_, margin_cache_;
+  bool margin_cache_valid_ = false;
 
   GainTuningOptions options_;
   NamedGains gains_;  // start values and bounds (overrides applied)

@@ -35,9 +35,7 @@ endif()
 
 add_subdirectory(lib)
 add_subdirectory(tools)
-if(QUADTUNE_BUILD_BENCHMARKS)
-  add_subdirectory(benchmarks)
-endif()
+add_subdirectory(benchmarks)  # quadtune-bench always; the micro-benchmarks if the option is on
 if(QUADTUNE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

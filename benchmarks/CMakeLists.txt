@@ -1,6 +1,14 @@
-find_package(benchmark REQUIRED)
-add_executable(quadtune-benchmarks closed_loop_benchmark.cpp handwritten_baseline.cpp
-                                   linear_benchmark.cpp)
-target_link_libraries(quadtune-benchmarks PRIVATE quadtune benchmark::benchmark)
-add_executable(quadtune-tune-benchmark tune_benchmark.cpp)
-target_link_libraries(quadtune-tune-benchmark PRIVATE quadtune)
+# quadtune-bench, the batch comparison of controllers: a tool, always built.
+find_package(CLI11 REQUIRED)
+add_executable(quadtune-bench bench_main.cpp)
+target_link_libraries(quadtune-bench PRIVATE quadtune CLI11::CLI11)
+
+# Throughput micro-benchmarks (printed, never asserted).
+if(QUADTUNE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(quadtune-benchmarks closed_loop_benchmark.cpp handwritten_baseline.cpp
+                                     linear_benchmark.cpp)
+  target_link_libraries(quadtune-benchmarks PRIVATE quadtune benchmark::benchmark)
+  add_executable(quadtune-tune-benchmark tune_benchmark.cpp)
+  target_link_libraries(quadtune-tune-benchmark PRIVATE quadtune)
+endif()

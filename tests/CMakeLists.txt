@@ -7,6 +7,10 @@ target_compile_definitions(quadtune-tests PRIVATE
   QUADTUNE_SIM_BINARY="$<TARGET_FILE:quadtune-sim>"
   QUADTUNE_TUNE_BINARY="$<TARGET_FILE:quadtune-tune>"
   QUADTUNE_LINEARIZE_BINARY="$<TARGET_FILE:quadtune-linearize>"
+  QUADTUNE_REPORT_BINARY="$<TARGET_FILE:quadtune-report>"
+  QUADTUNE_BENCH_BINARY="$<TARGET_FILE:quadtune-bench>"
+  QUADTUNE_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   QUADTUNE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-add_dependencies(quadtune-tests quadtune-sim quadtune-tune quadtune-linearize)
+add_dependencies(quadtune-tests quadtune-sim quadtune-tune quadtune-linearize quadtune-report
+                 quadtune-bench)
 catch_discover_tests(quadtune-tests)

@@ -31,6 +31,19 @@ class ProgressLine {
     std::fflush(stderr);
   }
 
+  // A batch of `total` simulations, `done` finished.
+  void update_batch(int done, int total, double elapsed_s) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (shown_ && now - last_ < std::chrono::milliseconds(100) && done < total) return;
+    last_ = now;
+    shown_ = true;
+    const double rate = elapsed_s > 0.0 ? done / elapsed_s : 0.0;
+    std::fprintf(stderr, "\r  %5d/%d simulations  %.1f /s  ETA %.0f s   ", done, total, rate,
+                 rate > 0.0 ? (total - done) / rate : 0.0);
+    std::fflush(stderr);
+  }
+
   void finish() {
     if (enabled_ && shown_) std::fprintf(stderr, "\n");
     shown_ = false;

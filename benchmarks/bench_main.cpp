@@ -1,0 +1,140 @@
+// quadtune-bench: batch comparison of controllers × scenarios × sampled plants → comparison JSON.
+// With no arguments: the thesis PID, backstepping and adaptive backstepping with their default
+// gains on the five quadrotor scenarios, nominal plant.
+#include <omp.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "../tools/common/mission_args.hpp"
+#include "../tools/common/progress_line.hpp"
+#include "../tools/common/tool_main.hpp"
+#include "quadtune/io/comparison_report.hpp"
+
+using namespace quadtune;
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+void on_interrupt(int) {
+  if (g_interrupted.exchange(true)) ::_exit(tools::kExitInterrupted);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "quadtune-bench: compare controllers over scenarios and sampled plants (OpenMP).\n"
+      "With no arguments: PID, backstepping and adaptive backstepping with their default gains\n"
+      "on helix, helix-climb, aerodrome, adaptive-yaw and adaptive-altitude.",
+      "quadtune-bench"};
+  std::string config_path, out_path;
+  std::vector<std::string> controllers, tuned, scenarios;
+  int threads = omp_get_max_threads(), samples = 0;
+  unsigned long seed = 0;
+  double mass = -1, inertia = -1, drag = -1, lift = -1, rotor = -1, weak_motor = -1;
+  bool progress = false;
+  app.add_option("--config", config_path, "configuration JSON (vehicle, controller options, ...)");
+  app.add_option("--controller", controllers,
+                 "pid | backstepping | adaptive with default gains (repeatable)");
+  app.add_option("--tuned", tuned,
+                 "a tune report or gains fragment: its controller with those gains (repeatable)");
+  app.add_option("--scenario", scenarios, "scenario name or JSON file (repeatable)");
+  app.add_option("--samples", samples, "sampled plants besides the nominal one")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "seed of the plant samples");
+  app.add_option("--mass", mass, "spread of the mass (default 0.2)");
+  app.add_option("--inertia", inertia, "spread of Ix, Iy, Iz (default 0.2)");
+  app.add_option("--drag", drag, "spread of the friction coefficients (default 0.3)");
+  app.add_option("--lift", lift, "spread of the lift coefficient (default 0.1)");
+  app.add_option("--rotor", rotor, "spread of C_D and motor b (default 0.1)");
+  app.add_option("--weak-motor", weak_motor, "one motor per sample loses this fraction");
+  app.add_option("--threads", threads, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
+  app.add_option("--out", out_path, "write the comparison JSON here (default: stdout)");
+  app.add_flag("--progress", progress, "show the progress line even when stderr is no terminal");
+  app.footer("Exit codes: 0 ok, 1 internal error, 2 bad input (nothing written), 130 interrupted.");
+
+  return tools::run_tool(app, argc, argv, [&]() -> int {
+    Config cfg = config_path.empty() ? default_config()
+                                     : parse_config(read_json_file(config_path), config_path);
+    ComparisonOptions o;
+    o.base = cfg.mission;
+    if (scenarios.empty() && config_path.empty())
+      scenarios = {"helix", "helix-climb", "aerodrome", "adaptive-yaw", "adaptive-altitude"};
+    if (scenarios.empty()) {
+      o.scenarios = cfg.scenarios;
+    } else {
+      for (const std::string& s : scenarios) o.scenarios.push_back(tools::scenario_argument(s));
+    }
+    for (const Scenario& s : o.scenarios)
+      if (s.kind != ScenarioKind::kQuadrotor)
+        throw InputError("--scenario: \"" + s.name + "\" is a single-state example, not compared");
+    if (controllers.empty() && tuned.empty()) controllers = {"pid", "backstepping", "adaptive"};
+    for (const std::string& c : controllers) {
+      ComparisonEntry e;
+      tools::select_controller(c, o.base);
+      e.controller = o.base.controller.kind;
+      e.label = c;
+      e.source = "defaults";
+      o.entries.push_back(e);
+    }
+    for (const std::string& file : tuned) {
+      const nlohmann::json doc = read_json_file(file);
+      ControllerKind kind = ControllerKind::kPid;
+      const nlohmann::json* c = nullptr;
+      if (doc.is_object() && doc.contains("controller")) c = &doc["controller"];
+      if (c && c->is_object() && c->contains("type")) c = &(*c)["type"];
+      if (!c || !c->is_string() || !parse_controller_name(c->get<std::string>(), &kind))
+        throw InputError(file + ": /controller: expected the controller the gains are for");
+      ComparisonEntry e;
+      e.controller = kind;
+      e.gains = parse_gains(doc, file, kind, ScenarioKind::kQuadrotor);
+      e.label = std::string(controller_name(kind)) + " (" +
+                std::filesystem::path(file).stem().string() + ")";
+      e.source = file;
+      o.entries.push_back(e);
+    }
+    RobustOptions& r = o.robust;
+    r.samples = samples;
+    r.seed = seed;
+    for (auto [flag, value, field] :
+         {std::tuple{"--mass", mass, &r.mass}, std::tuple{"--inertia", inertia, &r.inertia},
+          std::tuple{"--drag", drag, &r.drag}, std::tuple{"--lift", lift, &r.lift},
+          std::tuple{"--rotor", rotor, &r.rotor},
+          std::tuple{"--weak-motor", weak_motor, &r.weak_motor}}) {
+      if (value == -1) continue;
+      if (!(value >= 0.0 && value < 1.0))
+        throw InputError(std::string(flag) + ": expected a fraction in [0, 1)");
+      *field = value;
+    }
+    omp_set_num_threads(threads);
+    std::signal(SIGINT, on_interrupt);
+    tools::ProgressLine line(progress);
+    const auto t0 = std::chrono::steady_clock::now();
+    const ComparisonResult result = run_comparison(
+        o,
+        [&](int done, int total) {
+          const double el =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          line.update_batch(done, total, el);
+        },
+        &g_interrupted);
+    line.finish();
+    const std::string report = comparison_report(o, result, threads).dump(2) + "\n";
+    AtomicOutputs outputs;
+    if (!out_path.empty()) outputs.add(out_path, report);
+    outputs.commit();
+    if (out_path.empty()) std::cout << report;
+    std::fprintf(stderr, "quadtune-bench: %zu simulations in %.2f s (%.1f /s, %d threads)%s%s\n",
+                 result.runs.size(), result.elapsed_s,
+                 result.elapsed_s > 0 ? result.runs.size() / result.elapsed_s : 0.0, threads,
+                 out_path.empty() ? "" : " -> ", out_path.c_str());
+    return result.interrupted ? tools::kExitInterrupted : tools::kExitOk;
+  });
+}

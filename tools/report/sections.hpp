@@ -1,0 +1,33 @@
+// One report section per input file, by its schema.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "document.hpp"
+
+namespace quadtune::report {
+
+struct Csv {
+  std::string file;
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> data;  // per column
+  const std::vector<double>* column(const std::string& name) const;
+};
+
+// Reads a trajectory CSV (a header row, then numbers); InputError names the file and line.
+Csv read_csv(const std::string& path);
+
+void add_sim(Document& d, const nlohmann::ordered_json& sim, const std::string& file,
+             const Csv* traj, const std::string& stem);
+void add_trajectory(Document& d, const Csv& traj, const nlohmann::ordered_json* sim,
+                    const std::string& stem);
+void add_tune(Document& d, const nlohmann::ordered_json& tune, const std::string& file,
+              const std::string& stem);
+void add_linearize(Document& d, const nlohmann::ordered_json& lin, const std::string& file,
+                   const std::string& stem);
+void add_comparison(Document& d, const nlohmann::ordered_json& cmp, const std::string& file,
+                    const std::string& stem);
+
+}  // namespace quadtune::report

@@ -1,0 +1,110 @@
+#include "svg_plot.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace quadtune::report {
+namespace {
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+std::string render_svg(const std::vector<Panel>& panels, int width, int height,
+                       const std::string& title) {
+  std::ostringstream g;
+  g.precision(10);
+  g << "set terminal svg size " << width << "," << height
+    << " dynamic enhanced font 'Helvetica,13' background rgb 'white'\n";
+  g << "set encoding utf8\nset grid lc rgb '#dddddd'\nset key outside right top box opaque\n";
+  g << "set border lw 1.2\nset tics nomirror\nset style fill solid 0.7\n";
+  // Data blocks first, one per series.
+  int block = 0;
+  for (const Panel& p : panels) {
+    for (const Series& s : p.series) {
+      g << "$d" << block++ << " << EOD\n";
+      for (size_t i = 0; i < s.x.size(); ++i)
+        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) g << s.x[i] << " " << s.y[i] << "\n";
+      g << "EOD\n";
+    }
+    if (!p.points.empty()) {
+      g << "$d" << block++ << " << EOD\n";
+      for (const auto& [x, y] : p.points) g << x << " " << y << "\n";
+      g << "EOD\n";
+    }
+  }
+  g << "set multiplot layout " << panels.size() << ",1";
+  if (!title.empty()) g << " title " << quoted(title) << " font 'Helvetica,15'";
+  g << "\n";
+  block = 0;
+  for (const Panel& p : panels) {
+    g << "unset logscale\nunset arrow\nunset label\nset size noratio\n";
+    g << "set title " << quoted(p.title) << "\n";
+    g << "set xlabel " << quoted(p.xlabel) << "\nset ylabel " << quoted(p.ylabel) << "\n";
+    if (p.logx)
+      g << "set logscale x\nset format x '10^{%L}'\n";
+    else
+      g << "set format x '% g'\n";
+    if (p.logy) g << "set logscale y\n";
+    if (p.equal_axes) g << "set size ratio -1\n";
+    g << "set xrange [*:*]\nset yrange [*:*]\n";
+    if (p.has_xrange) g << "set xrange [" << p.xmin << ":" << p.xmax << "]\n";
+    if (p.has_yrange) g << "set yrange [" << p.ymin << ":" << p.ymax << "]\n";
+    for (const Marker& m : p.markers) {
+      g << "set arrow from " << m.x << ", graph 0 to " << m.x
+        << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#aa3333'\n";
+      g << "set label " << quoted(m.label) << " at " << m.x
+        << ", graph 0.95 left offset 0.5,0 tc rgb '#aa3333' font 'Helvetica,11'\n";
+    }
+    if (p.box_width > 0.0) g << "set boxwidth " << p.box_width << " absolute\n";
+    g << "plot ";
+    bool first = true;
+    for (const Series& s : p.series) {
+      if (!first) g << ", ";
+      first = false;
+      g << "$d" << block++ << " using 1:2 with " << s.style << " lw " << s.width << " title "
+        << quoted(s.title);
+    }
+    if (!p.points.empty()) {
+      if (!first) g << ", ";
+      g << "$d" << block++ << " using 1:2 with points pt 7 ps 1.2 lc rgb '#cc0000' title "
+        << quoted(p.points_title);
+    }
+    g << "\n";
+  }
+  g << "unset multiplot\n";
+  // gnuplot reads the script from a file and writes the SVG on stdout.
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string stem = (dir / ("quadtune-plot-" + std::to_string(::getpid()))).string();
+  const std::string script = stem + ".gp", out = stem + ".svg";
+  std::ofstream(script) << g.str();
+  const std::string cmd = "gnuplot '" + script + "' > '" + out + "' 2> '" + stem + ".err'";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream in(out);
+  std::stringstream svg;
+  svg << in.rdbuf();
+  std::ifstream err_in(stem + ".err");
+  std::stringstream err;
+  err << err_in.rdbuf();
+  std::filesystem::remove(script);
+  std::filesystem::remove(out);
+  std::filesystem::remove(stem + ".err");
+  if (rc != 0 || svg.str().find("</svg>") == std::string::npos)
+    throw std::runtime_error("gnuplot failed: " + err.str().substr(0, 300));
+  return svg.str();
+}
+
+}  // namespace quadtune::report

@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "quadtune/control/backstepping.hpp"
 #include "quadtune/linear/loop_analysis.hpp"
+#include "quadtune/linear/sampled_closed_loop.hpp"
 #include "quadtune/sim/closed_loop.hpp"
 
 using namespace quadtune;
@@ -190,4 +192,90 @@ TEST_CASE("The linear closed loop follows the nonlinear one after a small pertur
   // Second-order terms of the perturbation and the 1 ms sample-and-hold of the PID: measured
   // 2.2 % of the peak deviation over 3 s.
   CHECK(worst < 0.03 * peak);
+}
+
+namespace {
+// The PID with its integrators exposed as loop states, so that the sampled-data path can
+// linearize it too: an independent check of the continuous Jet model.
+struct SampledPid : CascadePid {
+  using CascadePid::CascadePid;
+  std::vector<double> loop_state() const {
+    const auto a = integrals();
+    return {a.begin(), a.end()};
+  }
+  void set_loop_state(const std::vector<double>& v) {
+    set_integrals({v[0], v[1], v[2], v[3], v[4], v[5]});
+  }
+};
+}  // namespace
+
+TEST_CASE("Sampled-data and continuous PID models agree, up to the zero-order hold",
+          "[linear][sampled]") {
+  const QuadrotorPlant plant = QuadrotorPlant::nominal(kV);
+  const NamedGains g = CascadePid::default_gains();
+  QuadReference ref;
+  SampledPid pid(kV, ref, g);
+  const double T = 1e-3;
+  const HoverTrim trim = hover_trim(kV, kV.mass);
+  pid.reset(0.0, trim.state);
+  pid.update(0.0, trim.state, T);
+  const ClosedLoopModel d = sampled_closed_loop(plant, pid, trim, T, {});
+  CHECK(d.equilibrium_residual < 1e-8);
+  // The slowly growing x pair: continuous λ against ln(z)/T of the one-step map.
+  const LoopAnalysis c = analyze_pid(kV, plant, g, {}, HoverPoint{});
+  const Eigen::VectorXcd z = Eigen::EigenSolver<Eigen::MatrixXd>(d.sys.A, false).eigenvalues();
+  std::complex<double> best = 0.0;
+  for (int i = 0; i < z.size(); ++i) {
+    const std::complex<double> l = std::log(z[i]) / T;
+    if (std::abs(l - c.eigenvalues.front()) < std::abs(best - c.eigenvalues.front())) best = l;
+  }
+  CHECK(best.real() == Approx(c.eigenvalues.front().real()).epsilon(2e-2));
+  CHECK(std::abs(best.imag()) == Approx(std::abs(c.eigenvalues.front().imag())).epsilon(1e-3));
+  // Margins: the hold delays by T/2, a phase lag of ω T/2 at the crossover — negligible for the
+  // x loop (0.78 rad/s), about 3° for the pitch loop (109 rad/s).
+  for (LoopPoint p : {LoopPoint::kUx, LoopPoint::kU3}) {
+    const LoopMargins s =
+        loop_margins(loop_transfer(sampled_closed_loop(plant, pid, trim, T, {p})));
+    const LoopMargins& m = c.loops[static_cast<int>(p)].margins;
+    const double lag_deg = m.gain_crossover_rad_s * T / 2.0 * 180.0 / 3.14159265358979;
+    INFO(loop_name(p) << ": continuous PM " << m.phase_margin_deg << ", sampled "
+                      << s.phase_margin_deg << ", expected lag " << lag_deg);
+    CHECK(s.gain_crossover_rad_s == Approx(m.gain_crossover_rad_s).epsilon(2e-2));
+    CHECK(m.phase_margin_deg - s.phase_margin_deg == Approx(lag_deg).epsilon(0.25).margin(0.05));
+  }
+}
+
+TEST_CASE("The sampled backstepping model follows the nonlinear simulation", "[linear][sampled]") {
+  const QuadrotorPlant plant = QuadrotorPlant::nominal(kV);
+  QuadReference ref;
+  const NamedGains g = Backstepping::default_gains();
+  const double T = 1e-3;
+  const HoverTrim trim = hover_trim(kV, kV.mass);
+  Backstepping c0(kV, ref, g);
+  c0.reset(0.0, trim.state);
+  c0.update(0.0, trim.state, T);
+  const ClosedLoopModel m = sampled_closed_loop(plant, c0, trim, T, {});
+  CHECK(m.equilibrium_residual < 1e-8);
+  const int n = m.sys.states();
+  CHECK(n == 20);  // 16 plant states + the φd, θd command filters
+  // A 0.02 rad roll and a 0.1 m/s climb: 2 s of the nonlinear loop against x[k+1] = A x[k].
+  Backstepping c = c0;
+  QuadState<double> x = trim.state;
+  x[idx::phi] += 0.02;
+  x[idx::vz] += 0.1;
+  Eigen::VectorXd dX = Eigen::VectorXd::Zero(n);
+  dX[idx::phi] = 0.02;
+  dX[idx::vz] = 0.1;
+  double worst = 0.0, peak = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    const QuadInput<double> u = c.update(1.0 + k * T, x, T);
+    x = rk4_step(plant, 1.0 + k * T, x, u, T);
+    dX = m.sys.A * dX;
+    for (int i : {idx::phi, idx::p, idx::z, idx::vz, idx::y}) {
+      worst = std::max(worst, std::abs(x[i] - trim.state[i] - dX[i]));
+      peak = std::max(peak, std::abs(dX[i]));
+    }
+  }
+  INFO("worst difference " << worst << " against a peak of " << peak);
+  CHECK(worst < 0.02 * peak);  // second-order terms only: the map is the simulation's own step
 }

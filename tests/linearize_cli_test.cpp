@@ -82,7 +82,7 @@ TEST_CASE("quadtune-linearize takes a tune report: tuned gains give a stable clo
 TEST_CASE("quadtune-linearize refuses bad input with exit 2", "[cli][linear]") {
   const fs::path dir = scratch_dir("linearize-bad");
   for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
-           {"--controller backstepping", "not linearized yet"},
+           {"--controller lqr", "unknown controller"},
            {"--hover 1,2,3", "expected x,y,z,psi"},
            {"--hover 1,2,x,0", "expected four numbers"},
            {"--scenario mrac-sine", "not a quadrotor scenario"},
@@ -92,5 +92,34 @@ TEST_CASE("quadtune-linearize refuses bad input with exit 2", "[cli][linear]") {
     CHECK(r.exit_code == 2);
     CHECK(r.err.find(message) != std::string::npos);
     CHECK_FALSE(fs::exists(dir / "o.json"));
+  }
+}
+
+TEST_CASE("quadtune-linearize covers backstepping and adaptive backstepping (sampled data)",
+          "[cli][linear][sampled]") {
+  const fs::path dir = scratch_dir("linearize-backstepping");
+  for (const char* controller : {"backstepping", "adaptive"}) {
+    const CommandResult r =
+        run_command(kLinearize, std::string("--controller ") + controller + " --out l.json", dir);
+    INFO(controller << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    const auto j = nlohmann::json::parse(read_text(dir / "l.json"));
+    CHECK(j["controller"] == controller);
+    CHECK(j["closed_loop"]["sample_time_s"] == 0.001);
+    CHECK(j["closed_loop"]["stable"] == true);  // the SPEC §4.2 defaults are stable at hover
+    REQUIRE(j["loops"].size() == 6);
+    for (const auto& loop : j["loops"]) {
+      quadtune::StateSpace L;
+      L.A = matrix(loop["loop_transfer"]["A"]);
+      L.B = matrix(loop["loop_transfer"]["B"]);
+      L.C = matrix(loop["loop_transfer"]["C"]);
+      L.D = matrix(loop["loop_transfer"]["D"]);
+      L.sample_time_s = loop["loop_transfer"]["sample_time_s"];
+      CHECK(L.sample_time_s == 0.001);
+      const quadtune::LoopMargins m = quadtune::loop_margins(L);
+      CHECK(loop["phase_margin_deg"].get<double>() == Approx(m.phase_margin_deg).epsilon(1e-9));
+      CHECK(loop["closed_loop_stable"] == true);
+      CHECK(m.phase_margin_deg > 30.0);
+    }
   }
 }

@@ -146,7 +146,7 @@ TEST_CASE("quadtune-tune refuses bad input with exit 2 and writes nothing", "[cl
       {"--config broken.json", "broken.json"},
       {"--samples -2", "--samples"},
       {"--constraint 'roll.phase_margn_deg>=40'", "unknown quantity \"roll.phase_margn_deg\""},
-      {"--controller backstepping --constraint 'roll.phase_margin_deg>=40'", "PID only"},
+      {"--controller pid --constraint 'roll.phase_margin_deg>=abc'", "not a finite number"},
   };
   for (const Case& c : cases) {
     const CommandResult r = run_command(kTune, c.args + " --out o.json --gains-out g.json", dir);

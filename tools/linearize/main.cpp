@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   int threads = 1;
   unsigned seed = 0;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller, gains, ...)");
-  app.add_option("--controller", controller, "pid (backstepping and adaptive: not yet)");
+  app.add_option("--controller", controller, "pid | backstepping | adaptive (estimates frozen)");
   app.add_option("--gains", gains_path, "gains JSON: a gains object or a tune report");
   app.add_option("--scenario", scenario,
                  "linearize the plant of this scenario (its perturbation; default: nominal)");
@@ -38,9 +38,6 @@ int main(int argc, char** argv) {
                                      : parse_config(read_json_file(config_path), config_path);
     Mission& m = cfg.mission;
     tools::select_controller(controller, m);
-    if (m.controller.kind != ControllerKind::kPid)
-      throw InputError("--controller: linearization covers the cascade PID so far; " +
-                       std::string(controller_name(m.controller.kind)) + " is not linearized yet");
     if (!scenario.empty()) m.scenario = tools::scenario_argument(scenario);
     if (m.scenario.kind != ScenarioKind::kQuadrotor)
       throw InputError("--scenario: \"" + m.scenario.name + "\" is not a quadrotor scenario");
@@ -63,12 +60,10 @@ int main(int argc, char** argv) {
     QuadrotorPlant plant =
         scenario.empty() ? QuadrotorPlant::nominal(m.vehicle) : make_plant(m.vehicle, m.scenario);
     const NamedGains gains = mission_gains(m);
-    CascadePidOptions o = m.controller.pid;
-    o.drive = m.controller.drive;
-    if (o.drive.ideal_rotors)
+    if (m.controller.drive.ideal_rotors)
       throw InputError(
           "controller.ideal_rotors: the closed loop is linearized with rotor dynamics");
-    const LoopAnalysis a = analyze_pid(m.vehicle, plant, gains, o, at);
+    const LoopAnalysis a = analyze_mission(m, plant, gains, at);
     const std::string report = linearize_report(m, gains, at, a).dump(2) + "\n";
     AtomicOutputs outputs;
     if (!out_path.empty()) outputs.add(out_path, report);

@@ -339,11 +339,14 @@ void add_linearize(Document& d, const json& j, const std::string& file, const st
     L.B = matrix(at(j, base + "/loop_transfer/B", file), file, base + "/loop_transfer/B");
     L.C = matrix(at(j, base + "/loop_transfer/C", file), file, base + "/loop_transfer/C");
     L.D = matrix(at(j, base + "/loop_transfer/D", file), file, base + "/loop_transfer/D");
+    if (j.contains("loops") && loops[k]["loop_transfer"].contains("sample_time_s"))
+      L.sample_time_s = number(j, base + "/loop_transfer/sample_time_s", file);
     if (L.B.cols() != 1 || L.C.rows() != 1 || L.A.rows() != L.A.cols() ||
         L.B.rows() != L.A.rows() || L.C.cols() != L.A.rows())
       throw InputError(file + ": " + base + "/loop_transfer: inconsistent sizes");
     const FrequencyResponse f(L);
-    const std::vector<double> w = logspace(1e-2, 1e3, 400);
+    const double w_max = L.sample_time_s > 0.0 ? std::min(1e3, 0.999 * kPi / L.sample_time_s) : 1e3;
+    const std::vector<double> w = logspace(1e-2, w_max, 400);
     std::vector<double> mag, phase, re, im;
     double unwrap = 0.0, prev = 0.0;
     for (size_t i = 0; i < w.size(); ++i) {

@@ -181,7 +181,7 @@ int main(int argc, char** argv) {
       for (const GainSpec& g : best.specs()) flown.gains.emplace_back(g.name, g.value);
       outcome.best_runs.push_back(run_mission(flown));
     }
-    if (m.controller.kind == ControllerKind::kPid && !m.controller.drive.ideal_rotors) {
+    if (!m.controller.drive.ideal_rotors) {
       outcome.initial_analysis = tuning.analyze(z0.data());
       outcome.best_analysis = tuning.analyze(r.best_x.data());
     }

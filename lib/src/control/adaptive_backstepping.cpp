@@ -141,7 +141,11 @@ QuadInput<double> AdaptiveBackstepping::update(double t, const QuadState<double>
   const double Yz = r.z.accel + kGravity - c_[10] * (z12 - c_[10] * z11);
   u_.U1 = (-lambda11_ * X[11] - c_[11] * z12 - z11 + mass_ * Yz) / tilt;
   // x and y: non-adaptive backstepping, with the estimated mass.
-  const AttitudeSetpoint sp = position_.update(X, r, ref_.attitude_mode, model_, mass_, u_.U1, dt);
+  const AttitudeSetpoint sp = position_.update(X, r, ref_.attitude_mode, model_, mass_, u_.U1, dt,
+                                               [this](double& ux, double& uy) {
+                                                 ux = pass(LoopPoint::kUx, ux);
+                                                 uy = pass(LoopPoint::kUy, uy);
+                                               });
   const SignalSample& phi_ref = sp.phi;
   const SignalSample& theta_ref = sp.theta;
   phi_d_ = phi_ref.value;
@@ -158,6 +162,10 @@ QuadInput<double> AdaptiveBackstepping::update(double t, const QuadState<double>
                            comp_[2].xi2, dt, yaw_step);
   last_law_ = u_;
   have_last_ = true;
+  u_.U1 = pass(LoopPoint::kU1, u_.U1);
+  u_.U2 = pass(LoopPoint::kU2, u_.U2);
+  u_.U3 = pass(LoopPoint::kU3, u_.U3);
+  u_.U4 = pass(LoopPoint::kU4, u_.U4);
   const QuadInput<double> input = drive_rotors(s);
   if (std::abs(X[0]) < kSmallAngleRad && std::abs(X[2]) < kSmallAngleRad) {
     apply(roll_, roll_step, 0);
@@ -203,6 +211,24 @@ std::array<double, AdaptiveBackstepping::kEstimates> AdaptiveBackstepping::true_
           p.Kfaz,
           p.Kfdz,
           plant.mass.at(t_end)};
+}
+
+std::vector<double> AdaptiveBackstepping::loop_state() const {
+  std::vector<double> v;
+  for (double f : position_.filter_state()) v.push_back(f);
+  for (const Compensator& c : comp_) v.push_back(c.xi1), v.push_back(c.xi2);
+  for (double u : {last_law_.U1, last_law_.U2, last_law_.U3, last_law_.U4}) v.push_back(u);
+  return v;
+}
+
+void AdaptiveBackstepping::set_loop_state(const std::vector<double>& v) {
+  position_.set_filter_state({v[0], v[1], v[2], v[3]});
+  for (int i = 0; i < 4; ++i) comp_[i].xi1 = v[4 + 2 * i], comp_[i].xi2 = v[5 + 2 * i];
+  last_law_.U1 = v[12];
+  last_law_.U2 = v[13];
+  last_law_.U3 = v[14];
+  last_law_.U4 = v[15];
+  have_last_ = true;
 }
 
 }  // namespace quadtune

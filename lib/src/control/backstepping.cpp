@@ -148,13 +148,28 @@ QuadInput<double> Backstepping::update(double t, const QuadState<double>& s, dou
   const double omega_bar = omega_bar_of(s);
   // Thrust first: it sets ux = m ẍcmd / U1 and does not depend on the attitude set-points.
   const double thrust = altitude_thrust(X, r.z);
-  const AttitudeSetpoint sp =
-      position_.update(X, r, ref_.attitude_mode, model_, model_.mass, thrust, dt);
+  const AttitudeSetpoint sp = position_.update(X, r, ref_.attitude_mode, model_, model_.mass,
+                                               thrust, dt, [this](double& ux, double& uy) {
+                                                 ux = pass(LoopPoint::kUx, ux);
+                                                 uy = pass(LoopPoint::kUy, uy);
+                                               });
   phi_d_ = sp.phi.value;
   theta_d_ = sp.theta.value;
   u_ = attitude_law(X, omega_bar, sp.phi, sp.theta, r.psi);
-  u_.U1 = thrust;
+  u_.U1 = pass(LoopPoint::kU1, thrust);
+  u_.U2 = pass(LoopPoint::kU2, u_.U2);
+  u_.U3 = pass(LoopPoint::kU3, u_.U3);
+  u_.U4 = pass(LoopPoint::kU4, u_.U4);
   return drive_rotors(s);
+}
+
+std::vector<double> Backstepping::loop_state() const {
+  const auto f = position_.filter_state();
+  return {f.begin(), f.end()};
+}
+
+void Backstepping::set_loop_state(const std::vector<double>& v) {
+  position_.set_filter_state({v[0], v[1], v[2], v[3]});
 }
 
 }  // namespace quadtune

@@ -76,7 +76,8 @@ ojson loop_to_json(const BrokenLoop& b, bool with_transfer) {
     o["loop_transfer"] = {{"A", matrix_to_json(b.loop_transfer.A)},
                           {"B", matrix_to_json(b.loop_transfer.B)},
                           {"C", matrix_to_json(b.loop_transfer.C)},
-                          {"D", matrix_to_json(b.loop_transfer.D)}};
+                          {"D", matrix_to_json(b.loop_transfer.D)},
+                          {"sample_time_s", b.loop_transfer.sample_time_s}};
   return o;
 }
 
@@ -110,6 +111,7 @@ ojson linearize_report(const Mission& m, const NamedGains& gains, const HoverPoi
           {"closed_loop",
            {{"state_names", names(a.closed_loop.sys.state_names)},
             {"A", matrix_to_json(a.closed_loop.sys.A)},
+            {"sample_time_s", a.closed_loop.sys.sample_time_s},
             {"eigenvalues", eig},
             {"damping_ratios", damping},
             {"natural_frequencies_rad_s", wn},

@@ -36,9 +36,9 @@ OpenLoopModel open_loop_model(const QuadrotorPlant& plant_in, const HoverPoint& 
   s.C = Eigen::MatrixXd::Identity(n, n);
   s.D = Eigen::MatrixXd::Zero(n, kInputSize);
   for (int i = 0; i < n; ++i) s.state_names.emplace_back(kStateNames[i]);
+  static const char* const kSpeedCommands[] = {"w1_cmd", "w2_cmd", "w3_cmd", "w4_cmd"};
   for (int i = 0; i < kInputSize; ++i)
-    s.input_names.push_back(ideal_rotors ? "w" + std::to_string(i + 1) + "_cmd"
-                                         : std::string(kInputNames[i]));
+    s.input_names.emplace_back(ideal_rotors ? std::string_view(kSpeedCommands[i]) : kInputNames[i]);
   s.output_names = s.state_names;
   return out;
 }

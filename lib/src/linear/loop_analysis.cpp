@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "quadtune/linear/sampled_closed_loop.hpp"
+
 namespace quadtune {
 
 LoopAnalysis analyze_pid(const VehicleParams& nominal, const QuadrotorPlant& plant,
@@ -36,6 +38,81 @@ LoopAnalysis analyze_pid(const VehicleParams& nominal, const QuadrotorPlant& pla
     a.multiloop = multiloop_disk_margin(loop_transfer(all), o.margins);
   }
   return a;
+}
+
+namespace {
+
+template <typename Controller>
+LoopAnalysis analyze_sampled(const QuadrotorPlant& plant, const Controller& c0,
+                             const HoverTrim& trim, double T, const HoverPoint& at,
+                             const AnalysisOptions& o) {
+  LoopAnalysis a;
+  if (o.open_loop_models) {
+    a.open_loop = open_loop_model(plant, at, false);
+    a.open_loop_ideal = open_loop_model(plant, at, true);
+  }
+  a.closed_loop = sampled_closed_loop(plant, c0, trim, T, {});
+  const Eigen::VectorXcd ev =
+      Eigen::EigenSolver<Eigen::MatrixXd>(a.closed_loop.sys.A, false).eigenvalues();
+  a.stable = true;
+  for (int i = 0; i < ev.size(); ++i) {
+    a.stable = a.stable && std::abs(ev[i]) < 1.0;
+    a.eigenvalues.push_back(std::log(ev[i]) / T);  // continuous equivalent
+  }
+  std::sort(a.eigenvalues.begin(), a.eigenvalues.end(),
+            [](std::complex<double> p, std::complex<double> q) {
+              return p.real() != q.real() ? p.real() > q.real() : p.imag() > q.imag();
+            });
+  for (LoopPoint p : kAllLoopPoints) {
+    BrokenLoop b;
+    b.point = p;
+    b.loop_transfer = loop_transfer(sampled_closed_loop(plant, c0, trim, T, {p}));
+    b.margins = loop_margins(b.loop_transfer, o.margins);
+    a.loops.push_back(std::move(b));
+  }
+  if (o.multiloop)
+    a.multiloop = multiloop_disk_margin(
+        loop_transfer(sampled_closed_loop(
+            plant, c0, trim, T, {LoopPoint::kU1, LoopPoint::kU2, LoopPoint::kU3, LoopPoint::kU4})),
+        o.margins);
+  return a;
+}
+
+}  // namespace
+
+LoopAnalysis analyze_mission(const Mission& m, const QuadrotorPlant& plant, const NamedGains& gains,
+                             const HoverPoint& at, const AnalysisOptions& o) {
+  const HoverTrim trim = hover_trim(plant.params, plant.mass.at(0.0), at.x, at.y, at.z, at.psi);
+  QuadReference ref;  // hold the hover point
+  ref.x = Signal::constant(at.x);
+  ref.y = Signal::constant(at.y);
+  ref.z = Signal::constant(at.z);
+  ref.psi = Signal::constant(at.psi);
+  const double T = m.simulation.dt_s * m.simulation.controller_period_steps;
+  BacksteppingOptions bo = m.controller.backstepping;
+  bo.drive = m.controller.drive;
+  switch (m.controller.kind) {
+    case ControllerKind::kPid: {
+      CascadePidOptions po = m.controller.pid;
+      po.drive = m.controller.drive;
+      return analyze_pid(m.vehicle, plant, gains, po, at, o);
+    }
+    case ControllerKind::kBackstepping: {
+      Backstepping c(m.vehicle, ref, gains, bo);
+      c.reset(0.0, trim.state);
+      c.update(0.0, trim.state, T);
+      return analyze_sampled(plant, c, trim, T, at, o);
+    }
+    case ControllerKind::kAdaptive: {
+      NamedGains frozen = gains;
+      for (const char* g : {"gamma.phi", "gamma.theta", "gamma.psi", "gamma.z"}) frozen.set(g, 0.0);
+      AdaptiveBackstepping c(m.vehicle, ref, frozen, bo);
+      c.reset(0.0, trim.state);
+      c.update(0.0, trim.state, T);
+      return analyze_sampled(plant, c, trim, T, at, o);
+    }
+  }
+  return {};
 }
 
 }  // namespace quadtune

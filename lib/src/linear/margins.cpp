@@ -9,6 +9,13 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// A discrete-time loop is looked at up to just below its Nyquist frequency π/T.
+MarginOptions for_system(MarginOptions o, const StateSpace& L) {
+  if (L.sample_time_s > 0.0)
+    o.max_frequency_rad_s = std::min(o.max_frequency_rad_s, 0.999 * kPi / L.sample_time_s);
+  return o;
+}
+
 std::vector<double> log_grid(const MarginOptions& o) {
   const double decades = std::log10(o.max_frequency_rad_s / o.min_frequency_rad_s);
   const int n = std::max(2, static_cast<int>(std::ceil(decades * o.points_per_decade)) + 1);
@@ -134,12 +141,14 @@ bool feedback_is_stable(const StateSpace& L) {
   // u = −y:  u = −(I + D)⁻¹ C x,  ẋ = (A − B (I + D)⁻¹ C) x.
   const Eigen::MatrixXd Acl = L.A - L.B * (I + L.D).inverse() * L.C;
   const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(Acl, false).eigenvalues();
+  const bool discrete = L.sample_time_s > 0.0;
   for (int i = 0; i < ev.size(); ++i)
-    if (ev[i].real() >= 0.0) return false;
+    if (discrete ? std::abs(ev[i]) >= 1.0 : ev[i].real() >= 0.0) return false;
   return true;
 }
 
-LoopMargins loop_margins(const StateSpace& L, const MarginOptions& o) {
+LoopMargins loop_margins(const StateSpace& L, const MarginOptions& options) {
+  const MarginOptions o = for_system(options, L);
   LoopMargins r;
   const FrequencyResponse f(L);
   const std::vector<double> w = log_grid(o);
@@ -186,7 +195,8 @@ LoopMargins loop_margins(const StateSpace& L, const MarginOptions& o) {
   return r;
 }
 
-DiskMargin multiloop_disk_margin(const StateSpace& L, const MarginOptions& o) {
+DiskMargin multiloop_disk_margin(const StateSpace& L, const MarginOptions& options) {
+  const MarginOptions o = for_system(options, L);
   if (!feedback_is_stable(L))
     return disk_margin_from_alpha(0.0, std::numeric_limits<double>::quiet_NaN());
   const FrequencyResponse f(L);

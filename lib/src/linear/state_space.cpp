@@ -25,7 +25,7 @@ StateSpace from_transfer_function(const std::vector<double>& num, const std::vec
   return s;
 }
 
-FrequencyResponse::FrequencyResponse(const StateSpace& sys) : D_(sys.D) {
+FrequencyResponse::FrequencyResponse(const StateSpace& sys) : D_(sys.D), T_(sys.sample_time_s) {
   const int n = sys.states();
   if (n == 0) {
     Bq_ = sys.B;
@@ -45,7 +45,7 @@ void FrequencyResponse::solve(double w, Eigen::MatrixXcd& rhs) const {
   const int n = static_cast<int>(H_.rows());
   Eigen::MatrixXcd& M = work_;
   M = -H_.cast<std::complex<double>>();
-  for (int i = 0; i < n; ++i) M(i, i) += std::complex<double>(0.0, w);
+  for (int i = 0; i < n; ++i) M(i, i) += shift(w);
   // Gaussian elimination with partial pivoting: only M(k+1, k) lies below the diagonal.
   for (int k = 0; k + 1 < n; ++k) {
     if (std::abs(M(k + 1, k)) > std::abs(M(k, k))) {
@@ -82,7 +82,8 @@ std::complex<double> FrequencyResponse::siso(double w) const {
   C* x = rhs_.data();
   const double* h = H_.data();
   for (int k = 0; k < n * n; ++k) M[k] = -h[k];
-  for (int i = 0; i < n; ++i) M[i + i * n] += C(0.0, w), x[i] = Bq_(i, 0);
+  const C sh = shift(w);
+  for (int i = 0; i < n; ++i) M[i + i * n] += sh, x[i] = Bq_(i, 0);
   for (int k = 0; k + 1 < n; ++k) {
     if (std::norm(M[k + 1 + k * n]) > std::norm(M[k + k * n])) {
       for (int j = k; j < n; ++j) std::swap(M[k + j * n], M[k + 1 + j * n]);

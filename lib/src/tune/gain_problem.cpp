@@ -89,9 +89,6 @@ bool validate(const GainTuningOptions& o, std::string* why) {
     const bool margin = parse_margin_quantity(c.name, &mq);
     if (std::find(q.begin(), q.end(), c.name) == q.end() && !margin)
       return *why = "constraint on unknown quantity \"" + c.name + "\"", false;
-    if (margin && o.base.controller.kind != ControllerKind::kPid)
-      return *why = "constraint " + c.name + ": margins are linearized for the PID only so far",
-             false;
     if (margin && o.base.controller.drive.ideal_rotors)
       return *why = "constraint " + c.name + ": margins need the rotor dynamics (ideal_rotors off)",
              false;
@@ -447,13 +444,10 @@ void GainProblem::constraint_values(const double* z, double* c, double* jacobian
 
 LoopAnalysis GainProblem::analyze(const double* z, size_t plant) const {
   const Mission& m = cases_[plant];  // scenario 0 on that plant
-  CascadePidOptions o = m.controller.pid;
-  o.drive = m.controller.drive;
   AnalysisOptions ao;
   ao.open_loop_models = false;
   ao.multiloop = needs_multiloop_;
-  return analyze_pid(m.vehicle, make_plant(m.vehicle, m.scenario), gains_at(z), o, HoverPoint{},
-                     ao);
+  return analyze_mission(m, make_plant(m.vehicle, m.scenario), gains_at(z), HoverPoint{}, ao);
 }
 
 std::vector<double> GainProblem::margin_values(const double* z) {

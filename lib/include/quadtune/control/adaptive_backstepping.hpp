@@ -42,6 +42,11 @@ class AdaptiveBackstepping : public QuadrotorControllerBase {
   void reset(double t0, const QuadState<double>& x0);
   QuadInput<double> update(double t, const QuadState<double>& x, double dt);
 
+  // The states of the loop for linearization: the φd, θd command filters, the compensators ξ
+  // and the law's previous output (the estimates are parameters there, frozen with γ = 0).
+  std::vector<double> loop_state() const;
+  void set_loop_state(const std::vector<double>& v);
+
   // Estimates in physical units: Ix, Iy−Iz, Kfax, Jr (roll), Iy, Iz−Ix, Kfay, Jr (pitch), Iz,
   // Ix−Iy, Kfaz, Kfdz, mass.
   const std::vector<std::string>& estimate_names() const;

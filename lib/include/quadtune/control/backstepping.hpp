@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "quadtune/control/named_gains.hpp"
 #include "quadtune/control/position_loop.hpp"
@@ -46,6 +47,11 @@ class Backstepping : public QuadrotorControllerBase {
 
   void reset(double t0, const QuadState<double>& x0);
   QuadInput<double> update(double t, const QuadState<double>& x, double dt);
+
+  // The states of the loop for linearization (linear/sampled_closed_loop.hpp): the command
+  // filters of φd and θd (the reference pre-filters are driven by the reference alone).
+  std::vector<double> loop_state() const;
+  void set_loop_state(const std::vector<double>& v);
 
   // The attitude and altitude laws (3.27–3.30c) on the synthesis state, given smooth attitude
   // and altitude references. U1 uses the believed mass; Ω̄ is the measured rotor-speed sum.

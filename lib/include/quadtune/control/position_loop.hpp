@@ -6,6 +6,8 @@
 // user's φd, θd pass through instead.
 #pragma once
 
+#include <array>
+
 #include "quadtune/control/attitude_command.hpp"
 #include "quadtune/control/reference_shaper.hpp"
 #include "quadtune/control/synthesis_model.hpp"
@@ -36,16 +38,29 @@ class PositionLoop {
 
   // Set-points for synthesis state X, shaped reference r, believed mass [kg], the thrust U1 [N]
   // the altitude law asks for, and the controller period dt [s].
+  // `tap(ux, uy)` may replace the thrust direction (a loop broken at ux, uy for margins).
+  template <typename Tap>
   AttitudeSetpoint update(const SynthesisState& X, const SmoothReference& r, bool attitude_mode,
-                          const SynthesisModel& model, double mass, double U1, double dt) {
+                          const SynthesisModel& model, double mass, double U1, double dt,
+                          Tap&& tap) {
     if (attitude_mode) return {r.phi, r.theta};
     const double thrust = std::max(U1, 1e-3);
     const BackstepResult bx = backstep(X[6] - r.x.value, X[7] - r.x.rate, r.x.accel, ka_x_, kb_x_);
     const BackstepResult by = backstep(X[8] - r.y.value, X[9] - r.y.rate, r.y.accel, ka_y_, kb_y_);
-    const double ux = mass * (bx.acceleration - model.a9 * X[7]) / thrust;
-    const double uy = mass * (by.acceleration - model.a10 * X[9]) / thrust;
+    double ux = mass * (bx.acceleration - model.a9 * X[7]) / thrust;
+    double uy = mass * (by.acceleration - model.a10 * X[9]) / thrust;
+    tap(ux, uy);
     const TiltCommand tilt = attitude_from_thrust_direction(ux, uy, r.psi.value, sin_max_tilt_);
     return {phi_.step(tilt.phi_rad, dt), theta_.step(tilt.theta_rad, dt)};
+  }
+
+  // The command filters' states (φd, φ̇d, θd, θ̇d), for linearization.
+  std::array<double, 4> filter_state() const {
+    return {phi_.value(), phi_.rate(), theta_.value(), theta_.rate()};
+  }
+  void set_filter_state(const std::array<double, 4>& s) {
+    phi_.set_state(s[0], s[1]);
+    theta_.set_state(s[2], s[3]);
   }
 
  private:

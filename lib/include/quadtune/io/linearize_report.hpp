@@ -3,14 +3,18 @@
 //    "trim": {"state": {name: value}, "rotor_speeds_rad_s": [4], "voltages": [4]},
 //    "open_loop": {"A", "B", "state_names", "input_names"},            (16 states, V inputs)
 //    "open_loop_ideal_rotors": {"A", "B", "state_names", "input_names"}, (12 states, ω inputs)
-//    "closed_loop": {"state_names", "A", "eigenvalues": [[re, im], ...], "damping_ratios",
+//    "closed_loop": {"state_names", "A", "sample_time_s" (0: continuous; > 0: A is the
+//                    discrete one-step map), "eigenvalues": [[re, im], ...] (continuous
+//                    equivalents), "damping_ratios",
 //                    "natural_frequencies_rad_s", "stable", "equilibrium_residual"},
 //    "loops": [{"name", "break_at", "gain_margin_db", "phase_crossover_rad_s",
 //               "phase_margin_deg", "gain_crossover_rad_s", "delay_margin_s",
 //               "disk_margin_alpha", "disk_gain_range", "disk_phase_deg", "closed_loop_stable",
 //               "crossings": {"gain_margins_db", "phase_margins_deg", "delay_margins_s"}
 //                 (each [[frequency_rad_s, value], ...]),
-//               "loop_transfer": {"A", "B", "C", "D"}}],
+//               "loop_transfer": {"A", "B", "C", "D", "sample_time_s"}}],
+// Backstepping and adaptive backstepping are sampled-data models (sample_time_s = controller
+// period): their L is L(z), evaluated at z = e^{jωT}.
 //    "multiloop_disk_margin": {"break_at", "alpha_lower_bound", "gain_range", "phase_deg",
 //                              "frequency_rad_s"}}
 // Matrices are arrays of rows. An infinite margin is null with a "<key>_infinite": true

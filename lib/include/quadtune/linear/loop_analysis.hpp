@@ -13,6 +13,7 @@
 
 #include "quadtune/linear/closed_loop_model.hpp"
 #include "quadtune/linear/margins.hpp"
+#include "quadtune/sim/mission.hpp"
 
 namespace quadtune {
 
@@ -41,6 +42,13 @@ struct AnalysisOptions {
 LoopAnalysis analyze_pid(const VehicleParams& nominal, const QuadrotorPlant& plant,
                          const NamedGains& gains, const CascadePidOptions& options,
                          const HoverPoint& at, const AnalysisOptions& o = {});
+
+// The same for any controller of a mission: the PID by exact continuous-time Jacobians
+// (analyze_pid); backstepping and adaptive backstepping (estimates frozen: every gamma.* = 0) as
+// sampled-data systems over the controller period (sampled_closed_loop.hpp), whose eigenvalues
+// are reported as continuous equivalents ln(z)/T.
+LoopAnalysis analyze_mission(const Mission& m, const QuadrotorPlant& plant, const NamedGains& gains,
+                             const HoverPoint& at, const AnalysisOptions& o = {});
 
 // Damping ratio −Re λ / |λ| (1 for λ = 0) and natural frequency |λ| of an eigenvalue.
 inline double damping_ratio(std::complex<double> l) {

@@ -19,6 +19,9 @@ namespace quadtune {
 struct StateSpace {
   Eigen::MatrixXd A, B, C, D;
   std::vector<std::string> state_names, input_names, output_names;  // optional
+  // 0: continuous time. > 0: discrete time x[k+1] = A x[k] + B u[k] with this sample time [s];
+  // the frequency response is then G(e^{jωT}).
+  double sample_time_s = 0.0;
 
   int states() const { return static_cast<int>(A.rows()); }
   int inputs() const { return static_cast<int>(B.cols()); }
@@ -40,13 +43,17 @@ class FrequencyResponse {
   std::complex<double> siso(double w_rad_s) const;
 
  private:
-  // Solves (jω I − H) X = rhs for upper Hessenberg H; X overwrites rhs.
+  // Solves (s I − H) X = rhs for upper Hessenberg H, s = jω or e^{jωT}; X overwrites rhs.
   void solve(double w, Eigen::MatrixXcd& rhs) const;
+  std::complex<double> shift(double w) const {
+    return T_ > 0.0 ? std::polar(1.0, w * T_) : std::complex<double>(0.0, w);
+  }
 
   Eigen::MatrixXd H_;   // Qᵀ A Q, upper Hessenberg
   Eigen::MatrixXd Bq_;  // Qᵀ B
   Eigen::MatrixXd Cq_;  // C Q
   Eigen::MatrixXd D_;
+  double T_ = 0.0;
   mutable Eigen::MatrixXcd work_;  // the shifted matrix, reused (not thread-safe)
   mutable Eigen::MatrixXcd rhs_;
 };

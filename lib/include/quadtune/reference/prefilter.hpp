@@ -43,6 +43,13 @@ class ReferencePrefilter {
   }
 
   double natural_frequency() const { return wn_; }
+  // The filter's state (value, rate), for linearization.
+  double value() const { return value_; }
+  double rate() const { return rate_; }
+  void set_state(double value, double rate) {
+    value_ = value;
+    rate_ = rate;
+  }
 
  private:
   double wn_;

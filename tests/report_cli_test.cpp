@@ -66,7 +66,7 @@ TEST_CASE("quadtune-report writes every figure, each a valid SVG with labelled a
   REQUIRE(std::system(("cd '" + dir.string() + "' && " + parse).c_str()) == 0);
   CHECK(std::stoi(read_text(dir / "count.txt")) == 20);  // 6 sim + 1 tune + 12 loop + 1 comparison
   const std::string md = read_text(dir / "out" / "report.md");
-  CHECK(md.find("## Tuning: cascade-pid on aerodrome") != std::string::npos);
+  CHECK(md.find("## Tuning: cascade-pid on aerodrome (") != std::string::npos);
   CHECK(md.find("| x.kp |") != std::string::npos);  // the gains table
   CHECK(md.find("![Optimizer convergence](tune-convergence.svg)") != std::string::npos);
   CHECK(md.find("| roll (U2) |") != std::string::npos);  // the margins table

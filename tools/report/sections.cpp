@@ -231,7 +231,8 @@ void add_tune(Document& d, const json& j, const std::string& file, const std::st
   std::string scenarios;
   for (const json& s : at(j, "/scenarios", file))
     scenarios += (scenarios.empty() ? "" : ", ") + s.at("name").get<std::string>();
-  d.heading(2, "Tuning: " + at(j, "/law", file).get<std::string>() + " on " + scenarios);
+  d.heading(2, "Tuning: " + at(j, "/law", file).get<std::string>() + " on " + scenarios + " (" +
+                   file + ")");
   const double j0 = number(j, "/initial/cost", file), j1 = number(j, "/best/cost", file);
   d.paragraph("Optimizer " + at(j, "/optimizer", file).get<std::string>() + ", " +
               fmt(number(j, "/evaluations", file)) + " evaluations in " +

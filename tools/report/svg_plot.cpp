@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -36,8 +37,12 @@ std::string render_svg(const std::vector<Panel>& panels, int width, int height,
   for (const Panel& p : panels) {
     for (const Series& s : p.series) {
       g << "$d" << block++ << " << EOD\n";
+      // At most ~1500 points a series: finer than the figure's pixels, and small files.
+      const size_t stride = std::max<size_t>(1, (s.x.size() + 1499) / 1500);
       for (size_t i = 0; i < s.x.size(); ++i)
-        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) g << s.x[i] << " " << s.y[i] << "\n";
+        if ((i % stride == 0 || i + 1 == s.x.size()) && std::isfinite(s.x[i]) &&
+            std::isfinite(s.y[i]))
+          g << s.x[i] << " " << s.y[i] << "\n";
       g << "EOD\n";
     }
     if (!p.points.empty()) {

@@ -13,6 +13,7 @@
 
 #include "../tools/common/mission_args.hpp"
 #include "../tools/common/progress_line.hpp"
+#include "../tools/common/robust_args.hpp"
 #include "../tools/common/tool_main.hpp"
 #include "quadtune/io/comparison_report.hpp"
 
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> controllers, tuned, scenarios;
   int threads = omp_get_max_threads(), samples = 0;
   unsigned long seed = 0;
-  double mass = -1, inertia = -1, drag = -1, lift = -1, rotor = -1, weak_motor = -1;
+  tools::RobustSpreadArgs spreads;
   bool progress = false;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller options, ...)");
   app.add_option("--controller", controllers,
@@ -49,12 +50,7 @@ int main(int argc, char** argv) {
   app.add_option("--samples", samples, "sampled plants besides the nominal one")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--seed", seed, "seed of the plant samples");
-  app.add_option("--mass", mass, "spread of the mass (default 0.2)");
-  app.add_option("--inertia", inertia, "spread of Ix, Iy, Iz (default 0.2)");
-  app.add_option("--drag", drag, "spread of the friction coefficients (default 0.3)");
-  app.add_option("--lift", lift, "spread of the lift coefficient (default 0.1)");
-  app.add_option("--rotor", rotor, "spread of C_D and motor b (default 0.1)");
-  app.add_option("--weak-motor", weak_motor, "one motor per sample loses this fraction");
+  spreads.add_to(app);
   app.add_option("--threads", threads, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
   app.add_option("--out", out_path, "write the comparison JSON here (default: stdout)");
   app.add_flag("--progress", progress, "show the progress line even when stderr is no terminal");
@@ -103,16 +99,7 @@ int main(int argc, char** argv) {
     RobustOptions& r = o.robust;
     r.samples = samples;
     r.seed = seed;
-    for (auto [flag, value, field] :
-         {std::tuple{"--mass", mass, &r.mass}, std::tuple{"--inertia", inertia, &r.inertia},
-          std::tuple{"--drag", drag, &r.drag}, std::tuple{"--lift", lift, &r.lift},
-          std::tuple{"--rotor", rotor, &r.rotor},
-          std::tuple{"--weak-motor", weak_motor, &r.weak_motor}}) {
-      if (value == -1) continue;
-      if (!(value >= 0.0 && value < 1.0))
-        throw InputError(std::string(flag) + ": expected a fraction in [0, 1)");
-      *field = value;
-    }
+    spreads.apply(r);
     omp_set_num_threads(threads);
     std::signal(SIGINT, on_interrupt);
     tools::ProgressLine line(progress);

@@ -2,28 +2,18 @@
 // mission cost with respect to the PID gains. Oracle: central finite differences of the same
 // cost computed in double.
 #include <catch2/catch.hpp>
+
 #include <cmath>
+#include "gentle_scenario.hpp"
 
 #include "quadtune/autodiff.hpp"
 #include "quadtune/control/cascade_pid.hpp"
 #include "quadtune/sim/closed_loop.hpp"
 
 using namespace quadtune;
+using quadtune::testing::gentle;
 
 namespace {
-
-// A gentle 3 s manoeuvre that keeps every limit inactive (no clamps, no allocation cuts), so the
-// cost is smooth in the gains and finite differences are a fair oracle.
-Scenario gentle() {
-  Scenario s;
-  s.name = "gentle";
-  s.duration_s = 3.0;
-  s.reference.x = Signal::sine(0.3, 0.5);
-  s.reference.y = Signal::sine(0.1, 0.4, 1.0);
-  s.reference.z = Signal::constant(0.02);
-  s.reference.psi = Signal::sine(0.002, 1.0);
-  return s;
-}
 
 // ISE of the position error over the mission, for gains g (any scalar).
 template <typename T>

@@ -4,12 +4,15 @@
 #include <omp.h>
 
 #include <catch2/catch.hpp>
+
 #include <cmath>
+#include "gentle_scenario.hpp"
 
 #include "quadtune/tune/gain_problem.hpp"
 #include "quadtune/tune/optimizer.hpp"
 
 using namespace quadtune;
+using quadtune::testing::gentle;
 
 namespace {
 
@@ -18,19 +21,6 @@ GainTuningOptions on(const std::string& scenario, ControllerKind kind = Controll
   o.base.controller.kind = kind;
   o.scenarios = {{builtin_scenario(scenario).value(), 1.0}};
   return o;
-}
-
-// A gentle 3 s manoeuvre that keeps every limit inactive, so that J is smooth in the gains and
-// central differences are a fair oracle (as in gradient_test.cpp).
-Scenario gentle() {
-  Scenario s;
-  s.name = "gentle";
-  s.duration_s = 3.0;
-  s.reference.x = Signal::sine(0.3, 0.5);
-  s.reference.y = Signal::sine(0.1, 0.4, 1.0);
-  s.reference.z = Signal::constant(0.02);
-  s.reference.psi = Signal::sine(0.002, 1.0);
-  return s;
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 
 #include "../common/mission_args.hpp"
 #include "../common/progress_line.hpp"
+#include "../common/robust_args.hpp"
 #include "../common/tool_main.hpp"
 #include "quadtune/io/tune_config.hpp"
 #include "quadtune/io/tune_report.hpp"
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
   double max_time = -1.0;
   unsigned long seed = 0;
   bool progress = false;
-  double mass = -1, inertia = -1, drag = -1, lift = -1, rotor = -1, weak_motor = -1;
+  tools::RobustSpreadArgs spreads;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller, tuning, ...)");
   app.add_option("--controller", controller, "pid | backstepping | adaptive");
   app.add_option("--scenario", scenarios, "scenario name or JSON file; repeat for several");
@@ -73,13 +74,7 @@ int main(int argc, char** argv) {
   app.add_option("--samples", samples, "robust tuning: sampled plants besides the nominal one")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--aggregate", aggregate, "robust tuning: mean | worst over the plants");
-  app.add_option("--mass", mass, "robust spread of the mass (default 0.2 = ±20 %)");
-  app.add_option("--inertia", inertia, "robust spread of Ix, Iy, Iz (default 0.2)");
-  app.add_option("--drag", drag, "robust spread of Kfax ... Kfdz (default 0.3)");
-  app.add_option("--lift", lift, "robust spread of the lift coefficient (default 0.1)");
-  app.add_option("--rotor", rotor, "robust spread of C_D and the motor gain b (default 0.1)");
-  app.add_option("--weak-motor", weak_motor,
-                 "robust: one motor per sample delivers 1 − this of its voltage (default 0)");
+  spreads.add_to(app);
   app.add_flag("--progress", progress, "show the progress line even when stderr is no terminal");
   app.footer(
       "The cost J is the weighted sum over scenarios of time-averaged ITAE, ISE, IAE of position\n"
@@ -123,18 +118,7 @@ int main(int argc, char** argv) {
       problem.robust.aggregate =
           aggregate == "mean" ? RobustAggregate::kMean : RobustAggregate::kWorst;
     }
-    for (auto [flag, value, field] :
-         {std::tuple{"--mass", mass, &problem.robust.mass},
-          std::tuple{"--inertia", inertia, &problem.robust.inertia},
-          std::tuple{"--drag", drag, &problem.robust.drag},
-          std::tuple{"--lift", lift, &problem.robust.lift},
-          std::tuple{"--rotor", rotor, &problem.robust.rotor},
-          std::tuple{"--weak-motor", weak_motor, &problem.robust.weak_motor}}) {
-      if (value == -1) continue;
-      if (!(value >= 0.0 && value < 1.0))
-        throw InputError(std::string(flag) + ": expected a fraction in [0, 1)");
-      *field = value;
-    }
+    spreads.apply(problem.robust);
     for (const std::string& text : constraints) {
       ConstraintSpec c;
       if (!parse_constraint(text, &c, &why)) throw InputError("--constraint: " + why);

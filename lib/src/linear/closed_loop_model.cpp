@@ -110,6 +110,11 @@ ClosedLoopModel pid_closed_loop(const VehicleParams& nominal, const QuadrotorPla
   for (int slot : keep)
     s.state_names.emplace_back(slot < kStateSize ? std::string(kStateNames[slot])
                                                  : std::string(names[slot - kStateSize]));
+  name_loop_signals(s, open);
+  return out;
+}
+
+void name_loop_signals(StateSpace& s, const std::vector<LoopPoint>& open) {
   for (LoopPoint p : open) {
     std::string name(break_point_name(p));
     s.input_names.push_back(name);
@@ -117,7 +122,6 @@ ClosedLoopModel pid_closed_loop(const VehicleParams& nominal, const QuadrotorPla
     s.output_names.push_back(name);
     s.output_names.back().append("_returned");
   }
-  return out;
 }
 
 StateSpace loop_transfer(const ClosedLoopModel& m) {

@@ -39,6 +39,9 @@ ClosedLoopModel pid_closed_loop(const VehicleParams& nominal, const QuadrotorPla
                                 const NamedGains& gains, const CascadePidOptions& options,
                                 const HoverPoint& at, const std::vector<LoopPoint>& open);
 
+// Input and output names of the open points: "U2_injected", "U2_returned", ...
+void name_loop_signals(StateSpace& s, const std::vector<LoopPoint>& open);
+
 // −(the model's map from injections to returned signals): L(s) for negative feedback 1/(1 + L).
 StateSpace loop_transfer(const ClosedLoopModel& m);
 

@@ -91,13 +91,7 @@ ClosedLoopModel sampled_closed_loop(const QuadrotorPlant& plant, const Controlle
   }
   for (int i = 0; i < kStateSize; ++i) s.state_names.emplace_back(kStateNames[i]);
   for (int i = 0; i < ns; ++i) s.state_names.push_back("law_state_" + std::to_string(i + 1));
-  for (LoopPoint p : open) {
-    std::string name(break_point_name(p));
-    s.input_names.push_back(name);
-    s.input_names.back().append("_injected");
-    s.output_names.push_back(name);
-    s.output_names.back().append("_returned");
-  }
+  name_loop_signals(s, open);
   return out;
 }
 

@@ -123,7 +123,7 @@ TEST_CASE("Backstepping gradients come from central differences of the same J", 
   GainTuningOptions o;
   o.base.controller.kind = ControllerKind::kBackstepping;
   o.scenarios = {{gentle(), 1.0}};
-  o.free = {"roll.k1", "x.k9", "z.k11"};
+  o.free = {"roll.k1", "y.k9", "z.k11"};
   GainProblem p(o);
   CHECK_FALSE(p.exact_gradient());
   std::vector<double> z = p.start(), g(3);

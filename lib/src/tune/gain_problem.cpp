@@ -4,7 +4,9 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
+#include <stdexcept>
 
 #include "case_flight.hpp"
 #include "quadtune/autodiff.hpp"
@@ -108,7 +110,12 @@ GainProblem::GainProblem(GainTuningOptions o) : options_(std::move(o)) {
   if (options_.free.empty()) {
     for (size_t i = 0; i < gains_.size(); ++i) free_.push_back(i);
   } else {
-    for (const std::string& f : options_.free) free_.push_back(*gains_.index_of(f));
+    for (const std::string& f : options_.free) {
+      const std::optional<size_t> i = gains_.index_of(f);
+      // Misuse (validate() rejects it at the edge): fail loudly, never index with garbage.
+      if (!i) throw std::invalid_argument("GainProblem: no gain named \"" + f + "\"");
+      free_.push_back(*i);
+    }
   }
   for (size_t i : free_) free_names_.push_back(gains_.specs()[i].name);
   start_ = variables_of(gains_);

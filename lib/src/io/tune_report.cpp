@@ -64,9 +64,7 @@ ojson tune_report(const TuneOutcome& o) {
   const RobustOptions& ro = opt.robust;
   ojson plants = ojson::array();
   for (const PlantSample& s : p.plants()) plants.push_back(describe(s));
-  const bool uses_gradient = o.optimizer.backend != Backend::kNlopt ||
-                             o.optimizer.algorithm.rfind("LD_", 0) == 0 ||
-                             o.optimizer.algorithm.rfind("GD_", 0) == 0;
+  const bool uses_gradient = o.optimizer.uses_gradient();
   ojson constraints = ojson::array();
   for (size_t k = 0; k < opt.constraints.size(); ++k) {
     const ConstraintSpec& c = opt.constraints[k];

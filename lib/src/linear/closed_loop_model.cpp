@@ -53,11 +53,7 @@ ClosedLoopModel pid_closed_loop(const VehicleParams& nominal, const QuadrotorPla
   ClosedLoopModel out;
   out.open = open;
   out.trim = hover_trim(plant.params, plant.mass.at(0.0), at.x, at.y, at.z, at.psi);
-  QuadReference ref;  // hold the hover point
-  ref.x = Signal::constant(at.x);
-  ref.y = Signal::constant(at.y);
-  ref.z = Signal::constant(at.z);
-  ref.psi = Signal::constant(at.psi);
+  const QuadReference ref = hover_reference(at);
   // The operating values of the signals at the open points: one double pass, loops closed.
   std::array<double, kLoopPoints> operating{};
   {

@@ -6,6 +6,15 @@
 
 namespace quadtune {
 
+QuadReference hover_reference(const HoverPoint& at) {
+  QuadReference ref;
+  ref.x = Signal::constant(at.x);
+  ref.y = Signal::constant(at.y);
+  ref.z = Signal::constant(at.z);
+  ref.psi = Signal::constant(at.psi);
+  return ref;
+}
+
 OpenLoopModel open_loop_model(const QuadrotorPlant& plant_in, const HoverPoint& at,
                               bool ideal_rotors) {
   using J = LinearizationJet;

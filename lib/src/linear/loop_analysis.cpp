@@ -83,11 +83,7 @@ LoopAnalysis analyze_sampled(const QuadrotorPlant& plant, const Controller& c0,
 LoopAnalysis analyze_mission(const Mission& m, const QuadrotorPlant& plant, const NamedGains& gains,
                              const HoverPoint& at, const AnalysisOptions& o) {
   const HoverTrim trim = hover_trim(plant.params, plant.mass.at(0.0), at.x, at.y, at.z, at.psi);
-  QuadReference ref;  // hold the hover point
-  ref.x = Signal::constant(at.x);
-  ref.y = Signal::constant(at.y);
-  ref.z = Signal::constant(at.z);
-  ref.psi = Signal::constant(at.psi);
+  const QuadReference ref = hover_reference(at);
   const double T = m.simulation.dt_s * m.simulation.controller_period_steps;
   BacksteppingOptions bo = m.controller.backstepping;
   bo.drive = m.controller.drive;

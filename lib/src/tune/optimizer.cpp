@@ -20,6 +20,10 @@ std::string OptimizerOptions::name() const {
   return "?";
 }
 
+bool OptimizerOptions::uses_gradient() const {
+  return backend != Backend::kNlopt || nlopt_uses_gradient(algorithm);
+}
+
 const char* termination_name(Termination t) {
   switch (t) {
     case Termination::kConverged:

@@ -11,6 +11,7 @@
 #include "quadtune/linear/state_space.hpp"
 #include "quadtune/model/quadrotor.hpp"
 #include "quadtune/model/trim.hpp"
+#include "quadtune/reference/scenario.hpp"
 
 namespace quadtune {
 
@@ -18,6 +19,9 @@ struct HoverPoint {
   double x = 0.0, y = 0.0, z = 0.0;  // [m]
   double psi = 0.0;                  // [rad]
 };
+
+// The reference that holds the vehicle at `at`: what the controllers track when linearized.
+QuadReference hover_reference(const HoverPoint& at);
 
 struct OpenLoopModel {
   HoverTrim trim;

@@ -29,9 +29,10 @@ struct OptimizerOptions {
   int max_evaluations = 400;         // cost evaluations (a gradient evaluation counts once)
   double max_time_s = 0.0;           // wall-clock budget; 0 = none
   double relative_tolerance = 1e-4;  // on x (NLopt) and on J (NLopt, Ceres, Ipopt)
-  double initial_step = 0.1;  // NLopt local algorithms: first step, as a fraction of the range
-  unsigned long seed = 0;     // NLopt stochastic algorithms
-  std::string name() const;   // "nlopt:LN_BOBYQA", "ceres", "ipopt"
+  double initial_step = 0.1;   // NLopt local algorithms: first step, as a fraction of the range
+  unsigned long seed = 0;      // NLopt stochastic algorithms
+  std::string name() const;    // "nlopt:LN_BOBYQA", "ceres", "ipopt"
+  bool uses_gradient() const;  // Ceres, Ipopt and NLopt's LD_ / GD_ algorithms
 };
 
 // "nlopt:<ALGORITHM>", "ceres" or "ipopt" into o; false with the reason otherwise.

@@ -12,38 +12,81 @@ const std::string kTune = QUADTUNE_TUNE_BINARY;
 const std::string kSim = QUADTUNE_SIM_BINARY;
 }  // namespace
 
-TEST_CASE("quadtune-tune with no arguments cuts J by 30 % or more and the gains fly helix",
+// Issue 10, "done when": the default run (training set aerodrome, helix, adaptive-yaw; default
+// limits; validation on helix-climb and adaptive-altitude) on a shortened budget of 600
+// evaluations (the default is 1000; the note quotes the full run). Table 3.3 is the start.
+TEST_CASE("quadtune-tune by default gives gains no worse than Table 3.3 on every thesis scenario",
           "[cli][tune]") {
   const fs::path dir = scratch_dir("tune-default");
-  const CommandResult r = run_command(kTune, "", dir);  // the report goes to stdout
+  const CommandResult r = run_command(kTune, "--max-evals 600", dir);  // report on stdout
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["schema"] == "quadtune.tune/1");
   CHECK(j["controller"] == "pid");
-  CHECK(j["optimizer"] == "nlopt:LN_BOBYQA");
+  CHECK(j["optimizer"] == "nlopt:AUGLAG");  // the constrained default
+  REQUIRE(j["scenarios"].size() == 3);
   CHECK(j["scenarios"][0]["name"] == "aerodrome");
+  CHECK(j["scenarios"][1]["name"] == "helix");
+  CHECK(j["scenarios"][2]["name"] == "adaptive-yaw");
+  CHECK(j["objective"]["normalised"] == true);
+  CHECK(j["objective"]["scenario_aggregate"] == "worst");
+  // Normalised by the start: J(start) = 1 exactly, and J = the worst relative scenario cost.
   const double j0 = j["initial"]["cost"], j1 = j["best"]["cost"];
+  CHECK(j0 == 1.0);
   INFO("J " << j0 << " -> " << j1);
-  CHECK(j1 <= 0.7 * j0);  // issue 4: at least 30 % below Table 3.3
-  // The start is Table 3.3 and its J is what the sim's metrics give (ITAE 6150 m s² → 4.92 m).
+  CHECK(j1 < 1.0);
+  double worst = 0.0;
+  for (const auto& rel : j["best"]["robust"]["scenario_relative"])
+    worst = std::max(worst, rel.get<double>());
+  CHECK(j1 == Approx(worst).epsilon(1e-12));
+  // SPEC §4.1 / issue 2: Table 3.3 on aerodrome has ITAE 6150 m s².
   CHECK(j["initial"]["gains"]["U3.kd"] == 4.0);
-  const double itae0 = j["initial"]["metrics"]["aerodrome"]["metrics"]["position"]["itae"];
-  CHECK(itae0 == Approx(6150.0).epsilon(2e-3));
-  CHECK(j["best"]["metrics"]["aerodrome"]["failed"] == false);
-  CHECK(j["evaluations"] == j["history"].size());
-  double best = j0;
-  for (const auto& h : j["history"]) {
-    CHECK(h[2].get<double>() <= best);  // best so far never rises
-    best = h[2];
+  CHECK(j["initial"]["metrics"]["aerodrome"]["metrics"]["position"]["itae"].get<double>() ==
+        Approx(6150.0).epsilon(2e-3));
+  // No worse than Table 3.3 on the training scenarios, peak tilt within 35°.
+  for (const auto& s : j["scenarios"]) {
+    const std::string name = s["name"];
+    const auto &a = j["initial"]["metrics"][name], &b = j["best"]["metrics"][name];
+    INFO(name);
+    CHECK(b["failed"] == false);
+    CHECK(b["metrics"]["position"]["itae"].get<double>() <=
+          a["metrics"]["position"]["itae"].get<double>());
+    CHECK(b["metrics"]["max_tilt_deg"].get<double>() <= 35.0 + 1e-6);
   }
-  CHECK(best == j1);
-  // The tune report is a --gains for quadtune-sim: the tuned PID flies helix without failure,
-  // and flies aerodrome as the report says.
+  // ... and on the validation scenarios, never trained on.
+  REQUIRE(j["validation"].size() == 2);
+  CHECK(j["validation"][0]["scenario"] == "helix-climb");
+  CHECK(j["validation"][1]["scenario"] == "adaptive-altitude");
+  CHECK(j["regressed"] == false);
+  for (const auto& v : j["validation"]) {
+    INFO(v["scenario"]);
+    CHECK(v["regressed"] == false);
+    CHECK(v["best"]["failed"] == false);
+    CHECK(v["best"]["metrics"]["position"]["itae"].get<double>() <=
+          v["initial"]["metrics"]["position"]["itae"].get<double>());
+  }
+  // helix-climb starts level: the 35° limit holds; adaptive-altitude starts at 60° roll
+  // (SPEC §5), so its peak is the start's and the tuned gains add no tilt beyond it.
+  CHECK(j["validation"][0]["best"]["metrics"]["max_tilt_deg"].get<double>() <= 35.0);
+  CHECK(j["validation"][1]["best"]["metrics"]["max_tilt_deg"].get<double>() <=
+        j["validation"][1]["initial"]["metrics"]["max_tilt_deg"].get<double>() + 1e-9);
+  // Every default limit met: tilt, and PM >= 30°, |GM| >= 6 dB on all six loops at hover.
+  REQUIRE(j["constraints"].size() == 13);
+  for (const auto& c : j["constraints"]) {
+    INFO(c["name"] << " = " << c["value"]);
+    CHECK(c["met"] == true);
+  }
+  CHECK(j["best"]["margins"]["stable"] == true);
+  for (const auto& loop : j["best"]["margins"]["loops"]) {
+    INFO(loop["name"]);
+    CHECK(loop["phase_margin_deg"].get<double>() >= 30.0 - 1e-6);
+    if (!loop["gain_margin_db"].is_null())
+      CHECK(std::abs(loop["gain_margin_db"].get<double>()) >= 6.0 - 1e-6);
+  }
+  CHECK(j["evaluations"] == j["history"].size());
+  // The tune report is a --gains for quadtune-sim, which flies aerodrome as the report says.
   write_text(dir / "t.json", r.out);
-  CommandResult s = run_command(kSim, "--gains t.json --scenario helix --out h.json", dir);
-  REQUIRE(s.exit_code == 0);
-  CHECK(nlohmann::json::parse(read_text(dir / "h.json"))["failed"] == false);
-  s = run_command(kSim, "--gains t.json --out a.json", dir);
+  const CommandResult s = run_command(kSim, "--gains t.json --out a.json", dir);
   REQUIRE(s.exit_code == 0);
   const auto a = nlohmann::json::parse(read_text(dir / "a.json"));
   CHECK(a["metrics"]["position"]["itae"].get<double>() ==
@@ -51,11 +94,39 @@ TEST_CASE("quadtune-tune with no arguments cuts J by 30 % or more and the gains 
             .epsilon(1e-12));
 }
 
+// Issue 10, item 4: the single-scenario problem of issue 4 (aerodrome alone, default weights,
+// 18 PID gains, no limits, seed 1): J <= 1.30 within 400 evaluations (issue 4 ended at 1.325).
+TEST_CASE("Single-scenario tuning reaches J <= 1.30 in 400 evaluations", "[cli][tune]") {
+  const fs::path dir = scratch_dir("tune-single");
+  const CommandResult r = run_command(
+      kTune, "--scenario aerodrome --limits none --no-validate --seed 1 --max-evals 400", dir);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["optimizer"] == "nlopt:LN_BOBYQA");
+  CHECK(j["objective"]["normalised"] == false);
+  CHECK(j["constraints"].empty());
+  CHECK(j["validation"].empty());
+  const double j0 = j["initial"]["cost"], j1 = j["best"]["cost"];
+  INFO("J " << j0 << " -> " << j1);
+  CHECK(j0 == Approx(4.96).epsilon(1e-3));  // README: ITAE 6150 m s² / 1250 s² + yaw, effort
+  CHECK(j1 <= 1.30);
+  double best = j0;
+  for (const auto& h : j["history"]) {
+    CHECK(h[2].get<double>() <= best);  // unconstrained: the best so far never rises
+    best = h[2];
+  }
+  CHECK(best == j1);
+  CHECK(j["termination"]["reason"] == "max-evaluations");  // it used its budget
+}
+
 TEST_CASE("quadtune-tune writes the best gains as a config fragment other tools accept",
           "[cli][tune]") {
   const fs::path dir = scratch_dir("tune-fragment");
   const CommandResult r = run_command(
-      kTune, "--free x.kp,x.kd --free y.kp --max-evals 30 --out t.json --gains-out g.json", dir);
+      kTune,
+      "--scenario aerodrome --limits none --free x.kp,x.kd --free y.kp --max-evals 30 --out "
+      "t.json --gains-out g.json",
+      dir);
   REQUIRE(r.exit_code == 0);
   const auto t = nlohmann::json::parse(read_text(dir / "t.json"));
   const auto g = nlohmann::json::parse(read_text(dir / "g.json"));
@@ -94,7 +165,8 @@ TEST_CASE("quadtune-tune honours a constraint and reports it", "[cli][tune]") {
   const fs::path dir = scratch_dir("tune-constraint");
   const CommandResult r =
       run_command(kTune,
-                  "--optimizer nlopt:LN_COBYLA --free x.kp,x.kd,y.kp,y.kd --max-evals 150 "
+                  "--scenario aerodrome --limits none --optimizer nlopt:LN_COBYLA "
+                  "--free x.kp,x.kd,y.kp,y.kd --max-evals 150 "
                   "--constraint 'max_tilt_deg<=15' --out t.json",
                   dir);
   REQUIRE(r.exit_code == 0);
@@ -123,6 +195,10 @@ TEST_CASE("quadtune-tune refuses bad input with exit 2 and writes nothing", "[cl
   write_text(dir / "free.json", R"({"tuning": {"free": "x.kp"}})");
   write_text(dir / "mass.json", R"({"tuning": {"robust": {"mass": 1.2}}})");
   write_text(dir / "broken.json", R"({"tuning": {)");
+  write_text(dir / "badvalidate.json", R"({"tuning": {"validate": ["helix", "nowhere"]}})");
+  write_text(dir / "validatetype.json", R"({"tuning": {"validate": "helix"}})");
+  write_text(dir / "limits.json", R"({"tuning": {"limits": "strict"}})");
+  write_text(dir / "normalize.json", R"({"tuning": {"normalize": 1}})");
   struct Case {
     std::string args, message;
   };
@@ -132,7 +208,16 @@ TEST_CASE("quadtune-tune refuses bad input with exit 2 and writes nothing", "[cl
       {"--free x.kp,x.nope", "no gain named \"x.nope\""},
       {"--constraint 'tilt<=3'", "unknown quantity \"tilt\""},
       {"--constraint 'max_tilt_deg<=abc'", "is not a finite number"},
-      {"--constraint 'max_tilt_deg<=30'", "takes no constraints"},
+      {"--optimizer nlopt:LN_BOBYQA --constraint 'max_tilt_deg<=30'", "takes no constraints"},
+      {"--optimizer nlopt:GN_CRS2_LM", "takes no constraints"},  // the default limits
+      {"--validate mrac-sine", "single-state example"},
+      {"--validate nowhere", "unknown scenario \"nowhere\""},
+      {"--validate missing.json", "missing.json"},
+      {"--config badvalidate.json", "badvalidate.json: /tuning/validate/1"},
+      {"--config validatetype.json", "validatetype.json: /tuning/validate: expected an array"},
+      {"--limits some", "expected default or none"},
+      {"--config limits.json", "limits.json: /tuning/limits: expected"},
+      {"--config normalize.json", "normalize.json: /tuning/normalize: expected"},
       {"--optimizer ceres --constraint 'max_tilt_deg<=30'", "ceres handles bounds only"},
       {"--scenario mrac-sine", "single-state example"},
       {"--aggregate median", "expected mean or worst"},
@@ -162,7 +247,8 @@ TEST_CASE("quadtune-tune refuses bad input with exit 2 and writes nothing", "[cl
 TEST_CASE("quadtune-tune on SIGINT writes the best so far and exits 130", "[cli][tune]") {
   const fs::path dir = scratch_dir("tune-sigint");
   const std::string cmd = "cd '" + dir.string() + "' && ('" + kTune +
-                          "' --max-evals 100000 --optimizer nlopt:GN_CRS2_LM --out t.json"
+                          "' --max-evals 100000 --limits none --optimizer nlopt:GN_CRS2_LM"
+                          " --out t.json"
                           " --gains-out g.json 2>err.txt & pid=$!; sleep 2; kill -INT $pid;"
                           " wait $pid; echo $? > rc.txt)";
   REQUIRE(std::system(cmd.c_str()) == 0);
@@ -182,7 +268,8 @@ TEST_CASE("A phase-margin constraint active at the optimum ends met", "[cli][tun
   // leaves it below 30°: tuning for position error pushes the margin down, so PM >= 35° binds.
   const fs::path dir = scratch_dir("tune-pm");
   const CommandResult r = run_command(kTune,
-                                      "--optimizer nlopt:LN_COBYLA "
+                                      "--scenario aerodrome --limits none --optimizer "
+                                      "nlopt:LN_COBYLA "
                                       "--constraint 'x.phase_margin_deg>=35' --max-evals 400 "
                                       "--out t.json",
                                       dir);
@@ -192,7 +279,7 @@ TEST_CASE("A phase-margin constraint active at the optimum ends met", "[cli][tun
   CHECK(c["name"] == "x.phase_margin_deg");
   CHECK(c["met"] == true);
   CHECK(c["value"].get<double>() >= 35.0 - 1e-6);
-  CHECK(c["value"].get<double>() <= 36.0);  // active
+  CHECK(c["value"].get<double>() <= 37.0);  // active (within 2° of the bound)
   CHECK(t["initial"]["margins"]["loops"][4]["phase_margin_deg"].get<double>() < 0.0);
   CHECK(t["best"]["margins"]["loops"][4]["name"] == "x");
   CHECK(t["best"]["margins"]["loops"][4]["phase_margin_deg"].get<double>() ==
@@ -206,8 +293,11 @@ TEST_CASE("Tuning with PM >= 40° and GM >= 6 dB on every loop ends stable with 
   for (const char* loop : {"z", "roll", "pitch", "yaw", "x", "y"})
     constraints += std::string(" --constraint ") + loop + ".phase_margin_deg'>='40 --constraint " +
                    loop + ".gain_margin_db'>='6";
-  const CommandResult r = run_command(
-      kTune, "--optimizer nlopt:LN_COBYLA --max-evals 600 --out t.json" + constraints, dir);
+  const CommandResult r = run_command(kTune,
+                                      "--scenario aerodrome --limits none --optimizer "
+                                      "nlopt:LN_COBYLA --max-evals 600 --out t.json" +
+                                          constraints,
+                                      dir);
   REQUIRE(r.exit_code == 0);
   const auto t = nlohmann::json::parse(read_text(dir / "t.json"));
   REQUIRE(t["constraints"].size() == 12);

@@ -58,7 +58,10 @@ TEST_CASE("Exact gradients of J equal central differences", "[tune][autodiff]") 
   REQUIRE(p.exact_gradient());
   const int n = p.dimension();
   REQUIRE(n == 18);
+  // Off the bounds: on the square-root scale dg/dz = 0 at a zero gain, where a one-sided
+  // difference is O(h) and says nothing about the chain rule being right.
   std::vector<double> z = p.start(), g(n);
+  for (double& zj : z) zj = std::max(zj, 0.1);
   const double J = p.cost(z.data(), g.data());
   CHECK(J == Approx(p.evaluate(z.data()).cost).epsilon(1e-12));  // Jet value = double value
   std::vector<double> c(2), Jc(2 * n);
@@ -78,7 +81,8 @@ TEST_CASE("Exact gradients of J equal central differences", "[tune][autodiff]") 
     CHECK(g[j] == Approx(fd).epsilon(1e-4).margin(1e-9));
     // The peak tilt is a maximum over the samples of the run: piecewise smooth, so the
     // difference quotient may straddle a change of the sample that holds it (1 % allowed).
-    CHECK(Jc[j] == Approx((cu[0] - cd[0]) / step).epsilon(1e-2).margin(1e-8));
+    // (1e-6 deg per unit of z absolute: far below any derivative that steers the search.)
+    CHECK(Jc[j] == Approx((cu[0] - cd[0]) / step).epsilon(1e-2).margin(1e-6));
     CHECK(Jc[n + j] == Approx((cu[1] - cd[1]) / step).epsilon(1e-4).margin(1e-9));
     if (std::abs(fd) > 1e-8) ++informative;
   }

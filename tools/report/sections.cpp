@@ -33,6 +33,24 @@ double number(const json& j, const std::string& pointer, const std::string& file
   return v.get<double>();
 }
 
+bool boolean(const json& j, const std::string& pointer, const std::string& file) {
+  const json& v = at(j, pointer, file);
+  if (!v.is_boolean()) throw InputError(file + ": " + pointer + ": expected true or false");
+  return v.get<bool>();
+}
+
+std::string text(const json& j, const std::string& pointer, const std::string& file) {
+  const json& v = at(j, pointer, file);
+  if (!v.is_string()) throw InputError(file + ": " + pointer + ": expected a string");
+  return v.get<std::string>();
+}
+
+const json& array(const json& j, const std::string& pointer, const std::string& file) {
+  const json& v = at(j, pointer, file);
+  if (!v.is_array()) throw InputError(file + ": " + pointer + ": expected an array");
+  return v;
+}
+
 Eigen::MatrixXd matrix(const json& rows, const std::string& file, const std::string& pointer) {
   if (!rows.is_array()) throw InputError(file + ": " + pointer + ": expected an array of rows");
   const int r = static_cast<int>(rows.size());
@@ -227,6 +245,8 @@ void add_trajectory(Document& d, const Csv& c, const json* sim, const std::strin
              "Adaptive estimates against their true values");
 }
 
+void add_validation(Document& d, const json& j, const std::string& file);
+
 void add_tune(Document& d, const json& j, const std::string& file, const std::string& stem) {
   std::string scenarios;
   for (const json& s : at(j, "/scenarios", file))
@@ -301,6 +321,42 @@ void add_tune(Document& d, const json& j, const std::string& file, const std::st
         (at(j, "/initial/margins/stable", file).get<bool>() ? "stable" : "unstable") + " before, " +
         (at(j, "/best/margins/stable", file).get<bool>() ? "stable" : "unstable") + " after.");
   }
+  if (j.contains("validation") && !array(j, "/validation", file).empty())
+    add_validation(d, j, file);
+}
+
+// The validation block of a tune report (issue 10): each scenario not tuned on, on every plant,
+// before and after, with the regression verdict.
+void add_validation(Document& d, const json& j, const std::string& file) {
+  const json& v = array(j, "/validation", file);
+  const bool regressed = boolean(j, "/regressed", file);
+  d.heading(3, "Validation on scenarios not tuned on");
+  d.paragraph(regressed ? "REGRESSION: the tuned gains track worse than the start on at least "
+                          "one validation flight (see the rows marked below)."
+                        : "The tuned gains track no worse than the start on every validation "
+                          "scenario and plant (position ITAE, no new failure).");
+  std::vector<std::vector<std::string>> rows;
+  for (size_t k = 0; k < v.size(); ++k) {
+    const std::string base = "/validation/" + std::to_string(k);
+    const std::string name = text(j, base + "/scenario", file);
+    const json& plants = array(j, base + "/plants", file);
+    for (size_t p = 0; p < plants.size(); ++p) {
+      const std::string pb = base + "/plants/" + std::to_string(p);
+      auto metric = [&](const std::string& which, const std::string& m) {
+        return boolean(j, pb + "/" + which + "/failed", file)
+                   ? std::string("failed")
+                   : fmt(number(j, pb + "/" + which + "/metrics/" + m, file));
+      };
+      rows.push_back({name, p == 0 ? "nominal" : "sample " + std::to_string(p),
+                      metric("initial", "position/itae"), metric("best", "position/itae"),
+                      metric("initial", "max_tilt_deg"), metric("best", "max_tilt_deg"),
+                      boolean(j, pb + "/regressed", file) ? "WORSE: " + text(j, pb + "/why", file)
+                                                          : "no worse"});
+    }
+  }
+  d.table({"scenario", "plant", "ITAE before [m s²]", "ITAE after [m s²]", "peak tilt before [deg]",
+           "peak tilt after [deg]", "verdict"},
+          rows);
 }
 
 void add_linearize(Document& d, const json& j, const std::string& file, const std::string& stem) {

@@ -1,6 +1,9 @@
 // quadtune-tune: tunes the free gains of a controller on one or more scenarios, optionally
-// robust over sampled plants and under constraints → tune report JSON (and the best gains as a
-// config fragment). With no arguments: the thesis PID on `aerodrome` with nlopt:LN_BOBYQA.
+// robust over sampled plants and under constraints, and validates them on scenarios it did not
+// tune on → tune report JSON (and the best gains as a config fragment). With no arguments: the
+// thesis PID on the default training set (tune/default_tuning.hpp) under the default limits
+// (peak tilt, phase and gain margins), nlopt:AUGLAG around LN_BOBYQA, validated on the other
+// thesis scenarios.
 #include <omp.h>
 
 #include <atomic>
@@ -17,6 +20,8 @@
 #include "../common/tool_main.hpp"
 #include "quadtune/io/tune_config.hpp"
 #include "quadtune/io/tune_report.hpp"
+#include "quadtune/tune/default_tuning.hpp"
+#include "quadtune/tune/validation.hpp"
 
 using namespace quadtune;
 
@@ -44,10 +49,14 @@ std::vector<std::string> split_commas(const std::vector<std::string>& items) {
 int main(int argc, char** argv) {
   CLI::App app{
       "quadtune-tune: tune a controller's gains in simulation (NLopt, Ceres or Ipopt).\n"
-      "With no arguments it tunes the thesis PID on `aerodrome` with nlopt:LN_BOBYQA.",
+      "With no arguments it tunes the thesis PID on aerodrome, helix and adaptive-yaw under\n"
+      "peak tilt <= 35 deg, PM >= 30 deg and |GM| >= 6 dB on every loop, and validates the\n"
+      "result on the other thesis scenarios.",
       "quadtune-tune"};
-  std::string config_path, controller, gains_path, out_path, gains_out, optimizer, aggregate;
-  std::vector<std::string> scenarios, free, constraints;
+  std::string config_path, controller, gains_path, out_path, gains_out, optimizer, aggregate,
+      limits;
+  std::vector<std::string> scenarios, free, constraints, validate_args;
+  bool no_validate = false;
   int threads = omp_get_max_threads(), max_evals = 0, samples = -1;
   double max_time = -1.0;
   unsigned long seed = 0;
@@ -55,7 +64,13 @@ int main(int argc, char** argv) {
   tools::RobustSpreadArgs spreads;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller, tuning, ...)");
   app.add_option("--controller", controller, "pid | backstepping | adaptive");
-  app.add_option("--scenario", scenarios, "scenario name or JSON file; repeat for several");
+  app.add_option("--scenario", scenarios,
+                 "train on this scenario (name or JSON file); repeat for several "
+                 "(default: aerodrome, helix, adaptive-yaw)");
+  app.add_option("--validate", validate_args,
+                 "also fly this scenario (name or JSON file), not tuned on; repeatable "
+                 "(default: the thesis scenarios not trained on)");
+  app.add_flag("--no-validate", no_validate, "fly no validation scenarios");
   app.add_option("--gains", gains_path, "starting gains: a gains object or a tune report");
   app.add_option("--out", out_path, "write the tune report here (default: stdout)");
   app.add_option("--gains-out", gains_out, "write the best gains here as a config fragment");
@@ -68,12 +83,17 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--free", free, "gains the tuner may move (comma-separated or repeated)");
   app.add_option("--constraint", constraints,
-                 "e.g. max_tilt_deg<=30 or saturation_fraction<=0.05 (repeatable)");
+                 "e.g. max_tilt_deg<=30 or saturation_fraction<=0.05 (repeatable; added to the "
+                 "default limits, replacing one on the same quantity)");
+  app.add_option("--limits", limits,
+                 "default: peak tilt <= 35 deg, PM >= 30 deg, |GM| >= 6 dB on every loop; "
+                 "none: no limits but --constraint");
   app.add_option("--threads", threads, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
   auto* seed_opt = app.add_option("--seed", seed, "seed of the plant samples and of NLopt");
   app.add_option("--samples", samples, "robust tuning: sampled plants besides the nominal one")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--aggregate", aggregate, "robust tuning: mean | worst over the plants");
+  app.add_option("--aggregate", aggregate,
+                 "mean | worst: over the scenarios (relative to the start) and over the plants");
   spreads.add_to(app);
   app.add_flag("--progress", progress, "show the progress line even when stderr is no terminal");
   app.footer(
@@ -90,6 +110,10 @@ int main(int argc, char** argv) {
     if (!scenarios.empty()) {
       list.clear();
       for (const std::string& s : scenarios) list.push_back(tools::scenario_argument(s));
+    } else if (!cfg.scenarios_given) {
+      list.clear();
+      for (const std::string& s : default_training_scenarios())
+        list.push_back(*builtin_scenario(s));
     }
     for (const Scenario& s : list)
       if (s.kind != ScenarioKind::kQuadrotor)
@@ -107,6 +131,7 @@ int main(int argc, char** argv) {
     std::string why;
     if (!optimizer.empty() && !parse_optimizer(optimizer, &opt, &why))
       throw InputError("--optimizer: " + why);
+    settings.optimizer_given = settings.optimizer_given || !optimizer.empty();
     if (max_evals > 0) opt.max_evaluations = max_evals;
     if (max_time >= 0.0) opt.max_time_s = max_time;
     if (!free.empty()) problem.free = split_commas(free);
@@ -124,6 +149,39 @@ int main(int argc, char** argv) {
       if (!parse_constraint(text, &c, &why)) throw InputError("--constraint: " + why);
       problem.constraints.push_back(c);
     }
+    if (!aggregate.empty()) problem.scenario_aggregate = problem.robust.aggregate;
+    if (!limits.empty()) {
+      if (limits != "default" && limits != "none")
+        throw InputError("--limits: expected default or none, got \"" + limits + "\"");
+      settings.default_limits = limits == "default";
+    }
+    // Margins need the rotor dynamics; with ideal rotors the default limits keep the tilt only.
+    if (settings.default_limits) {
+      std::vector<ConstraintSpec> defaults = default_limits();
+      if (m.controller.drive.ideal_rotors) defaults.resize(1);
+      problem.constraints = merge_constraints(defaults, problem.constraints);
+    }
+    // A constrained problem with no optimizer named gets one that honours the constraints.
+    if (!settings.optimizer_given && !problem.constraints.empty()) opt.algorithm = "AUGLAG";
+    // Gradient back ends need a scale whose derivative does not vanish at a zero gain.
+    problem.variable_scale =
+        opt.uses_gradient() ? VariableScale::kLinear : VariableScale::kSquareRoot;
+    std::vector<Scenario> validation = settings.validation;
+    if (!validate_args.empty()) {
+      validation.clear();
+      for (const std::string& v : validate_args) {
+        Scenario sc = tools::scenario_argument(v);
+        if (sc.kind != ScenarioKind::kQuadrotor)
+          throw InputError("--validate: \"" + sc.name + "\" is a single-state example");
+        validation.push_back(std::move(sc));
+      }
+    } else if (!settings.validation_given) {
+      std::vector<std::string> trained;
+      for (const Scenario& s : list) trained.push_back(s.name);
+      for (const std::string& name : default_validation_scenarios(trained))
+        validation.push_back(*builtin_scenario(name));
+    }
+    if (no_validate) validation.clear();
     if (!validate(problem, &why)) throw InputError("tuning: " + why);
     GainProblem tuning(problem);
     if (!check_compatible(opt, tuning, &why)) throw InputError("--optimizer: " + why);
@@ -169,6 +227,7 @@ int main(int argc, char** argv) {
       outcome.initial_analysis = tuning.analyze(z0.data());
       outcome.best_analysis = tuning.analyze(r.best_x.data());
     }
+    outcome.validation = validate_gains(m, tuning.plants(), validation, tuning.start_gains(), best);
     const std::string report = tune_report(outcome).dump(2) + "\n";
     AtomicOutputs outputs;  // the report and the fragment appear together or not at all
     if (!gains_out.empty())
@@ -178,6 +237,16 @@ int main(int argc, char** argv) {
     if (out_path.empty()) std::cout << report;
     int failed = 0;
     for (const QuadrotorRun& run : outcome.best_runs) failed += run.status.failed ? 1 : 0;
+    for (const ScenarioValidation& v : outcome.validation)
+      for (const ValidationFlight& f : v.flights)
+        if (f.regressed)
+          std::fprintf(stderr,
+                       "quadtune-tune: validation: worse than the start on %s (plant %zu): %s\n",
+                       v.scenario.name.c_str(), f.plant, f.why.c_str());
+    if (!r.feasible)
+      std::fprintf(stderr,
+                   "quadtune-tune: no point met every constraint; the best is the least "
+                   "infeasible (see constraints in the report)\n");
     std::fprintf(stderr,
                  "quadtune-tune: J %.6g -> %.6g (%.1f %% lower) in %d evaluations, %.2f s, %s; "
                  "best gains fly %zu/%zu scenario(s)%s%s\n",

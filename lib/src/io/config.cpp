@@ -301,6 +301,7 @@ Config parse_config(const nlohmann::json& doc, const std::string& file) {
   }
   if (top.has("scenario") && top.has("scenarios"))
     top.fail("scenarios", "give either scenario or scenarios, not both");
+  c.scenarios_given = top.has("scenario") || top.has("scenarios");
   if (const nlohmann::json* s = top.get("scenario")) {
     c.scenarios = {parse_scenario(*s, file, "/scenario")};
   } else if (const nlohmann::json* list = top.get("scenarios")) {

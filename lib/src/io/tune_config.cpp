@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "quadtune/io/config.hpp"
 #include "quadtune/io/json_object.hpp"
 #include "quadtune/tune/margin_constraints.hpp"
 
@@ -82,6 +83,7 @@ void parse_tuning(const nlohmann::json& tuning, const std::string& file, const s
   if (auto name = t.string("optimizer")) {
     std::string why;
     if (!parse_optimizer(*name, &o, &why)) t.fail("optimizer", why);
+    s->optimizer_given = true;
   }
   o.max_evaluations = t.positive_integer("max_evals", o.max_evaluations);
   o.max_time_s = t.non_negative("max_time_s", o.max_time_s);
@@ -158,6 +160,39 @@ void parse_tuning(const nlohmann::json& tuning, const std::string& file, const s
       if (!parse_constraint(list[i], &c, &why))
         throw_input_error(file, t.path_of("constraints") + "/" + std::to_string(i), why);
       p.constraints.push_back(c);
+    }
+  }
+  if (auto l = t.string("limits")) {
+    if (*l != "default" && *l != "none")
+      t.fail("limits", "expected \"default\" or \"none\", got \"" + *l + "\"");
+    s->default_limits = *l == "default";
+  }
+  if (auto a = t.string("aggregate")) {
+    if (*a != "mean" && *a != "worst")
+      t.fail("aggregate", "expected \"mean\" or \"worst\", got \"" + *a + "\"");
+    p.scenario_aggregate = *a == "mean" ? RobustAggregate::kMean : RobustAggregate::kWorst;
+  }
+  if (auto n = t.string("normalize")) {
+    if (*n == "auto")
+      p.scaling = ScenarioScaling::kAuto;
+    else if (*n == "start")
+      p.scaling = ScenarioScaling::kStart;
+    else if (*n == "none")
+      p.scaling = ScenarioScaling::kNone;
+    else
+      t.fail("normalize", "expected \"auto\", \"start\" or \"none\", got \"" + *n + "\"");
+  }
+  if (const nlohmann::json* v = t.get("validate")) {
+    if (!v->is_array()) t.fail("validate", "expected an array of scenarios, got " + describe(*v));
+    s->validation.clear();
+    s->validation_given = true;
+    for (size_t i = 0; i < v->size(); ++i) {
+      const std::string at = t.path_of("validate") + "/" + std::to_string(i);
+      Scenario sc = parse_scenario((*v)[i], file, at);
+      if (sc.kind != ScenarioKind::kQuadrotor)
+        throw_input_error(
+            file, at, "\"" + sc.name + "\" is a single-state example, not a quadrotor scenario");
+      s->validation.push_back(std::move(sc));
     }
   }
   p.residual_interval_s = t.positive("residual_interval_s", p.residual_interval_s);

@@ -9,14 +9,35 @@ namespace {
 
 using ojson = nlohmann::ordered_json;
 
+ojson flight_json(const QuadrotorRun& run) {
+  const RunStatus& st = run.status;
+  return {{"failed", st.failed},
+          {"failure_time_s", st.failed ? ojson(st.failure_time_s) : ojson(nullptr)},
+          {"metrics", metrics_to_json(run.metrics)}};
+}
+
 ojson flights(const GainProblem& p, const std::vector<QuadrotorRun>& runs) {
   ojson out = ojson::object();
-  for (size_t s = 0; s < runs.size(); ++s) {
-    const RunStatus& st = runs[s].status;
-    out[p.options().scenarios[s].scenario.name] = {
-        {"failed", st.failed},
-        {"failure_time_s", st.failed ? ojson(st.failure_time_s) : ojson(nullptr)},
-        {"metrics", metrics_to_json(runs[s].metrics)}};
+  for (size_t s = 0; s < runs.size(); ++s)
+    out[p.options().scenarios[s].scenario.name] = flight_json(runs[s]);
+  return out;
+}
+
+ojson validation_json(const std::vector<ScenarioValidation>& v) {
+  ojson out = ojson::array();
+  for (const ScenarioValidation& s : v) {
+    ojson plants = ojson::array();
+    for (const ValidationFlight& f : s.flights)
+      plants.push_back({{"plant", f.plant},
+                        {"regressed", f.regressed},
+                        {"why", f.why},
+                        {"initial", flight_json(f.initial)},
+                        {"best", flight_json(f.best)}});
+    out.push_back({{"scenario", s.scenario.name},
+                   {"regressed", s.regressed},
+                   {"initial", flight_json(s.flights.front().initial)},
+                   {"best", flight_json(s.flights.front().best)},
+                   {"plants", plants}});
   }
   return out;
 }
@@ -32,6 +53,7 @@ ojson cases_json(const GainProblem& p, const GainEvaluation& e) {
                      {"max_tilt_deg", c.terms.max_tilt_deg}});
   return {{"scenario_mean", e.scenario_mean},
           {"scenario_worst", e.scenario_worst},
+          {"scenario_relative", e.scenario_relative},
           {"failures", e.failures},
           {"cases", cases}};
 }
@@ -80,58 +102,63 @@ ojson tune_report(const TuneOutcome& o) {
   ojson free = ojson::array();
   for (const std::string& f : p.free_names()) free.push_back(f);
   const ControllerKind kind = opt.base.controller.kind;
-  return {{"schema", kTuneSchema},
-          {"controller", controller_name(kind)},
-          {"law", law_name(kind, ScenarioKind::kQuadrotor)},
-          {"scenarios", scenarios},
-          {"optimizer", o.optimizer.name()},
-          {"seed", o.optimizer.seed},
-          {"threads", o.threads},
-          {"evaluations", r.evaluations},
-          {"elapsed_s", r.elapsed_s},
-          {"termination", {{"reason", termination_name(r.termination)}, {"message", r.message}}},
-          {"gradient", !uses_gradient       ? "none"
-                       : p.exact_gradient() ? "jet"
-                                            : "central-difference"},
-          {"free", free},
-          {"objective",
-           {{"weights",
-             {{"position_itae", w.position_itae},
-              {"position_ise", w.position_ise},
-              {"position_iae", w.position_iae},
-              {"yaw_itae", w.yaw_itae},
-              {"yaw_ise", w.yaw_ise},
-              {"yaw_iae", w.yaw_iae},
-              {"effort", w.effort},
-              {"saturation", w.saturation},
-              {"max_tilt_deg", w.max_tilt_deg},
-              {"failure_penalty", w.failure_penalty}}},
-            {"robust",
-             {{"samples", ro.samples},
-              {"seed", ro.seed},
-              {"mass", ro.mass},
-              {"inertia", ro.inertia},
-              {"drag", ro.drag},
-              {"lift", ro.lift},
-              {"rotor", ro.rotor},
-              {"weak_motor", ro.weak_motor},
-              {"aggregate", ro.aggregate == RobustAggregate::kMean ? "mean" : "worst"}}},
-            {"plants", plants}}},
-          {"initial",
-           {{"gains", gains_to_json(p.start_gains())},
-            {"cost", o.initial.cost},
-            {"metrics", flights(p, o.initial_runs)},
-            {"margins", o.initial_analysis ? margins_json(*o.initial_analysis) : ojson(nullptr)},
-            {"robust", cases_json(p, o.initial)}}},
-          {"best",
-           {{"gains", gains_to_json(p.gains_at(r.best_x.data()))},
-            {"cost", r.best_cost},
-            {"feasible", r.feasible},
-            {"metrics", flights(p, o.best_runs)},
-            {"margins", o.best_analysis ? margins_json(*o.best_analysis) : ojson(nullptr)},
-            {"robust", cases_json(p, o.best)}}},
-          {"constraints", constraints},
-          {"history", history}};
+  return {
+      {"schema", kTuneSchema},
+      {"controller", controller_name(kind)},
+      {"law", law_name(kind, ScenarioKind::kQuadrotor)},
+      {"scenarios", scenarios},
+      {"optimizer", o.optimizer.name()},
+      {"seed", o.optimizer.seed},
+      {"threads", o.threads},
+      {"evaluations", r.evaluations},
+      {"elapsed_s", r.elapsed_s},
+      {"termination", {{"reason", termination_name(r.termination)}, {"message", r.message}}},
+      {"gradient", !uses_gradient       ? "none"
+                   : p.exact_gradient() ? "jet"
+                                        : "central-difference"},
+      {"free", free},
+      {"objective",
+       {{"weights",
+         {{"position_itae", w.position_itae},
+          {"position_ise", w.position_ise},
+          {"position_iae", w.position_iae},
+          {"yaw_itae", w.yaw_itae},
+          {"yaw_ise", w.yaw_ise},
+          {"yaw_iae", w.yaw_iae},
+          {"effort", w.effort},
+          {"saturation", w.saturation},
+          {"max_tilt_deg", w.max_tilt_deg},
+          {"failure_penalty", w.failure_penalty}}},
+        {"robust",
+         {{"samples", ro.samples},
+          {"seed", ro.seed},
+          {"mass", ro.mass},
+          {"inertia", ro.inertia},
+          {"drag", ro.drag},
+          {"lift", ro.lift},
+          {"rotor", ro.rotor},
+          {"weak_motor", ro.weak_motor},
+          {"aggregate", ro.aggregate == RobustAggregate::kMean ? "mean" : "worst"}}},
+        {"plants", plants},
+        {"scenario_aggregate", opt.scenario_aggregate == RobustAggregate::kMean ? "mean" : "worst"},
+        {"normalised", p.normalised()}}},
+      {"initial",
+       {{"gains", gains_to_json(p.start_gains())},
+        {"cost", o.initial.cost},
+        {"metrics", flights(p, o.initial_runs)},
+        {"margins", o.initial_analysis ? margins_json(*o.initial_analysis) : ojson(nullptr)},
+        {"robust", cases_json(p, o.initial)}}},
+      {"best",
+       {{"gains", gains_to_json(p.gains_at(r.best_x.data()))},
+        {"cost", r.best_cost},
+        {"feasible", r.feasible},
+        {"metrics", flights(p, o.best_runs)},
+        {"margins", o.best_analysis ? margins_json(*o.best_analysis) : ojson(nullptr)},
+        {"robust", cases_json(p, o.best)}}},
+      {"constraints", constraints},
+      {"history", history},
+      {"validation", validation_json(o.validation)},
+      {"regressed", any_regressed(o.validation)}};
 }
 
 }  // namespace quadtune

@@ -65,6 +65,7 @@ bool validate(const GainTuningOptions& o, std::string* why) {
     GainTuningOptions copy = o;  // the bounds as the problem will apply them
     copy.scenarios.resize(1);
     copy.robust.samples = 0;
+    copy.scaling = ScenarioScaling::kNone;
     return GainProblem(copy);
   }();
   const NamedGains start = probe_bounds_only.start_gains();
@@ -101,7 +102,8 @@ bool validate(const GainTuningOptions& o, std::string* why) {
   return true;
 }
 
-GainProblem::GainProblem(GainTuningOptions o) : options_(std::move(o)) {
+GainProblem::GainProblem(GainTuningOptions o)
+    : options_(std::move(o)), square_root_(options_.variable_scale == VariableScale::kSquareRoot) {
   std::vector<GainSpec> specs = mission_gains(options_.base).specs();
   for (const GainBound& b : options_.bounds)
     for (GainSpec& s : specs)
@@ -152,13 +154,36 @@ GainProblem::GainProblem(GainTuningOptions o) : options_(std::move(o)) {
       layouts_.push_back(L);
     }
   }
+  scenario_scale_.assign(options_.scenarios.size(), 1.0);
+  normalised_ = options_.scaling == ScenarioScaling::kStart ||
+                (options_.scaling == ScenarioScaling::kAuto && options_.scenarios.size() > 1);
+  if (!normalised_) return;
+  // A_s at the start: one evaluation of every case (a scenario the start flies perfectly,
+  // A_s = 0, keeps the scale 1).
+  GainEvaluation at_start;
+  const std::vector<CaseOutput> start_cases = fly_all({start_}, false, false);
+  aggregate(start_cases.data(), start_cases.size(), &at_start, nullptr, nullptr);
+  double weight_sum = 0.0;
+  for (const TuningScenario& ts : options_.scenarios) weight_sum += ts.weight;
+  for (size_t s = 0; s < options_.scenarios.size(); ++s) {
+    const double a = at_start.scenario_relative[s];
+    scenario_scale_[s] = a > 0.0 ? a : 1.0;
+    // Least-squares form: Σ r² of scenario s becomes its share of the normalised mean.
+    const double f = std::sqrt(1.0 / (scenario_scale_[s] * weight_sum));
+    for (size_t p = 0; p < plants_.size(); ++p) {
+      ResidualLayout& L = layouts_[s * plants_.size() + p];
+      L.position_scale *= f;
+      L.yaw_scale *= f;
+    }
+  }
 }
 
 std::vector<double> GainProblem::variables_of(const NamedGains& g) const {
   std::vector<double> z;
   for (size_t i : free_) {
     const GainSpec& s = gains_.specs()[i];
-    z.push_back((g.get(s.name) - s.lower) / (s.upper - s.lower));
+    const double u = std::max(0.0, (g.get(s.name) - s.lower) / (s.upper - s.lower));
+    z.push_back(square_root_ ? std::sqrt(u) : u);
   }
   return z;
 }
@@ -167,7 +192,8 @@ NamedGains GainProblem::gains_at(const double* z) const {
   NamedGains g = gains_;
   for (size_t j = 0; j < free_.size(); ++j) {
     const GainSpec& s = gains_.specs()[free_[j]];
-    g.set(s.name, s.lower + std::clamp(z[j], 0.0, 1.0) * (s.upper - s.lower));
+    const double u = std::clamp(z[j], 0.0, 1.0);
+    g.set(s.name, s.lower + (square_root_ ? u * u : u) * (s.upper - s.lower));
   }
   return g;
 }
@@ -197,7 +223,8 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
     for (size_t k = 0; k < gj.size(); ++k) gj[k] = PidGainJet(g.specs()[k].value);
     for (size_t j = 0; j < n; ++j) {
       const GainSpec& s = gains_.specs()[free_[j]];
-      gj[free_[j]].v[j] = s.upper - s.lower;  // dg/dz
+      const double dg_dz = square_root_ ? 2.0 * std::clamp(z[j], 0.0, 1.0) : 1.0;
+      gj[free_[j]].v[j] = dg_dz * (s.upper - s.lower);
     }
     const CaseFlight<PidGainJet> f = fly_pid(m, gj, layout);
     CostTerms<double> terms;
@@ -290,15 +317,21 @@ std::vector<GainProblem::CaseOutput> GainProblem::fly_all(
 void GainProblem::aggregate(const CaseOutput* cases, size_t n_cases, GainEvaluation* e,
                             std::vector<double>* grad, std::vector<double>* constraint_jac) const {
   const size_t P = plants_.size(), S = options_.scenarios.size(), n = free_.size();
-  const bool worst = options_.robust.aggregate == RobustAggregate::kWorst;
+  const bool worst_plant = options_.robust.aggregate == RobustAggregate::kWorst;
+  const bool worst_scenario = options_.scenario_aggregate == RobustAggregate::kWorst;
   e->cases.clear();
   e->scenario_mean.assign(S, 0.0);
   e->scenario_worst.assign(S, 0.0);
+  e->scenario_relative.assign(S, 0.0);
   e->cost = 0.0;
   e->failures = 0;
   if (grad) grad->assign(n, 0.0);
+  double weight_sum = 0.0;
+  for (const TuningScenario& ts : options_.scenarios) weight_sum += ts.weight;
+  // Each scenario's share of J per unit of its plant-aggregated cost A_s.
+  std::vector<double> share(S), argmax_plant(S);
+  size_t binding = 0;  // the scenario with the largest weighted relative cost
   for (size_t s = 0; s < S; ++s) {
-    const double w = options_.scenarios[s].weight;
     size_t argmax = s * P;
     for (size_t p = 0; p < P; ++p) {
       const CaseOutput& c = cases[s * P + p];
@@ -307,13 +340,30 @@ void GainProblem::aggregate(const CaseOutput* cases, size_t n_cases, GainEvaluat
       e->scenario_mean[s] += c.result.cost / static_cast<double>(P);
       if (c.result.cost > cases[argmax].result.cost) argmax = s * P + p;
     }
+    argmax_plant[s] = static_cast<double>(argmax);
     e->scenario_worst[s] = cases[argmax].result.cost;
-    e->cost += w * (worst ? e->scenario_worst[s] : e->scenario_mean[s]);
-    if (grad) {
+    const double a = worst_plant ? e->scenario_worst[s] : e->scenario_mean[s];
+    e->scenario_relative[s] = a / scenario_scale_[s];
+    const double w = options_.scenarios[s].weight;
+    share[s] = w / scenario_scale_[s] / (normalised_ && !worst_scenario ? weight_sum : 1.0);
+    if (w * e->scenario_relative[s] >
+        options_.scenarios[binding].weight * e->scenario_relative[binding])
+      binding = s;
+  }
+  if (worst_scenario) {
+    for (size_t s = 0; s < S; ++s) share[s] = s == binding ? share[s] : 0.0;
+    e->cost = options_.scenarios[binding].weight * e->scenario_relative[binding];
+  } else {
+    for (size_t s = 0; s < S; ++s)
+      e->cost += share[s] * scenario_scale_[s] * e->scenario_relative[s];
+  }
+  if (grad) {
+    for (size_t s = 0; s < S; ++s) {
+      if (share[s] == 0.0) continue;
       for (size_t p = 0; p < P; ++p) {
-        if (worst && s * P + p != argmax) continue;
-        const double share = worst ? w : w / static_cast<double>(P);
-        for (size_t j = 0; j < n; ++j) (*grad)[j] += share * cases[s * P + p].grad[j];
+        if (worst_plant && s * P + p != static_cast<size_t>(argmax_plant[s])) continue;
+        const double f = share[s] * (worst_plant ? 1.0 : 1.0 / static_cast<double>(P));
+        for (size_t j = 0; j < n; ++j) (*grad)[j] += f * cases[s * P + p].grad[j];
       }
     }
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlopt.hpp>
+#include <random>
 
 #include "backends.hpp"
 
@@ -85,6 +86,19 @@ std::string run_one(const std::string& algorithm, TuningProblem& p, const Optimi
   }
 }
 
+constexpr int kAuglagRound = 150;  // evaluations per round of NLopt's AUGLAG
+
+// Uniform numbers in [0, 1) from a 64-bit Mersenne Twister with our own mapping (the same
+// sequence on every platform, unlike std::uniform_real_distribution).
+class SearchRandom {
+ public:
+  explicit SearchRandom(unsigned long seed) : engine_(seed) {}
+  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
 }  // namespace
 
 bool nlopt_is_global(const std::string& a) {
@@ -110,21 +124,52 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
   const int global_budget =
       global ? std::max(1, static_cast<int>(o.global_fraction * o.max_evaluations))
              : o.max_evaluations;
-  std::string message = run_one(o.algorithm, p, o, rec, x, global_budget, &converged);
+  // NLopt's augmented Lagrangian stalls once its penalty has grown (measured on the default
+  // problem: no gain in 400 evaluations after its first 200); it runs in rounds of
+  // kAuglagRound evaluations instead, each from the best point with fresh multipliers.
+  const bool rounds = o.algorithm.rfind("AUGLAG", 0) == 0;
+  auto budget = [&](int left) { return rounds ? std::min(left, kAuglagRound) : left; };
+  std::string message = run_one(o.algorithm, p, o, rec, x, budget(global_budget), &converged);
+  if (rounds) converged = true;
   // A local search that converged on this rugged landscape (saturations, clamps) often improves
-  // again when restarted with a fresh trust region at its best point: restart while a run gains
-  // more than the tolerance and budget remains.
-  for (int restart = 1; !global && converged && !rec.should_stop() &&
-                        rec.remaining_evaluations() > 2 * p.dimension();
-       ++restart) {
-    const double before = rec.result(Termination::kConverged, "").best_cost;
-    x = rec.result(Termination::kConverged, "").best_x;
+  // again when restarted with a fresh trust region at its best point. While budget remains:
+  // restart from the best point; once a restart gains nothing, restart from a random point
+  // near the best (±perturbation of each range, seeded) — an iterated local search that spends
+  // the whole budget and never loses the best point (the recorder keeps it).
+  SearchRandom random(o.seed);
+  const std::vector<double> lo = p.lower(), hi = p.upper();
+  int restarts = 0, perturbed = 0;
+  bool gained = true, budget_spent = false;
+  while (!global && converged && !rec.should_stop()) {
+    if (!gained && !(o.perturbation > 0.0)) break;  // converged, and no perturbed restarts asked
+    if (rec.remaining_evaluations() <= 2 * p.dimension()) {  // less than a local model needs
+      budget_spent = true;
+      break;
+    }
+    const OptimizerResult so_far = rec.result(Termination::kConverged, "");
+    x = so_far.best_x;
+    if (!gained) {
+      for (size_t i = 0; i < x.size(); ++i) {
+        const double kick = o.perturbation * (hi[i] - lo[i]) * (2.0 * random.uniform() - 1.0);
+        x[i] = std::clamp(x[i] + kick, lo[i], hi[i]);
+      }
+      ++perturbed;
+    }
+    ++restarts;
     const std::string again =
-        run_one(o.algorithm, p, o, rec, x, rec.remaining_evaluations(), &converged);
+        run_one(o.algorithm, p, o, rec, x, budget(rec.remaining_evaluations()), &converged);
+    if (rounds) converged = true;
     const double after = rec.result(Termination::kConverged, "").best_cost;
-    message += "; restart " + std::to_string(restart) + ": " + again;
-    if (!(after < before - o.relative_tolerance * std::abs(before))) break;
+    gained = after < so_far.best_cost - o.relative_tolerance * std::abs(so_far.best_cost);
+    if (restarts <= 2 || !converged)
+      message += "; restart " + std::to_string(restarts) + ": " + again;
   }
+  if (restarts > 0)
+    message += "; " + std::to_string(restarts) + " restart(s), " + std::to_string(perturbed) +
+               " from perturbed points";
+  if (budget_spent)
+    message += "; " + std::to_string(rec.remaining_evaluations()) +
+               " evaluation(s) left, fewer than a restart needs";
   if (global && !rec.should_stop() && !o.local_algorithm.empty()) {
     // Polish the global search's best point (a constrained problem needs a constrained polish).
     std::string local = o.local_algorithm;
@@ -136,6 +181,7 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
     message += "; polish " + local + ": " + polish;
   }
   const Termination t = rec.should_stop() ? rec.stop_reason()
+                        : budget_spent    ? Termination::kMaxEvaluations
                         : converged       ? Termination::kConverged
                         : message.find("MAXEVAL") != std::string::npos
                             ? Termination::kMaxEvaluations

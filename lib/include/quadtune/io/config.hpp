@@ -25,6 +25,7 @@ struct Config {
   nlohmann::json tuning;            // the `tuning` object, for quadtune-tune (null if absent)
   nlohmann::json gains_json;        // the raw `gains` object (re-read if --controller changes)
   bool controller_given = false;    // the config named a controller
+  bool scenarios_given = false;     // the config gave `scenario` or `scenarios`
 };
 
 // The embedded default: thesis vehicle, thesis PID gains, `aerodrome`.

@@ -10,6 +10,10 @@
 //     "robust": {"samples": 8, "mass": 0.2, "inertia": 0.2, "drag": 0.3, "lift": 0.1,
 //                "rotor": 0.1, "weak_motor": 0, "aggregate": "mean"},
 //     "constraints": ["max_tilt_deg<=30", "saturation_fraction<=0.05"],
+//     "limits": "default",            // or "none": drop the default tilt and margin limits
+//     "aggregate": "mean",            // over the scenarios: "mean" or "worst" (relative cost)
+//     "normalize": "auto",            // scenario costs by their start value: auto | start | none
+//     "validate": ["helix-climb", {"base": "helix", "duration_s": 30}],
 //     "residual_interval_s": 0.05 }
 #pragma once
 
@@ -24,6 +28,10 @@ namespace quadtune {
 struct TuningSettings {
   GainTuningOptions problem;
   OptimizerOptions optimizer;
+  bool optimizer_given = false;      // `optimizer` was set (else the tool picks one)
+  bool default_limits = true;        // add default_limits() (tune/default_tuning.hpp)
+  std::vector<Scenario> validation;  // scenarios flown, not tuned on
+  bool validation_given = false;     // `validate` was set (an empty list: none)
 };
 
 // Applies the `tuning` object (at JSON path `path` of `file`) onto s.

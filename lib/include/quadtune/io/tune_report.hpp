@@ -6,7 +6,12 @@
 //    "initial": {"gains", "cost", "metrics"}, "best": {"gains", "cost", "metrics", "margins",
 //    "robust": {"scenario_mean", "scenario_worst", "cases": [...]}},
 //    "constraints": [{"name", "sense", "bound", "value", "met"}],
-//    "history": [[evaluation, cost, best_so_far], ...]}
+//    "history": [[evaluation, cost, best_so_far], ...],
+//    "validation": [{"scenario", "regressed", "initial" {metrics}, "best" {metrics},
+//                    "plants": [{"plant", "regressed", "why", "initial", "best"}]}],
+//    "regressed": true when the tuned gains do worse than the start on any validation flight}
+// Validation metrics are {"failed", "failure_time_s", "metrics"} as under "metrics"; the
+// scenario's "initial"/"best" are those of the nominal plant.
 // "metrics" maps each scenario to its flight on the nominal plant: {"failed", "failure_time_s",
 // "metrics" (as in the sim report)}. "margins" (initial and best) are the PID's at hover on the
 // nominal plant (margins_json), null for the other controllers.
@@ -20,6 +25,7 @@
 #include "quadtune/linear/loop_analysis.hpp"
 #include "quadtune/tune/gain_problem.hpp"
 #include "quadtune/tune/optimizer.hpp"
+#include "quadtune/tune/validation.hpp"
 
 namespace quadtune {
 
@@ -33,6 +39,7 @@ struct TuneOutcome {
   GainEvaluation initial, best;                       // at the start and best points, every case
   std::vector<QuadrotorRun> initial_runs, best_runs;  // each scenario on the nominal plant
   std::optional<LoopAnalysis> initial_analysis, best_analysis;  // PID: margins at hover
+  std::vector<ScenarioValidation> validation;                   // scenarios flown, not tuned on
 };
 
 // {"stable", "max_real_eigenvalue", "loops": [... as in the linearize report, without

@@ -1,6 +1,15 @@
-// Gain tuning as a TuningProblem (issue 4): the free gains of a controller, scaled to [0, 1]
-// between their bounds, against J = Σ_s w_s · A_p J(s, p), the weighted cost of every scenario s
-// aggregated (mean or worst, RobustOptions) over the plants p: the nominal one and the samples.
+// Gain tuning as a TuningProblem (issues 4, 10): the free gains of a controller as variables
+// z in [0, 1], by default g = lower + z² (upper − lower) — a square-root scale, so that a step
+// in z changes a small gain (Table 3.3's x.kp is 3.5 % of its range) by a similar fraction as a
+// large one, and zero stays reachable (measured: BOBYQA on aerodrome reaches J 1.08 in 400
+// evaluations, against 1.29 on the linear scale). Its derivative vanishes at a zero gain, so a
+// gradient back end would never move an integral gain off 0: for those the linear scale
+// g = lower + z (upper − lower) is used (VariableScale) — against the cost of every scenario s, A_p
+// J(s, p), aggregated (mean or worst, RobustOptions) over the plants p: the nominal one and the
+// samples. The scenarios are then combined (ScenarioAggregate):
+//   plain:      J = Σ_s w_s A_s                       (one scenario: today's J, in its units)
+//   normalised: r_s = A_s / A_s(start), J = Σ_s w_s r_s / Σ_s w_s (mean) or max_s w_s r_s (worst),
+// so that J = 1 at the start and no mission dominates because its errors are larger.
 //
 // Gradients are exact for the cascade PID: the whole simulation runs in ceres::Jet with one
 // derivative per free gain (DESIGN principle 1). The backstepping laws are written for double
@@ -47,6 +56,12 @@ struct ResidualLayout {
   double failed_position_error_m = 100.0;        // what an unflown sample counts as
 };
 
+enum class VariableScale { kSquareRoot, kLinear };
+
+// How the scenario costs are combined. kAuto normalises by the start when there is more than
+// one scenario, and adds them plainly when there is one.
+enum class ScenarioScaling { kAuto, kStart, kNone };
+
 struct GainTuningOptions {
   Mission base;  // vehicle, controller, starting gains (base.gains over the defaults), simulation
   std::vector<TuningScenario> scenarios;  // quadrotor scenarios, at least one
@@ -54,6 +69,11 @@ struct GainTuningOptions {
   std::vector<GainBound> bounds;          // replace the default bounds of these gains
   CostWeights weights;
   RobustOptions robust;
+  ScenarioScaling scaling = ScenarioScaling::kAuto;
+  VariableScale variable_scale = VariableScale::kSquareRoot;
+  // Over the scenarios: the worst relative cost by default, so that no training mission is
+  // traded for another (J < 1 means every scenario improved on its start).
+  RobustAggregate scenario_aggregate = RobustAggregate::kWorst;
   // Constraints on the worst case over every scenario and plant; names from
   // constraint_quantities().
   std::vector<ConstraintSpec> constraints;
@@ -84,7 +104,8 @@ struct GainEvaluation {
   double cost = 0.0;
   std::vector<CaseResult> cases;  // scenario-major: s * plants + p
   std::vector<double> scenario_mean, scenario_worst;
-  std::vector<double> constraints;  // worst case of each constraint quantity
+  std::vector<double> scenario_relative;  // A_s / A_s(start) (1 without normalisation: A_s)
+  std::vector<double> constraints;        // worst case of each constraint quantity
   int failures = 0;
 };
 
@@ -114,6 +135,9 @@ class GainProblem : public TuningProblem {
   const std::vector<std::string>& free_names() const { return free_names_; }
   const std::vector<PlantSample>& plants() const { return plants_; }
   const GainTuningOptions& options() const { return options_; }
+  // True when the scenario costs are divided by their start values; scale(s) is A_s(start).
+  bool normalised() const { return normalised_; }
+  double scenario_scale(size_t s) const { return scenario_scale_[s]; }
   // Scaled variables of a gain set.
   std::vector<double> variables_of(const NamedGains& g) const;
 
@@ -148,12 +172,15 @@ class GainProblem : public TuningProblem {
   bool margin_cache_valid_ = false;
 
   GainTuningOptions options_;
-  NamedGains gains_;  // start values and bounds (overrides applied)
+  bool square_root_ = true;  // variable_scale
+  NamedGains gains_;         // start values and bounds (overrides applied)
   std::vector<size_t> free_;
   std::vector<std::string> free_names_;
   std::vector<double> start_;
   std::vector<PlantSample> plants_;
-  std::vector<Mission> cases_;  // scenario-major: s * plants + p
+  bool normalised_ = false;
+  std::vector<double> scenario_scale_;  // A_s at the start, or 1
+  std::vector<Mission> cases_;          // scenario-major: s * plants + p
   std::vector<ResidualLayout> layouts_;
   std::vector<int> residual_offset_;
   int num_residuals_ = 0;

@@ -26,10 +26,13 @@ struct OptimizerOptions {
   std::string algorithm = "LN_BOBYQA";        // NLopt algorithm (nlopt_algorithm_from_string)
   std::string local_algorithm = "LN_BOBYQA";  // NLopt polish after a global algorithm
   double global_fraction = 0.7;      // share of the evaluation budget a global search may use
-  int max_evaluations = 400;         // cost evaluations (a gradient evaluation counts once)
+  int max_evaluations = 1000;        // cost evaluations (a gradient evaluation counts once)
   double max_time_s = 0.0;           // wall-clock budget; 0 = none
   double relative_tolerance = 1e-4;  // on x (NLopt) and on J (NLopt, Ceres, Ipopt)
-  double initial_step = 0.1;   // NLopt local algorithms: first step, as a fraction of the range
+  double initial_step = 0.3;  // NLopt local algorithms: first step, as a fraction of the range
+  // NLopt local algorithms: once a restart from the best point gains nothing, restart from a
+  // random point within ±perturbation of each range around it (0: stop instead).
+  double perturbation = 0.1;
   unsigned long seed = 0;      // NLopt stochastic algorithms
   std::string name() const;    // "nlopt:LN_BOBYQA", "ceres", "ipopt"
   bool uses_gradient() const;  // Ceres, Ipopt and NLopt's LD_ / GD_ algorithms

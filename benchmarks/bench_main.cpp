@@ -47,11 +47,13 @@ int main(int argc, char** argv) {
   app.add_option("--tuned", tuned,
                  "a tune report or gains fragment: its controller with those gains (repeatable)");
   app.add_option("--scenario", scenarios, "scenario name or JSON file (repeatable)");
-  app.add_option("--samples", samples, "sampled plants besides the nominal one")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--seed", seed, "seed of the plant samples");
+  app.add_option("--samples", samples, "sampled plants besides the nominal one (at most 100000)")
+      ->check(tools::integer_in(0, 100000));
+  app.add_option("--seed", seed, "seed of the plant samples")
+      ->check(tools::integer_in(0, tools::kMaxSeed));
   spreads.add_to(app);
-  app.add_option("--threads", threads, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
+  app.add_option("--threads", threads, "OpenMP threads (default: all)")
+      ->check(tools::integer_in(1, tools::kMaxThreads));
   app.add_option("--out", out_path, "write the comparison JSON here (default: stdout)");
   app.add_flag("--progress", progress, "show the progress line even when stderr is no terminal");
   app.footer("Exit codes: 0 ok, 1 internal error, 2 bad input (nothing written), 130 interrupted.");
@@ -67,6 +69,9 @@ int main(int argc, char** argv) {
       o.scenarios = cfg.scenarios;
     } else {
       for (const std::string& s : scenarios) o.scenarios.push_back(tools::scenario_argument(s));
+    }
+    for (const Scenario& s : o.scenarios) {
+      tools::check_run_size(cfg.mission.simulation, s);
     }
     for (const Scenario& s : o.scenarios)
       if (s.kind != ScenarioKind::kQuadrotor)

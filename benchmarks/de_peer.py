@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """A peer for quadtune's tuner (issue 10, item 5): scipy's differential evolution on the same J.
 
 The problem is issue 4's single-scenario one: the thesis PID's 18 gains on `aerodrome`, the

@@ -2,6 +2,8 @@
 // gains from the config and from --gains (a gains object, a config fragment or a tune report).
 #pragma once
 
+#include <cstdio>
+
 #include <string>
 
 #include "quadtune/io/config.hpp"
@@ -14,6 +16,19 @@ inline Scenario scenario_argument(const std::string& s) {
   const bool is_file = s.size() > 5 && s.substr(s.size() - 5) == ".json";
   return is_file ? parse_scenario(read_json_file(s), s, "")
                  : parse_scenario(nlohmann::json(s), "--scenario", "");
+}
+
+// Refuses a run of more than kMaxStepsPerRun integration steps, saying how much was asked.
+inline void check_run_size(const SimulationOptions& sim, const Scenario& s) {
+  const double steps = s.duration_s / sim.dt_s;
+  if (steps > kMaxStepsPerRun) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "scenario \"%s\": %.3g s at dt_s = %.3g s is %.3g integration steps per run; "
+                  "the limit is %.3g",
+                  s.name.c_str(), s.duration_s, sim.dt_s, steps, kMaxStepsPerRun);
+    throw InputError(buf);
+  }
 }
 
 // --controller NAME onto m (empty: keep the config's).

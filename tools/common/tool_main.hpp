@@ -7,8 +7,10 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <functional>
+#include <string>
 
 #include "quadtune/io/input_error.hpp"
 
@@ -25,6 +27,42 @@ inline constexpr int kExitInterrupted = 130;
 inline void exit_on_interrupt(int) {
   ::_exit(kExitInterrupted);
 }
+
+// A strict integer in [lo, hi] for CLI11 (digits only, no wrap-around of "-5" into an unsigned,
+// no saturation) with a short message; CLI11's own number checks print DBL_MAX in 309 digits.
+inline CLI::Validator integer_in(long long lo, long long hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](std::string& s) -> std::string {
+        const bool digits =
+            !s.empty() && s.size() <= 19 &&
+            s.find_first_not_of("0123456789", s[0] == '-' ? 1 : 0) == std::string::npos && s != "-";
+        if (!digits) return "expected an integer in " + range + ", got \"" + s.substr(0, 40) + "\"";
+        const long long v = std::stoll(s);
+        if (v < lo || v > hi) return "expected an integer in " + range + ", got " + s;
+        return "";
+      },
+      "INT in " + range);
+}
+
+// A finite number in [lo, hi] with a short message.
+inline CLI::Validator number_in(double lo, double hi) {
+  char buf[80];
+  std::snprintf(buf, sizeof buf, "[%g, %g]", lo, hi);
+  const std::string range = buf;
+  return CLI::Validator(
+      [lo, hi, range](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || *end != '\0' || !(v >= lo && v <= hi))
+          return "expected a number in " + range + ", got \"" + s.substr(0, 40) + "\"";
+        return "";
+      },
+      "NUMBER in " + range);
+}
+
+inline constexpr long long kMaxThreads = 1024;
+inline constexpr long long kMaxSeed = 9223372036854775807LL;
 
 // Parses argv with `app`, then runs `body`; InputError and CLI errors exit 2 with one message on
 // stderr, anything else exits 1; SIGINT exits 130.

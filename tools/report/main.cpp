@@ -43,9 +43,7 @@ int main(int argc, char** argv) {
     for (const std::string& f : inputs) {
       Input in{f, fs::path(f).stem().string(), {}, fs::path(f).extension() == ".csv"};
       if (!in.is_csv) {
-        read_json_file(f);  // names the file, line and column if it is not JSON
-        std::ifstream text(f);
-        in.json = nlohmann::ordered_json::parse(text);  // keeps the order of the gains
+        in.json = read_ordered_json_file(f);  // keeps the order of the gains
       }
       list.push_back(std::move(in));
     }

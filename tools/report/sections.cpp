@@ -399,8 +399,10 @@ void add_linearize(Document& d, const json& j, const std::string& file, const st
     if (j.contains("loops") && loops[k]["loop_transfer"].contains("sample_time_s"))
       L.sample_time_s = number(j, base + "/loop_transfer/sample_time_s", file);
     if (L.B.cols() != 1 || L.C.rows() != 1 || L.A.rows() != L.A.cols() ||
-        L.B.rows() != L.A.rows() || L.C.cols() != L.A.rows())
-      throw InputError(file + ": " + base + "/loop_transfer: inconsistent sizes");
+        L.B.rows() != L.A.rows() || L.C.cols() != L.A.rows() || L.D.rows() != 1 || L.D.cols() != 1)
+      throw InputError(file + ": " + base +
+                       "/loop_transfer: inconsistent sizes (expected A n x n, B n x 1, C 1 x n, "
+                       "D 1 x 1)");
     const FrequencyResponse f(L);
     const double w_max = L.sample_time_s > 0.0 ? std::min(1e3, 0.999 * kPi / L.sample_time_s) : 1e3;
     const std::vector<double> w = logspace(1e-2, w_max, 400);

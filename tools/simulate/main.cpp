@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_path, "write the metrics JSON here (default: stdout)");
   app.add_option("--trajectory", trajectory_path, "write the time history as CSV here");
   app.add_option("--log-every", log_every, "trajectory decimation in steps (default 10)")
-      ->check(CLI::PositiveNumber);
+      ->check(tools::integer_in(1, 100000000));
   app.add_option("--threads", threads, "accepted for symmetry with the other tools");
   app.add_option("--seed", seed, "accepted for symmetry with the other tools");
   bool list_gains = false;
@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
     if (scenarios.size() > 1)
       throw InputError("--scenario: quadtune-sim flies one scenario (quadtune-bench runs batches)");
     if (!scenarios.empty()) m.scenario = tools::scenario_argument(scenarios.front());
+    tools::check_run_size(m.simulation, m.scenario);
     if (controller.empty() && !cfg.controller_given && m.scenario.kind != ScenarioKind::kQuadrotor)
       m.controller.kind = ControllerKind::kAdaptive;  // the examples fly their own adaptive law
     if (!controller_flies(m.controller.kind, m.scenario))

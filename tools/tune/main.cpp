@@ -77,10 +77,10 @@ int main(int argc, char** argv) {
   app.add_option("--optimizer", optimizer,
                  "nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA, nlopt:GN_CRS2_LM, nlopt:LD_SLSQP), "
                  "ceres or ipopt");
-  app.add_option("--max-evals", max_evals, "evaluation budget (default 400)")
-      ->check(CLI::PositiveNumber);
+  app.add_option("--max-evals", max_evals, "evaluation budget (default 1000, at most 1e7)")
+      ->check(tools::integer_in(1, 10000000));
   app.add_option("--max-time", max_time, "wall-clock budget [s] (default: none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(tools::number_in(0.0, 1e7));
   app.add_option("--free", free, "gains the tuner may move (comma-separated or repeated)");
   app.add_option("--constraint", constraints,
                  "e.g. max_tilt_deg<=30 or saturation_fraction<=0.05 (repeatable; added to the "
@@ -88,10 +88,12 @@ int main(int argc, char** argv) {
   app.add_option("--limits", limits,
                  "default: peak tilt <= 35 deg, PM >= 30 deg, |GM| >= 6 dB on every loop; "
                  "none: no limits but --constraint");
-  app.add_option("--threads", threads, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
-  auto* seed_opt = app.add_option("--seed", seed, "seed of the plant samples and of NLopt");
+  app.add_option("--threads", threads, "OpenMP threads (default: all)")
+      ->check(tools::integer_in(1, tools::kMaxThreads));
+  auto* seed_opt = app.add_option("--seed", seed, "seed of the plant samples and of NLopt")
+                       ->check(tools::integer_in(0, tools::kMaxSeed));
   app.add_option("--samples", samples, "robust tuning: sampled plants besides the nominal one")
-      ->check(CLI::NonNegativeNumber);
+      ->check(tools::integer_in(0, 100000));
   app.add_option("--aggregate", aggregate,
                  "mean | worst: over the scenarios (relative to the start) and over the plants");
   spreads.add_to(app);
@@ -182,6 +184,8 @@ int main(int argc, char** argv) {
         validation.push_back(*builtin_scenario(name));
     }
     if (no_validate) validation.clear();
+    for (const Scenario& s : list) tools::check_run_size(m.simulation, s);
+    for (const Scenario& s : validation) tools::check_run_size(m.simulation, s);
     if (!validate(problem, &why)) throw InputError("tuning: " + why);
     GainProblem tuning(problem);
     if (!check_compatible(opt, tuning, &why)) throw InputError("--optimizer: " + why);

@@ -63,7 +63,8 @@ ControllerConfig parse_controller(const nlohmann::json& value, const std::string
 
 SimulationOptions parse_simulation(JsonObject& s, SimulationOptions o) {
   o.dt_s = s.positive("dt_s", o.dt_s);
-  if (o.dt_s > 0.1) s.fail("dt_s", "expected a step of at most 0.1 s");
+  if (o.dt_s > 0.1 || o.dt_s < kMinStepS)
+    s.fail("dt_s", "expected a step in [1e-5, 0.1] s, got " + describe(*s.get("dt_s")));
   o.controller_period_steps =
       s.positive_integer("controller_period_steps", o.controller_period_steps);
   if (auto i = s.string("integrator")) {

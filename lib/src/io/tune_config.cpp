@@ -86,6 +86,7 @@ void parse_tuning(const nlohmann::json& tuning, const std::string& file, const s
     s->optimizer_given = true;
   }
   o.max_evaluations = t.positive_integer("max_evals", o.max_evaluations);
+  if (o.max_evaluations > 10000000) t.fail("max_evals", "expected at most 10000000 evaluations");
   o.max_time_s = t.non_negative("max_time_s", o.max_time_s);
   o.relative_tolerance = t.positive("tolerance", o.relative_tolerance);
   if (const nlohmann::json* seed = t.get("seed")) {

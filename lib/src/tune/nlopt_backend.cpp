@@ -124,12 +124,22 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
   const int global_budget =
       global ? std::max(1, static_cast<int>(o.global_fraction * o.max_evaluations))
              : o.max_evaluations;
+  // The local search that follows: the algorithm itself, or the polish of a global search (a
+  // constrained problem needs a constrained polish).
+  std::string local = global ? o.local_algorithm : o.algorithm;
+  if (global && !p.constraints().empty() && !nlopt_supports_constraints(local)) local = "LN_COBYLA";
   // NLopt's augmented Lagrangian stalls once its penalty has grown (measured on the default
   // problem: no gain in 400 evaluations after its first 200); it runs in rounds of
   // kAuglagRound evaluations instead, each from the best point with fresh multipliers.
-  const bool rounds = o.algorithm.rfind("AUGLAG", 0) == 0;
+  const bool rounds = local.rfind("AUGLAG", 0) == 0;
   auto budget = [&](int left) { return rounds ? std::min(left, kAuglagRound) : left; };
-  std::string message = run_one(o.algorithm, p, o, rec, x, budget(global_budget), &converged);
+  std::string message = run_one(o.algorithm, p, o, rec, x,
+                                global ? global_budget : budget(global_budget), &converged);
+  if (global && !rec.should_stop() && !local.empty()) {
+    x = rec.result(Termination::kConverged, "").best_x;
+    message += "; polish " + local + ": " +
+               run_one(local, p, o, rec, x, budget(rec.remaining_evaluations()), &converged);
+  }
   if (rounds) converged = true;
   // A local search that converged on this rugged landscape (saturations, clamps) often improves
   // again when restarted with a fresh trust region at its best point. While budget remains:
@@ -140,7 +150,7 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
   const std::vector<double> lo = p.lower(), hi = p.upper();
   int restarts = 0, perturbed = 0;
   bool gained = true, budget_spent = false;
-  while (!global && converged && !rec.should_stop()) {
+  while (!local.empty() && converged && !rec.should_stop()) {
     if (!gained && !(o.perturbation > 0.0)) break;  // converged, and no perturbed restarts asked
     if (rec.remaining_evaluations() <= 2 * p.dimension()) {  // less than a local model needs
       budget_spent = true;
@@ -157,7 +167,7 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
     }
     ++restarts;
     const std::string again =
-        run_one(o.algorithm, p, o, rec, x, budget(rec.remaining_evaluations()), &converged);
+        run_one(local, p, o, rec, x, budget(rec.remaining_evaluations()), &converged);
     if (rounds) converged = true;
     const double after = rec.result(Termination::kConverged, "").best_cost;
     gained = after < so_far.best_cost - o.relative_tolerance * std::abs(so_far.best_cost);
@@ -170,16 +180,6 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
   if (budget_spent)
     message += "; " + std::to_string(rec.remaining_evaluations()) +
                " evaluation(s) left, fewer than a restart needs";
-  if (global && !rec.should_stop() && !o.local_algorithm.empty()) {
-    // Polish the global search's best point (a constrained problem needs a constrained polish).
-    std::string local = o.local_algorithm;
-    if (!p.constraints().empty() && !nlopt_supports_constraints(local)) local = "LN_COBYLA";
-    const OptimizerResult so_far = rec.result(Termination::kConverged, "");
-    x = so_far.best_x;
-    const std::string polish =
-        run_one(local, p, o, rec, x, rec.remaining_evaluations(), &converged);
-    message += "; polish " + local + ": " + polish;
-  }
   const Termination t = rec.should_stop() ? rec.stop_reason()
                         : budget_spent    ? Termination::kMaxEvaluations
                         : converged       ? Termination::kConverged

@@ -9,9 +9,15 @@
 
 namespace quadtune {
 
-// Parses a JSON file; InputError names the file (and line/column) when it is missing or
-// malformed.
+// Nesting deeper than this is refused (no config or report nests beyond 8).
+inline constexpr int kMaxJsonDepth = 64;
+
+// Parses a JSON file strictly; InputError names the file (and line/column or JSON path) when it
+// is missing, a directory, malformed, nested deeper than kMaxJsonDepth, or repeats a key in
+// one object (JSON leaves that undefined; a last-wins reader would hide the first value).
 nlohmann::json read_json_file(const std::string& path);
+// The same, keeping the order of object keys (the report tool shows gains in file order).
+nlohmann::ordered_json read_ordered_json_file(const std::string& path);
 
 // Writes `content` to `path` via `path.tmp-<pid>` and rename(2). Throws InputError when the
 // path cannot be written.

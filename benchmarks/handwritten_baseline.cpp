@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace quadtune::bench {
 namespace {
@@ -47,7 +48,7 @@ double step_ref(double t, double t1, double t2, double v0, double v1, double v2)
 }  // namespace
 
 double handwritten_aerodrome() {
-  const double dt = 1e-3, pi = 3.14159265358979323846;
+  const double dt = 1e-3, pi = std::numbers::pi;
   const double wmax = 318.8, smax = wmax * wmax;
   double s[16] = {0};
   for (int i = 0; i < 4; ++i) s[12 + i] = std::sqrt(m * g / (4 * Kp));

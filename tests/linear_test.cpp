@@ -2,6 +2,7 @@
 // nonlinear model, and against the nonlinear simulation.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <numbers>
 
 #include "quadtune/control/backstepping.hpp"
 #include "quadtune/linear/loop_analysis.hpp"
@@ -148,7 +149,7 @@ TEST_CASE("Table 3.3's x loop grows slowly, as SPEC §4.1 says, at the rate the 
   const double period = (last.first - first.first) / periods;
   const double growth = std::log(last.second / first.second) / (last.first - first.first);
   INFO("simulated period " << period << " s, growth " << growth << " 1/s");
-  CHECK(period == Approx(2.0 * 3.14159265358979 / std::abs(l.imag())).epsilon(5e-3));
+  CHECK(period == Approx(2.0 * std::numbers::pi / std::abs(l.imag())).epsilon(5e-3));
   CHECK(growth == Approx(l.real()).epsilon(5e-2));
 }
 
@@ -237,7 +238,7 @@ TEST_CASE("Sampled-data and continuous PID models agree, up to the zero-order ho
     const LoopMargins s =
         loop_margins(loop_transfer(sampled_closed_loop(plant, pid, trim, T, {p})));
     const LoopMargins& m = c.loops[static_cast<int>(p)].margins;
-    const double lag_deg = m.gain_crossover_rad_s * T / 2.0 * 180.0 / 3.14159265358979;
+    const double lag_deg = m.gain_crossover_rad_s * T / 2.0 * 180.0 / std::numbers::pi;
     INFO(loop_name(p) << ": continuous PM " << m.phase_margin_deg << ", sampled "
                       << s.phase_margin_deg << ", expected lag " << lag_deg);
     CHECK(s.gain_crossover_rad_s == Approx(m.gain_crossover_rad_s).epsilon(2e-2));

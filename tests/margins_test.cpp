@@ -1,13 +1,14 @@
 // Issue 5: stability margins of textbook loops, each against its published value.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <numbers>
 
 #include "quadtune/linear/margins.hpp"
 
 using namespace quadtune;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 }
 
 TEST_CASE("Frequency response of a transfer function in state space", "[linear][margins]") {

@@ -78,10 +78,9 @@ TEST_CASE("quadtune-report writes every figure, each a valid SVG with labelled a
 
 TEST_CASE("The HTML report renders in headless Chromium without console errors",
           "[cli][report][chromium]") {
-  if (!has_chromium()) {
-    WARN("SKIPPED: chromium is not installed here (scripts/install-deps installs it; CI has it)");
-    return;
-  }
+  // scripts/install-deps installs Chromium and CI runs it: a missing browser is a failure, not
+  // a skip that would pass without checking anything.
+  REQUIRE(has_chromium());
   const fs::path dir = scratch_dir("report-chromium");
   REQUIRE(run_command(kReport, fixture_args() + " --out out", dir).exit_code == 0);
   const std::string page = "file://" + (dir / "out" / "index.html").string();

@@ -5,6 +5,7 @@
 #include <complex>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "quadtune/io/input_error.hpp"
@@ -15,7 +16,7 @@ namespace quadtune::report {
 namespace {
 
 using json = nlohmann::ordered_json;
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 // The value at a JSON pointer, or InputError naming file and path.
 const json& at(const json& j, const std::string& pointer, const std::string& file) {

@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "quadtune/model/kinematics.hpp"
 
 namespace quadtune {
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 // The synthesis model (3.1) is a small-angle model: beyond this roll or pitch the regressors no
 // longer describe the plant and adaptation pauses.
 constexpr double kSmallAngleRad = 20.0 * kDegToRad;

@@ -1,13 +1,14 @@
 #include "quadtune/control/backstepping.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include "quadtune/model/kinematics.hpp"
 
 namespace quadtune {
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr const char* kChannels[6] = {"roll", "pitch", "yaw", "x", "y", "z"};
 
 std::string gain_name(int channel, int which) {

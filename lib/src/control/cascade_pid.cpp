@@ -1,6 +1,7 @@
 #include "quadtune/control/cascade_pid.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include "quadtune/autodiff.hpp"
 #include "quadtune/control/attitude_command.hpp"
@@ -9,7 +10,7 @@
 namespace quadtune {
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 void add_loop(std::vector<GainSpec>& specs, const std::string& loop, PidGains value, PidGains upper,
               const std::string& unit) {

@@ -2,11 +2,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 namespace quadtune {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 nlohmann::ordered_json integrals(const ErrorIntegrals& e) {
   return {{"ise", e.ise}, {"iae", e.iae}, {"itae", e.itae}, {"rms", e.rms()}, {"max", e.max_abs}};

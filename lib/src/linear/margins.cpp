@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <numbers>
 
 namespace quadtune {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 // A discrete-time loop is looked at up to just below its Nyquist frequency π/T.
 MarginOptions for_system(MarginOptions o, const StateSpace& L) {

@@ -1,13 +1,14 @@
 #include "quadtune/reference/scenario.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include "quadtune/model/vehicle_fields.hpp"
 
 namespace quadtune {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 Scenario helix() {
   Scenario s;

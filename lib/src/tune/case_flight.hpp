@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "quadtune/control/cascade_pid.hpp"
@@ -42,7 +43,7 @@ void fill_failed_rows(std::vector<T>& r, int first_unflown, const ResidualLayout
   for (int k = first_unflown; k < L.rows; ++k)
     for (int c = 0; c < L.per_row; ++c)
       r[k * L.per_row + c] = T(c + 1 < L.per_row ? L.position_scale * L.failed_position_error_m
-                                                 : L.yaw_scale * 3.14159265358979323846);
+                                                 : L.yaw_scale * std::numbers::pi);
 }
 
 // The cascade PID of mission m (its scenario already perturbed) with gains g.
@@ -63,7 +64,7 @@ CaseFlight<T> fly_pid(const Mission& m, const std::array<T, CascadePid::kGains>&
       s.reference, volts ? trim.voltage : trim.rotor_speed_rad_s,
       volts ? plant.params.motor.max_voltage : max_rotor_speed(plant.params.motor));
   const SimulationOptions& opt = m.simulation;
-  const double max_att = opt.max_attitude_deg * 3.14159265358979323846 / 180.0;
+  const double max_att = opt.max_attitude_deg * std::numbers::pi / 180.0;
   if (layout) out.residuals.assign(static_cast<size_t>(layout->rows * layout->per_row), T(0.0));
   long step = 0;
   int row = 0;

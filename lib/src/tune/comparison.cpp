@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace quadtune {
 namespace {
@@ -16,7 +17,7 @@ ComparisonRun reduce(const QuadrotorRun& run) {
   r.position_rms_m = m.position.rms();
   r.yaw_rms_rad = m.yaw.rms();
   r.effort_voltage = m.effort_voltage;
-  r.max_tilt_deg = m.max_tilt_rad * 180.0 / 3.14159265358979323846;
+  r.max_tilt_deg = m.max_tilt_rad * 180.0 / std::numbers::pi;
   r.saturation_fraction = m.saturation_fraction();
   r.final_position_error_m = m.final_position_error_m;
   return r;

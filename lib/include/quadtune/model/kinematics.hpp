@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <numbers>
 
 namespace quadtune {
 
@@ -62,7 +63,7 @@ Eigen::Matrix<T, 3, 1> euler_rates(const T& phi, const T& theta, const T& p, con
 // An angle wrapped to (−π, π], for any scalar (the derivative passes through).
 template <typename T>
 T wrap_angle(T a) {
-  constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
   while (a > T(kTwoPi / 2.0)) a -= T(kTwoPi);
   while (a <= T(-kTwoPi / 2.0)) a += T(kTwoPi);
   return a;
@@ -70,7 +71,7 @@ T wrap_angle(T a) {
 
 // An angle wrapped to (−π, π].
 inline double wrap_angle(double a) {
-  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kPi = std::numbers::pi;
   if (a > -kPi && a <= kPi) return a;  // the common case, without fmod
   a = std::fmod(a + kPi, 2.0 * kPi);
   if (a <= 0.0) a += 2.0 * kPi;

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -63,7 +64,7 @@ QuadrotorRun simulate_quadrotor(const QuadrotorPlant& plant, Controller& control
   QuadrotorMetricsAccumulator metrics(
       scenario, volts ? trim.voltage : trim.rotor_speed_rad_s, trim.rotor_speed_rad_s,
       volts ? plant.params.motor.max_voltage : max_rotor_speed(plant.params.motor), volts);
-  const double max_att = opt.max_attitude_deg * 3.14159265358979323846 / 180.0;
+  const double max_att = opt.max_attitude_deg * std::numbers::pi / 180.0;
   const QuadReference& ref = scenario.reference;
 
   constexpr int kBase = 1 + kStateSize + 4 + 2 + 4 + kInputSize;

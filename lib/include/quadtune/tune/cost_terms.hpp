@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "quadtune/metrics/quadrotor_metrics.hpp"
 #include "quadtune/model/kinematics.hpp"
@@ -57,7 +58,7 @@ inline CostTerms<double> cost_terms(const QuadrotorMetrics& m) {
   c.yaw_iae = m.yaw.iae / T;
   c.effort = m.effort_voltage / T;
   c.saturation = m.saturation_fraction();
-  c.max_tilt_deg = m.max_tilt_rad * 180.0 / 3.14159265358979323846;
+  c.max_tilt_deg = m.max_tilt_rad * 180.0 / std::numbers::pi;
   return c;
 }
 
@@ -134,8 +135,7 @@ class CostTermsAccumulator {
     for (T* v : {&c.position_ise, &c.position_iae, &c.yaw_ise, &c.yaw_iae, &c.effort}) *v /= T(D);
     c.saturation = saturated_s_ / D;
     // acos' is infinite at 1: a run that never tilts has tilt 0 and no gradient.
-    c.max_tilt_deg =
-        min_cos_ < 1.0 ? acos(min_cos_tilt_) * T(180.0 / 3.14159265358979323846) : T(0.0);
+    c.max_tilt_deg = min_cos_ < 1.0 ? acos(min_cos_tilt_) * T(180.0 / std::numbers::pi) : T(0.0);
     return c;
   }
 

@@ -34,8 +34,8 @@ inline void check_run_size(const SimulationOptions& sim, const Scenario& s) {
 // --controller NAME onto m (empty: keep the config's).
 inline void select_controller(const std::string& name, Mission& m) {
   if (!name.empty() && !parse_controller_name(name, &m.controller.kind))
-    throw InputError("--controller: unknown controller \"" + name +
-                     "\" (expected pid, backstepping or adaptive)");
+    throw InputError("--controller: unknown controller \"" + name + "\" (expected " +
+                     controller_names_help() + ")");
 }
 
 // The config's gains, then those of --gains FILE over them. Read once controller and scenario

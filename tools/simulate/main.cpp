@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     if (!scenarios.empty()) m.scenario = tools::scenario_argument(scenarios.front());
     tools::check_run_size(m.simulation, m.scenario);
     if (controller.empty() && !cfg.controller_given && m.scenario.kind != ScenarioKind::kQuadrotor)
-      m.controller.kind = ControllerKind::kAdaptive;  // the examples fly their own adaptive law
+      m.controller.kind = default_controller(m.scenario.kind);  // the examples' own adaptive law
     if (!controller_flies(m.controller.kind, m.scenario))
       throw InputError("--controller: the " + std::string(controller_name(m.controller.kind)) +
                        " controller cannot fly scenario \"" + m.scenario.name +

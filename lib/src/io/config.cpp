@@ -19,7 +19,8 @@ ControllerConfig parse_controller(const nlohmann::json& value, const std::string
   auto kind_of = [&](const std::string& name, const std::string& at) {
     if (!parse_controller_name(name, &base.kind))
       throw_input_error(
-          file, at, "unknown controller \"" + name + "\" (expected pid, backstepping or adaptive)");
+          file, at,
+          "unknown controller \"" + name + "\" (expected " + controller_names_help() + ")");
   };
   if (value.is_string()) {
     kind_of(value.get<std::string>(), path);
@@ -314,7 +315,7 @@ Config parse_config(const nlohmann::json& doc, const std::string& file) {
   }
   m.scenario = c.scenarios.front();
   if (!c.controller_given && m.scenario.kind != ScenarioKind::kQuadrotor)
-    m.controller.kind = ControllerKind::kAdaptive;  // the examples fly their own adaptive law
+    m.controller.kind = default_controller(m.scenario.kind);  // the examples' own adaptive law
   if (!c.gains_json.is_null())
     m.gains = parse_gains(c.gains_json, file, m.controller.kind, m.scenario.kind, "/gains");
   if (auto sim = top.object("simulation")) m.simulation = parse_simulation(*sim, m.simulation);

@@ -1,5 +1,7 @@
 #include "quadtune/linear/loop_analysis.hpp"
 
+#include <cassert>
+
 #include <algorithm>
 
 #include "quadtune/linear/sampled_closed_loop.hpp"
@@ -85,30 +87,23 @@ LoopAnalysis analyze_mission(const Mission& m, const QuadrotorPlant& plant, cons
   const HoverTrim trim = hover_trim(plant.params, plant.mass.at(0.0), at.x, at.y, at.z, at.psi);
   const QuadReference ref = hover_reference(at);
   const double T = m.simulation.dt_s * m.simulation.controller_period_steps;
-  BacksteppingOptions bo = m.controller.backstepping;
-  bo.drive = m.controller.drive;
-  switch (m.controller.kind) {
-    case ControllerKind::kPid: {
-      CascadePidOptions po = m.controller.pid;
-      po.drive = m.controller.drive;
-      return analyze_pid(m.vehicle, plant, gains, po, at, o);
-    }
-    case ControllerKind::kBackstepping: {
-      Backstepping c(m.vehicle, ref, gains, bo);
-      c.reset(0.0, trim.state);
-      c.update(0.0, trim.state, T);
-      return analyze_sampled(plant, c, trim, T, at, o);
-    }
-    case ControllerKind::kAdaptive: {
-      NamedGains frozen = gains;
-      for (const char* g : {"gamma.phi", "gamma.theta", "gamma.psi", "gamma.z"}) frozen.set(g, 0.0);
-      AdaptiveBackstepping c(m.vehicle, ref, frozen, bo);
-      c.reset(0.0, trim.state);
-      c.update(0.0, trim.state, T);
-      return analyze_sampled(plant, c, trim, T, at, o);
-    }
+  const LawEntry& law = law_of(m.controller.kind, ScenarioKind::kQuadrotor);
+  if (law.linearization == Linearization::kContinuousJet) {
+    return analyze_pid(m.vehicle, plant, gains, pid_options(m.controller), at, o);
   }
-  return {};
+  NamedGains frozen = gains;  // estimates frozen at their values: no adaptation
+  for (std::string_view g : law.adaptation_gains) frozen.set(g, 0.0);
+  return with_quadrotor_law(m.controller, m.vehicle, ref, frozen, [&](auto& c) -> LoopAnalysis {
+    // The sampled-data path needs the law's loop states (command filters, compensators).
+    if constexpr (requires { c.loop_state(); }) {
+      c.reset(0.0, trim.state);
+      c.update(0.0, trim.state, T);
+      return analyze_sampled(plant, c, trim, T, at, o);
+    } else {
+      assert(false && "a law without loop states is linearized by Jet (kContinuousJet)");
+      return {};
+    }
+  });
 }
 
 }  // namespace quadtune

@@ -4,72 +4,18 @@
 
 namespace quadtune {
 
-std::string_view controller_name(ControllerKind k) {
-  switch (k) {
-    case ControllerKind::kPid:
-      return "pid";
-    case ControllerKind::kBackstepping:
-      return "backstepping";
-    case ControllerKind::kAdaptive:
-      return "adaptive";
-  }
-  return "?";
-}
-
-bool parse_controller_name(std::string_view name, ControllerKind* out) {
-  for (ControllerKind k :
-       {ControllerKind::kPid, ControllerKind::kBackstepping, ControllerKind::kAdaptive}) {
-    if (controller_name(k) == name) {
-      *out = k;
-      return true;
-    }
-  }
-  return false;
-}
-
 std::string_view law_name(ControllerKind kind, ScenarioKind scenario) {
-  if (scenario == ScenarioKind::kMrac) return "mrac";
-  if (scenario == ScenarioKind::kRotor) return "rotor-asmc";
-  switch (kind) {
-    case ControllerKind::kPid:
-      return "cascade-pid";
-    case ControllerKind::kBackstepping:
-      return "backstepping";
-    case ControllerKind::kAdaptive:
-      return "adaptive-backstepping";
-  }
-  return "?";
+  return law_of(kind, scenario).name;
 }
 
 NamedGains default_gains(ControllerKind kind, ScenarioKind scenario) {
-  if (scenario == ScenarioKind::kMrac) return Mrac::default_gains();
-  if (scenario == ScenarioKind::kRotor) return RotorAsmc::default_gains();
-  switch (kind) {
-    case ControllerKind::kPid:
-      return CascadePid::default_gains();
-    case ControllerKind::kBackstepping:
-      return Backstepping::default_gains();
-    case ControllerKind::kAdaptive:
-      return AdaptiveBackstepping::default_gains();
-  }
-  return NamedGains{};
+  return law_of(kind, scenario).default_gains();
 }
 
 NamedGains mission_gains(const Mission& m) {
   NamedGains g = default_gains(m.controller.kind, m.scenario.kind);
   for (const auto& [name, value] : m.gains) g.set(name, value);
   return g;
-}
-
-bool controller_flies(ControllerKind kind, const Scenario& s) {
-  switch (kind) {
-    case ControllerKind::kPid:
-    case ControllerKind::kBackstepping:
-      return s.kind == ScenarioKind::kQuadrotor;
-    case ControllerKind::kAdaptive:
-      return true;  // adaptive backstepping, or the example's own adaptive law
-  }
-  return false;
 }
 
 QuadrotorRun run_mission(const Mission& m) {
@@ -79,28 +25,9 @@ QuadrotorRun run_mission(const Mission& m) {
     p.ideal_rotors = m.controller.drive.ideal_rotors;
     return p;
   }();
-  const NamedGains gains = mission_gains(m);
-  switch (m.controller.kind) {
-    case ControllerKind::kPid: {
-      CascadePidOptions o = m.controller.pid;
-      o.drive = m.controller.drive;
-      CascadePid c(m.vehicle, m.scenario.reference, gains, o);
-      return simulate_quadrotor(plant, c, m.scenario, m.simulation);
-    }
-    case ControllerKind::kBackstepping: {
-      BacksteppingOptions o = m.controller.backstepping;
-      o.drive = m.controller.drive;
-      Backstepping c(m.vehicle, m.scenario.reference, gains, o);
-      return simulate_quadrotor(plant, c, m.scenario, m.simulation);
-    }
-    case ControllerKind::kAdaptive: {
-      BacksteppingOptions o = m.controller.backstepping;
-      o.drive = m.controller.drive;
-      AdaptiveBackstepping c(m.vehicle, m.scenario.reference, gains, o);
-      return simulate_quadrotor(plant, c, m.scenario, m.simulation);
-    }
-  }
-  return {};
+  return with_quadrotor_law(
+      m.controller, m.vehicle, m.scenario.reference, mission_gains(m),
+      [&](auto& law) { return simulate_quadrotor(plant, law, m.scenario, m.simulation); });
 }
 
 TrackingRun run_tracking_mission(const Mission& m) {

@@ -54,8 +54,7 @@ CaseFlight<T> fly_pid(const Mission& m, const std::array<T, CascadePid::kGains>&
   const Scenario& s = m.scenario;
   QuadrotorPlant plant = make_plant(m.vehicle, s);
   plant.ideal_rotors = m.controller.drive.ideal_rotors;
-  CascadePidOptions o = m.controller.pid;
-  o.drive = m.controller.drive;
+  const CascadePidOptions o = pid_options(m.controller);
   CascadePidT<T> pid(m.vehicle, s.reference, g, o);
   QuadState<T> x = initial_state(plant, s).cast<T>();
   const HoverTrim trim = hover_trim(plant.params, plant.mass.at(0.0));

@@ -218,7 +218,8 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
     c.cost = st.failed ? failure_cost(options_.weights, st.failure_time_s, m.scenario.duration_s)
                        : weighted_cost(terms, options_.weights);
   };
-  if (m.controller.kind == ControllerKind::kPid && derivatives) {
+  const bool jet = law_of(m.controller.kind, ScenarioKind::kQuadrotor).jet_gradient;
+  if (jet && derivatives) {
     std::array<PidGainJet, CascadePid::kGains> gj;
     for (size_t k = 0; k < gj.size(); ++k) gj[k] = PidGainJet(g.specs()[k].value);
     for (size_t j = 0; j < n; ++j) {
@@ -258,7 +259,7 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
     }
     return out;
   }
-  if (m.controller.kind == ControllerKind::kPid) {
+  if (jet) {
     std::array<double, CascadePid::kGains> gd;
     for (size_t k = 0; k < gd.size(); ++k) gd[k] = g.specs()[k].value;
     const CaseFlight<double> f = fly_pid(m, gd, layout);

@@ -12,6 +12,7 @@
 #include "quadtune/control/cascade_pid.hpp"
 #include "quadtune/control/mrac.hpp"
 #include "quadtune/control/named_gains.hpp"
+#include "quadtune/control/registry.hpp"
 #include "quadtune/control/rotor_asmc.hpp"
 #include "quadtune/reference/scenario.hpp"
 #include "quadtune/sim/options.hpp"
@@ -19,19 +20,6 @@
 #include "quadtune/sim/tracking_run.hpp"
 
 namespace quadtune {
-
-enum class ControllerKind { kPid, kBackstepping, kAdaptive };
-
-std::string_view controller_name(ControllerKind k);
-// "pid", "backstepping", "adaptive"; false if unknown.
-bool parse_controller_name(std::string_view name, ControllerKind* out);
-
-struct ControllerConfig {
-  ControllerKind kind = ControllerKind::kPid;
-  CascadePidOptions pid;             // PID-specific options (tilt limit, gravity feed-forward)
-  BacksteppingOptions backstepping;  // backstepping; also the adaptive controller's outer loops
-  RotorDriveOptions drive;           // shared: allocation mode, rotor speed loop gain, ideal rotors
-};
 
 struct Mission {
   VehicleParams vehicle = thesis_vehicle();  // the controller's nominal model and plant basis
@@ -41,8 +29,8 @@ struct Mission {
   SimulationOptions simulation;
 };
 
-// The controller's default gains with their names and tuner bounds. The adaptive controller of
-// the single-state examples is their own law: MRAC on mrac-*, adaptive sliding mode on rotor-asmc.
+// The controller's default gains with their names and tuner bounds (the registry's, for the law
+// the controller flies on that kind of scenario: control/registry.hpp).
 NamedGains default_gains(ControllerKind kind, ScenarioKind scenario = ScenarioKind::kQuadrotor);
 
 // The name of the control law flown: cascade-pid, backstepping, adaptive-backstepping, mrac,
@@ -51,9 +39,6 @@ std::string_view law_name(ControllerKind kind, ScenarioKind scenario);
 
 // Defaults with the mission's overrides applied (names must exist: checked at the edge).
 NamedGains mission_gains(const Mission& m);
-
-// True if the controller can fly the scenario (quadrotor controllers fly quadrotor scenarios).
-bool controller_flies(ControllerKind kind, const Scenario& s);
 
 // Flies a quadrotor mission. The plant is the scenario's perturbation of m.vehicle.
 QuadrotorRun run_mission(const Mission& m);

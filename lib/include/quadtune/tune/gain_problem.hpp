@@ -124,7 +124,7 @@ class GainProblem : public TuningProblem {
   const std::vector<ConstraintSpec>& constraints() const override { return options_.constraints; }
   void constraint_values(const double* z, double* c, double* jacobian) override;
   bool exact_gradient() const override {
-    return options_.base.controller.kind == ControllerKind::kPid;
+    return law_of(options_.base.controller.kind, ScenarioKind::kQuadrotor).jet_gradient;
   }
 
   // Everything about one point (double, no derivatives).

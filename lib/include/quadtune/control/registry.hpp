@@ -1,0 +1,107 @@
+// The one table of control laws (DESIGN principle 8, issue 11): which laws exist, what the
+// command line calls them, their named gains with defaults and bounds, which scenarios they fly,
+// how they are linearized and differentiated, and the one place where a law's concrete class is
+// chosen and built. Simulation, tuning, linearization, the batch comparison and the reports ask
+// this table; nothing else switches on the law.
+//
+// A *controller* is what the user picks (`--controller pid|backstepping|adaptive`); a *law* is
+// what flies. `adaptive` is resolved here, once: adaptive backstepping on quadrotor scenarios,
+// MRAC on mrac-*, adaptive sliding-mode rotor control on rotor-asmc.
+//
+//   const LawEntry& law = law_of(ControllerKind::kAdaptive, ScenarioKind::kMrac);  // "mrac"
+//   NamedGains g = law.default_gains();
+//   QuadrotorRun r = with_quadrotor_law(config, vehicle, reference, gains,
+//                                       [&](auto& c) { return simulate_quadrotor(...); });
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "quadtune/control/adaptive_backstepping.hpp"
+#include "quadtune/control/backstepping.hpp"
+#include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/control/named_gains.hpp"
+#include "quadtune/reference/scenario.hpp"
+
+namespace quadtune {
+
+enum class ControllerKind { kPid, kBackstepping, kAdaptive };
+
+// What a mission says about its controller; the law-specific options and the rotor drive that
+// every quadrotor law shares (merged into the law's options by with_quadrotor_law, nowhere else).
+struct ControllerConfig {
+  ControllerKind kind = ControllerKind::kPid;
+  CascadePidOptions pid;             // PID-specific options (tilt limit, gravity feed-forward)
+  BacksteppingOptions backstepping;  // backstepping; also the adaptive controller's outer loops
+  RotorDriveOptions drive;           // shared: allocation mode, rotor speed loop gain, ideal rotors
+};
+
+// How the linear analysis at hover treats a law.
+enum class Linearization {
+  kContinuousJet,  // plant + law differentiated by ceres::Jet: continuous-time L(s)
+  kSampledData,    // the one-step map over the controller period: discrete-time L(z)
+  kNone,           // single-state examples: no hover
+};
+
+struct LawEntry {
+  std::string_view name;      // in reports: "cascade-pid", "backstepping", ...
+  ControllerKind controller;  // the --controller that flies it
+  ScenarioKind scenarios;     // the scenarios it flies
+  NamedGains (*default_gains)();
+  Linearization linearization;
+  bool jet_gradient;  // the tuner's J is differentiated exactly through ceres::Jet
+  // Adaptation gains set to 0 to linearize with the estimates frozen at their values.
+  std::vector<std::string_view> adaptation_gains;
+};
+
+// Every law, in a fixed order: cascade-pid, backstepping, adaptive-backstepping, mrac,
+// rotor-asmc.
+const std::vector<LawEntry>& laws();
+
+// The law that `kind` flies on scenarios of `scenario` kind (the one resolution of "adaptive").
+// For a controller that does not fly them (controller_flies is false; the tools refuse it),
+// the scenario's own law.
+const LawEntry& law_of(ControllerKind kind, ScenarioKind scenario);
+bool controller_flies(ControllerKind kind, const Scenario& s);
+
+// The controllers and their command-line names: pid, backstepping, adaptive.
+const std::vector<ControllerKind>& controller_kinds();
+std::string_view controller_name(ControllerKind k);
+bool parse_controller_name(std::string_view name, ControllerKind* out);  // false if unknown
+std::string controller_names_help();  // "pid, backstepping or adaptive"
+
+// The controller a scenario flies when none is named: the single-state examples fly their
+// own adaptive law, quadrotor scenarios the cascade PID.
+ControllerKind default_controller(ScenarioKind scenario);
+
+// A law's options with the shared rotor drive merged in (the one place that does it).
+inline CascadePidOptions pid_options(const ControllerConfig& c) {
+  CascadePidOptions o = c.pid;
+  o.drive = c.drive;
+  return o;
+}
+inline BacksteppingOptions backstepping_options(const ControllerConfig& c) {
+  BacksteppingOptions o = c.backstepping;
+  o.drive = c.drive;
+  return o;
+}
+
+// Builds the quadrotor law of `c` (its options with c.drive merged in) for `reference` with
+// `gains`, and returns f(law). The one place where the concrete class of a law is chosen.
+template <typename F>
+decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams& nominal,
+                                  const QuadReference& reference, const NamedGains& gains, F&& f) {
+  if (c.kind == ControllerKind::kPid) {
+    CascadePid law(nominal, reference, gains, pid_options(c));
+    return f(law);
+  }
+  if (c.kind == ControllerKind::kBackstepping) {
+    Backstepping law(nominal, reference, gains, backstepping_options(c));
+    return f(law);
+  }
+  AdaptiveBackstepping law(nominal, reference, gains, backstepping_options(c));
+  return f(law);
+}
+
+}  // namespace quadtune

@@ -1,0 +1,121 @@
+#include "quadtune/control/registry.hpp"
+
+#include <iterator>
+
+#include "quadtune/control/mrac.hpp"
+#include "quadtune/control/rotor_asmc.hpp"
+
+namespace quadtune {
+
+const std::vector<LawEntry>& laws() {
+  static const std::vector<LawEntry> table = {
+      {"cascade-pid",
+       ControllerKind::kPid,
+       ScenarioKind::kQuadrotor,
+       &CascadePid::default_gains,
+       Linearization::kContinuousJet,
+       true,
+       {}},
+      {"backstepping",
+       ControllerKind::kBackstepping,
+       ScenarioKind::kQuadrotor,
+       &Backstepping::default_gains,
+       Linearization::kSampledData,
+       false,
+       {}},
+      {"adaptive-backstepping",
+       ControllerKind::kAdaptive,
+       ScenarioKind::kQuadrotor,
+       &AdaptiveBackstepping::default_gains,
+       Linearization::kSampledData,
+       false,
+       {"gamma.phi", "gamma.theta", "gamma.psi", "gamma.z"}},
+      {"mrac",
+       ControllerKind::kAdaptive,
+       ScenarioKind::kMrac,
+       &Mrac::default_gains,
+       Linearization::kNone,
+       false,
+       {}},
+      {"rotor-asmc",
+       ControllerKind::kAdaptive,
+       ScenarioKind::kRotor,
+       &RotorAsmc::default_gains,
+       Linearization::kNone,
+       false,
+       {}},
+  };
+  return table;
+}
+
+namespace {
+
+const LawEntry* find_law(ControllerKind kind, ScenarioKind scenario) {
+  for (const LawEntry& e : laws())
+    if (e.controller == kind && e.scenarios == scenario) return &e;
+  return nullptr;
+}
+
+struct ControllerName {
+  ControllerKind kind;
+  std::string_view name;
+};
+constexpr ControllerName kControllerNames[] = {{ControllerKind::kPid, "pid"},
+                                               {ControllerKind::kBackstepping, "backstepping"},
+                                               {ControllerKind::kAdaptive, "adaptive"}};
+
+}  // namespace
+
+const LawEntry& law_of(ControllerKind kind, ScenarioKind scenario) {
+  if (const LawEntry* e = find_law(kind, scenario)) return *e;
+  // A controller that does not fly this kind of scenario (the edge refuses it with
+  // controller_flies): the scenario's own law, so that names and gains still resolve.
+  return *find_law(default_controller(scenario), scenario);
+}
+
+bool controller_flies(ControllerKind kind, const Scenario& s) {
+  return find_law(kind, s.kind) != nullptr;
+}
+
+const std::vector<ControllerKind>& controller_kinds() {
+  static const std::vector<ControllerKind> kinds = [] {
+    std::vector<ControllerKind> k;
+    for (const ControllerName& c : kControllerNames) k.push_back(c.kind);
+    return k;
+  }();
+  return kinds;
+}
+
+std::string_view controller_name(ControllerKind k) {
+  for (const ControllerName& c : kControllerNames)
+    if (c.kind == k) return c.name;
+  return "?";
+}
+
+bool parse_controller_name(std::string_view name, ControllerKind* out) {
+  for (const ControllerName& c : kControllerNames)
+    if (c.name == name) {
+      *out = c.kind;
+      return true;
+    }
+  return false;
+}
+
+std::string controller_names_help() {
+  std::string s;
+  const size_t n = std::size(kControllerNames);
+  for (size_t i = 0; i < n; ++i)
+    s += std::string(i == 0       ? ""
+                     : i + 1 == n ? " or "
+                                  : ", ") +
+         std::string(kControllerNames[i].name);
+  return s;
+}
+
+ControllerKind default_controller(ScenarioKind scenario) {
+  for (const LawEntry& e : laws())
+    if (e.scenarios == scenario) return e.controller;
+  return ControllerKind::kPid;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,62 @@
+// Issue 11, item 3: the controller registry is the one table of laws. Its answers are checked
+// against the SPEC: §4.1 (cascade PID, Table 3.3: 18 gains), §4.2 (backstepping: k1..k12),
+// §4.3 (adaptive backstepping: c1..c12 and four adaptation gains), §4.4 (MRAC), §4.5 (rotor
+// ASMC), and against the command-line names of DESIGN ("pid|backstepping|adaptive").
+#include <catch2/catch.hpp>
+
+#include "quadtune/control/registry.hpp"
+
+using namespace quadtune;
+
+TEST_CASE("The registry names every controller once and resolves adaptive by scenario",
+          "[registry]") {
+  CHECK(controller_names_help() == "pid, backstepping or adaptive");
+  for (ControllerKind k : controller_kinds()) {
+    ControllerKind back{};
+    REQUIRE(parse_controller_name(controller_name(k), &back));
+    CHECK(back == k);
+  }
+  ControllerKind k{};
+  CHECK_FALSE(parse_controller_name("lqr", &k));
+  // "adaptive" is three laws, resolved here and nowhere else.
+  CHECK(law_of(ControllerKind::kAdaptive, ScenarioKind::kQuadrotor).name ==
+        "adaptive-backstepping");
+  CHECK(law_of(ControllerKind::kAdaptive, ScenarioKind::kMrac).name == "mrac");
+  CHECK(law_of(ControllerKind::kAdaptive, ScenarioKind::kRotor).name == "rotor-asmc");
+  CHECK(law_of(ControllerKind::kPid, ScenarioKind::kQuadrotor).name == "cascade-pid");
+  CHECK(default_controller(ScenarioKind::kMrac) == ControllerKind::kAdaptive);
+  CHECK(default_controller(ScenarioKind::kQuadrotor) == ControllerKind::kPid);
+  CHECK_FALSE(controller_flies(ControllerKind::kPid, builtin_scenario("mrac-sine").value()));
+  CHECK(controller_flies(ControllerKind::kAdaptive, builtin_scenario("mrac-sine").value()));
+  CHECK(controller_flies(ControllerKind::kBackstepping, builtin_scenario("helix").value()));
+}
+
+TEST_CASE("Every law in the registry has named, bounded default gains", "[registry]") {
+  REQUIRE(laws().size() == 5);
+  for (const LawEntry& law : laws()) {
+    INFO(law.name);
+    const NamedGains g = law.default_gains();
+    CHECK(g.size() > 0);
+    for (const GainSpec& s : g.specs()) {
+      INFO(s.name);
+      CHECK(s.lower < s.upper);
+      CHECK(s.value >= s.lower);
+      CHECK(s.value <= s.upper);
+    }
+    for (std::string_view a : law.adaptation_gains) CHECK(g.contains(a));
+    // Only quadrotor laws have a hover to linearize about.
+    CHECK((law.linearization == Linearization::kNone) ==
+          (law.scenarios != ScenarioKind::kQuadrotor));
+  }
+  CHECK(law_of(ControllerKind::kPid, ScenarioKind::kQuadrotor).default_gains().size() == 18);
+  CHECK(law_of(ControllerKind::kPid, ScenarioKind::kQuadrotor).default_gains().get("U3.kd") ==
+        4.0);  // Table 3.3
+  CHECK(law_of(ControllerKind::kBackstepping, ScenarioKind::kQuadrotor).default_gains().size() ==
+        12);
+  CHECK(law_of(ControllerKind::kAdaptive, ScenarioKind::kQuadrotor).adaptation_gains.size() == 4);
+  CHECK(law_of(ControllerKind::kAdaptive, ScenarioKind::kMrac).default_gains().get("gamma") ==
+        2.0);  // SPEC §4.4
+  // Exact Jet gradients of J: the cascade PID today (the other laws are double-only).
+  CHECK(law_of(ControllerKind::kPid, ScenarioKind::kQuadrotor).jet_gradient);
+  CHECK_FALSE(law_of(ControllerKind::kBackstepping, ScenarioKind::kQuadrotor).jet_gradient);
+}

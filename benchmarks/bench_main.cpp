@@ -23,10 +23,6 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 
-void on_interrupt(int) {
-  if (g_interrupted.exchange(true)) ::_exit(tools::kExitInterrupted);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -106,7 +102,7 @@ int main(int argc, char** argv) {
     r.seed = seed;
     spreads.apply(r);
     omp_set_num_threads(threads);
-    std::signal(SIGINT, on_interrupt);
+    tools::install_signal_policy(&g_interrupted);
     tools::ProgressLine line(progress);
     const auto t0 = std::chrono::steady_clock::now();
     const ComparisonResult result = run_comparison(

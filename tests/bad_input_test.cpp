@@ -1,6 +1,7 @@
 // Issue 12: a corpus of hostile inputs, each with the exit code and a fragment of the one-line
 // message it must give, run against the tools. None may crash, hang or write an output file.
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <string>
 #include <vector>
@@ -83,4 +84,72 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
     CHECK_FALSE(fs::exists(dir / "r"));
   }
   (void)lin;
+}
+
+TEST_CASE("Colliding or impossible output paths are refused before anything is written",
+          "[cli][bad-input]") {
+  const fs::path dir = scratch_dir("bad-output-paths");
+  write_text(dir / "a-file", "keep me");
+  fs::create_directories(dir / "a-dir");
+  struct Case {
+    std::string tool, args, message;
+  };
+  const std::vector<Case> cases = {
+      {QUADTUNE_SIM_BINARY, "--out same.txt --trajectory same.txt", "same.txt: named twice"},
+      {QUADTUNE_SIM_BINARY, "--out same.txt --trajectory ./same.txt", "named twice"},
+      {QUADTUNE_SIM_BINARY, "--out a-dir", "a-dir: is a directory, not an output file"},
+      {QUADTUNE_REPORT_BINARY, "--out a-file", "--out: a-file exists and is not a directory"},
+      {QUADTUNE_TUNE_BINARY,
+       "--scenario aerodrome --limits none --max-evals 2 --out t.json --gains-out t.json",
+       "t.json: named twice"},
+  };
+  for (const Case& c : cases) {
+    const CommandResult r = run_command(c.tool, c.args, dir);
+    INFO(c.args << " -> " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(c.message) != std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "same.txt"));
+    CHECK_FALSE(fs::exists(dir / "t.json"));
+    CHECK(read_text(dir / "a-file") == "keep me");
+  }
+  // No temporary of any of them remains.
+  for (const auto& e : fs::directory_iterator(dir))
+    CHECK(e.path().filename().string().rfind(".qt-", 0) != 0);
+}
+
+// Issue 12, item 4 (bounded for CI): SIGTERM or SIGINT at spread-out moments while quadtune-sim
+// computes and stages a 5 MB trajectory. Every run ends 0 or 130; each output is absent or
+// complete (the JSON parses, the CSV ends with a full line); no temporary remains.
+TEST_CASE("Signals at any moment leave complete outputs or none, and no temporary",
+          "[cli][signals]") {
+  const fs::path dir = scratch_dir("signal-faults");
+  const std::string sim = QUADTUNE_SIM_BINARY;
+  int interrupted = 0;
+  for (int k = 0; k < 12; ++k) {
+    fs::remove(dir / "s.json");
+    fs::remove(dir / "s.csv");
+    const char* signal = k % 2 ? "TERM" : "INT";
+    const int delay_ms = 20 + 37 * k;  // 20 ms ... 427 ms: parsing, flying, staging, renaming
+    const std::string cmd = "cd '" + dir.string() + "' && ('" + sim +
+                            "' --scenario helix --log-every 1 --out s.json --trajectory s.csv"
+                            " 2>/dev/null & p=$!; sleep " +
+                            std::to_string(delay_ms / 1000.0) + "; kill -" + signal +
+                            " $p 2>/dev/null; wait $p; echo $? > rc.txt)";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    const std::string rc = read_text(dir / "rc.txt");
+    INFO("signal " << signal << " after " << delay_ms << " ms: exit " << rc);
+    CHECK((rc == "0\n" || rc == "130\n"));
+    interrupted += rc == "130\n" ? 1 : 0;
+    // Both outputs appear together or not at all, and complete.
+    CHECK(fs::exists(dir / "s.json") == fs::exists(dir / "s.csv"));
+    if (fs::exists(dir / "s.json")) {
+      CHECK_NOTHROW(nlohmann::json::parse(read_text(dir / "s.json")));
+      const std::string csv = read_text(dir / "s.csv");
+      CHECK(!csv.empty());
+      CHECK(csv.back() == '\n');
+    }
+    for (const auto& e : fs::directory_iterator(dir))
+      CHECK(e.path().filename().string().rfind(".qt-", 0) != 0);
+  }
+  CHECK(interrupted > 0);  // the schedule did catch runs in flight
 }

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -12,6 +13,7 @@
 #include <functional>
 #include <string>
 
+#include "quadtune/io/files.hpp"
 #include "quadtune/io/input_error.hpp"
 
 namespace quadtune::tools {
@@ -21,11 +23,23 @@ inline constexpr int kExitInternal = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInterrupted = 130;
 
-// SIGINT before anything is finished: leave at once with 130. Outputs are staged and renamed
-// only at the end (io/files.hpp), so no half-written file appears. (Long-running tools that
-// keep a best-so-far result install their own handler.)
-inline void exit_on_interrupt(int) {
+// One signal policy for every tool (issue 12), for SIGINT (a terminal's Ctrl-C) and SIGTERM (a
+// scheduler, `timeout`, `kill`). A tool that keeps a best-so-far result passes a flag: the first
+// signal sets it, and the tool stops soon, writes what is complete and exits 130. A second
+// signal — or the first, for a tool without a flag — leaves at once with 130, after removing
+// every temporary being staged (io/files.hpp), so no half-written file remains.
+inline std::atomic<bool>* g_stop_flag = nullptr;
+
+inline void on_stop_signal(int) {
+  if (g_stop_flag && !g_stop_flag->exchange(true)) return;
+  remove_staged_outputs();
   ::_exit(kExitInterrupted);
+}
+
+inline void install_signal_policy(std::atomic<bool>* stop_flag) {
+  g_stop_flag = stop_flag;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
 }
 
 // A strict integer in [lo, hi] for CLI11 (digits only, no wrap-around of "-5" into an unsigned,
@@ -67,7 +81,7 @@ inline constexpr long long kMaxSeed = 9223372036854775807LL;
 // Parses argv with `app`, then runs `body`; InputError and CLI errors exit 2 with one message on
 // stderr, anything else exits 1; SIGINT exits 130.
 inline int run_tool(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
-  std::signal(SIGINT, exit_on_interrupt);
+  install_signal_policy(nullptr);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

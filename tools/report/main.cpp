@@ -99,7 +99,11 @@ int main(int argc, char** argv) {
     } catch (const nlohmann::json::exception& e) {
       throw InputError(std::string("an input has a value of the wrong type: ") + e.what());
     }
-    fs::create_directories(out_dir);
+    std::error_code ec;
+    if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec))
+      throw InputError("--out: " + out_dir + " exists and is not a directory");
+    fs::create_directories(out_dir, ec);
+    if (ec) throw InputError("--out: cannot create the directory " + out_dir + ": " + ec.message());
     AtomicOutputs outputs;  // every file of the report appears together or not at all
     for (const auto& [name, content] : doc.files()) outputs.add(out_dir + "/" + name, content);
     outputs.add(out_dir + "/report.md", doc.markdown());

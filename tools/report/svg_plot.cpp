@@ -1,5 +1,15 @@
 #include "svg_plot.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+
+#include "quadtune/io/files.hpp"
+#include "quadtune/io/input_error.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,6 +19,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+extern char** environ;
 
 namespace quadtune::report {
 namespace {
@@ -91,24 +103,43 @@ std::string render_svg(const std::vector<Panel>& panels, int width, int height,
     g << "\n";
   }
   g << "unset multiplot\n";
-  // gnuplot reads the script from a file and writes the SVG on stdout.
+  // gnuplot reads the script from a file and writes the SVG on stdout. It runs by posix_spawn,
+  // not std::system, which would ignore SIGINT in this process while gnuplot runs; the
+  // temporaries are tracked so that a signal removes them (io/files.hpp).
   const auto dir = std::filesystem::temp_directory_path();
-  const std::string stem = (dir / ("quadtune-plot-" + std::to_string(::getpid()))).string();
-  const std::string script = stem + ".gp", out = stem + ".svg";
+  static int figure = 0;
+  const std::string stem =
+      (dir / ("quadtune-plot-" + std::to_string(::getpid()) + "-" + std::to_string(figure++)))
+          .string();
+  const std::string script = stem + ".gp", out = stem + ".svg", err_file = stem + ".err";
+  const int slots[3] = {track_temporary(script), track_temporary(out), track_temporary(err_file)};
   std::ofstream(script) << g.str();
-  const std::string cmd = "gnuplot '" + script + "' > '" + out + "' 2> '" + stem + ".err'";
-  const int rc = std::system(cmd.c_str());
+  posix_spawn_file_actions_t io;
+  posix_spawn_file_actions_init(&io);
+  posix_spawn_file_actions_addopen(&io, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_addopen(&io, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  std::string arg0 = "gnuplot", arg1 = script;
+  char* argv[] = {arg0.data(), arg1.data(), nullptr};
+  pid_t child = 0;
+  int status = -1;
+  const int spawned = posix_spawnp(&child, "gnuplot", &io, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&io);
+  if (spawned == 0)
+    while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+    }
   std::ifstream in(out);
   std::stringstream svg;
   svg << in.rdbuf();
-  std::ifstream err_in(stem + ".err");
+  std::ifstream err_in(err_file);
   std::stringstream err;
   err << err_in.rdbuf();
-  std::filesystem::remove(script);
-  std::filesystem::remove(out);
-  std::filesystem::remove(stem + ".err");
-  if (rc != 0 || svg.str().find("</svg>") == std::string::npos)
-    throw std::runtime_error("gnuplot failed: " + err.str().substr(0, 300));
+  for (const std::string& f : {script, out, err_file}) std::filesystem::remove(f);
+  for (int slot : slots) untrack_temporary(slot);
+  if (spawned != 0) throw std::runtime_error("cannot run gnuplot (is gnuplot-nox installed?)");
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (!ok || svg.str().find("</svg>") == std::string::npos)
+    // gnuplot refuses data it cannot draw (e.g. a log axis over zero costs): the input's fault.
+    throw InputError("a figure could not be drawn (gnuplot: " + err.str().substr(0, 200) + ")");
   return svg.str();
 }
 

@@ -29,11 +29,6 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 
-// First SIGINT: stop the optimizer and write the best so far; a second one leaves at once.
-void on_interrupt(int) {
-  if (g_interrupted.exchange(true)) ::_exit(tools::kExitInterrupted);
-}
-
 std::vector<std::string> split_commas(const std::vector<std::string>& items) {
   std::vector<std::string> out;
   for (const std::string& item : items) {
@@ -191,7 +186,7 @@ int main(int argc, char** argv) {
     if (!check_compatible(opt, tuning, &why)) throw InputError("--optimizer: " + why);
 
     omp_set_num_threads(threads);
-    std::signal(SIGINT, on_interrupt);
+    tools::install_signal_policy(&g_interrupted);
     tools::ProgressLine line(progress);
     double start_cost = 0.0;
     RunControl control;

@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -113,22 +115,68 @@ nlohmann::ordered_json read_ordered_json_file(const std::string& path) {
 
 namespace {
 
-std::string stage(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+// The temporaries being staged, for remove_staged_outputs() in a signal handler: fixed
+// storage, no allocation, plain loads and stores of lock-free atomics.
+constexpr int kMaxStaged = 256;
+constexpr size_t kMaxStagedPath = 4096;
+char g_staged[kMaxStaged][kMaxStagedPath];
+std::atomic<bool> g_staged_used[kMaxStaged];
+std::atomic<unsigned> g_stage_counter{0};
+
+}  // namespace
+
+int track_temporary(const std::string& tmp) {
+  if (tmp.size() >= kMaxStagedPath) return -1;
+  for (int i = 0; i < kMaxStaged; ++i) {
+    if (g_staged_used[i].load()) continue;
+    std::memcpy(g_staged[i], tmp.c_str(), tmp.size() + 1);
+    g_staged_used[i].store(true);
+    return i;
+  }
+  return -1;
+}
+
+void untrack_temporary(int slot) {
+  if (slot >= 0) g_staged_used[slot].store(false);
+}
+
+namespace {
+
+// A short temporary name in the output's own directory (rename(2) stays atomic, and a valid
+// 255-byte output name does not become an over-long temporary name).
+std::string temporary_for(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::string name = ".qt-" + std::to_string(::getpid()) + "-" +
+                           std::to_string(g_stage_counter.fetch_add(1)) + ".tmp";
+  return (p.parent_path() / name).string();
+}
+
+std::string stage(const std::string& path, const std::string& content, int* slot) {
+  const std::string tmp = temporary_for(path);
+  *slot = track_temporary(tmp);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot open for writing (" + tmp + ")");
+    if (!out) {
+      untrack_temporary(*slot);
+      throw InputError(path + ": cannot open for writing");
+    }
     out << content;
     out.flush();
     if (!out) {
       std::remove(tmp.c_str());
-      throw InputError(path + ": write failed");
+      untrack_temporary(*slot);
+      throw InputError(path + ": write failed (disk full?)");
     }
   }
   return tmp;
 }
 
 }  // namespace
+
+void remove_staged_outputs() noexcept {
+  for (int i = 0; i < kMaxStaged; ++i)
+    if (g_staged_used[i].load()) ::unlink(g_staged[i]);
+}
 
 void write_file_atomic(const std::string& path, const std::string& content) {
   AtomicOutputs out;
@@ -137,20 +185,43 @@ void write_file_atomic(const std::string& path, const std::string& content) {
 }
 
 void AtomicOutputs::add(const std::string& path, const std::string& content) {
+  std::error_code ec;
+  auto resolved = [](const std::string& p) {
+    std::error_code e;
+    return std::filesystem::weakly_canonical(std::filesystem::absolute(p, e), e);
+  };
+  const std::filesystem::path key = resolved(path);
+  for (const auto& [other, unused] : pending_) {
+    if (resolved(other) == key || other == path)
+      throw InputError(path +
+                       ": named twice as an output (two outputs would overwrite each "
+                       "other; give them different names)");
+  }
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": is a directory, not an output file");
   pending_.push_back({path, content});
 }
 
 void AtomicOutputs::commit() {
-  for (const auto& [path, content] : pending_) staged_.push_back({path, stage(path, content)});
-  for (const Staged& s : staged_)
+  for (const auto& [path, content] : pending_) {
+    int slot = -1;
+    const std::string tmp = stage(path, content, &slot);
+    staged_.push_back({path, tmp, slot});
+  }
+  for (const Staged& s : staged_) {
     if (std::rename(s.tmp.c_str(), s.path.c_str()) != 0)
-      throw InputError(s.path + ": cannot rename " + s.tmp + " into place");
+      throw InputError(s.path + ": cannot rename the staged file into place");
+    untrack_temporary(s.slot);
+  }
   staged_.clear();
   pending_.clear();
 }
 
 AtomicOutputs::~AtomicOutputs() {
-  for (const Staged& s : staged_) std::remove(s.tmp.c_str());
+  for (const Staged& s : staged_) {
+    std::remove(s.tmp.c_str());
+    untrack_temporary(s.slot);
+  }
 }
 
 }  // namespace quadtune

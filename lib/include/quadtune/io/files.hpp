@@ -19,13 +19,22 @@ nlohmann::json read_json_file(const std::string& path);
 // The same, keeping the order of object keys (the report tool shows gains in file order).
 nlohmann::ordered_json read_ordered_json_file(const std::string& path);
 
-// Writes `content` to `path` via `path.tmp-<pid>` and rename(2). Throws InputError when the
-// path cannot be written.
+// Removes every temporary that is being staged right now. Async-signal-safe: the tools' SIGINT
+// and SIGTERM handlers call it before _exit, so an interrupt never leaves a temporary behind.
+void remove_staged_outputs() noexcept;
+// Other temporaries (e.g. the report's gnuplot scripts) join the same table: track before
+// creating the file, untrack after removing it. -1: not tracked (table full or path too long).
+int track_temporary(const std::string& path);
+void untrack_temporary(int slot);
+
+// Writes `content` to `path` via a temporary in the same directory and rename(2). Throws InputError
+// when the path cannot be written.
 void write_file_atomic(const std::string& path, const std::string& content);
 
 // Several outputs that appear together or not at all: every file is staged to its temporary
 // first, and only when all are staged are they renamed into place. Temporaries left by a
-// failure are removed.
+// failure are removed. add() refuses a path named twice (e.g. --out and --trajectory the same
+// file) and a directory, before anything is written.
 class AtomicOutputs {
  public:
   void add(const std::string& path, const std::string& content);
@@ -35,6 +44,7 @@ class AtomicOutputs {
  private:
   struct Staged {
     std::string path, tmp;
+    int slot = -1;  // in the table remove_staged_outputs() reads
   };
   std::vector<std::pair<std::string, std::string>> pending_;
   std::vector<Staged> staged_;

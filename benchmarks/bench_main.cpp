@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     if (controllers.empty() && tuned.empty()) controllers = {"pid", "backstepping", "adaptive"};
     for (const std::string& c : controllers) {
       ComparisonEntry e;
-      tools::select_controller(c, o.base);
+      tools::select_controller(c, o.base, false);
       e.controller = o.base.controller.kind;
       e.label = c;
       e.source = "defaults";

@@ -45,6 +45,34 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
                 "phase_crossover_rad_s": 1, "phase_margin_deg": 40, "gain_crossover_rad_s": 1,
                 "delay_margin_s": 1, "disk_margin_alpha": 0.5, "loop_transfer":
                 {"A": [[-1]], "B": [[1]], "C": [[1]], "D": []}}]})");
+  write_text(dir / "word.json", R"({"vehicle": {"mass": "heavy"}})");
+  write_text(dir / "nan.json", R"({"vehicle": {"mass": NaN}})");
+  write_text(dir / "overflow.json", R"({"vehicle": {"mass": 1e400}})");
+  write_text(dir / "negative-inertia.json", R"({"vehicle": {"Ix": -1}})");
+  write_text(dir / "zero-voltage.json", R"({"vehicle": {"motor": {"max_voltage": 0}}})");
+  write_text(dir / "period.json", R"({"simulation": {"controller_period_steps": 1000000000000}})");
+  write_text(dir / "log.json", R"({"simulation": {"log_every_steps": -1}})");
+  write_text(dir / "duration.json", R"({"scenario": {"base": "helix", "duration_s": -5}})");
+  write_text(dir / "too-long.json", R"({"scenario": {"base": "helix", "duration_s": 1e6}})");
+  write_text(dir / "no-scenarios.json", R"({"scenarios": []})");
+  write_text(dir / "negative-gain.json", R"({"gains": {"x.kp": -1}})");
+  write_text(dir / "unknown-gain.json", R"({"gains": {"x.kq": 1}})");
+  write_text(dir / "schema.json", R"({"schema": "quadtune.config/9"})");
+  write_text(dir / "array.json", "[]");
+  write_text(dir / "empty.json", "");
+  write_text(dir / "zero-evals.json", R"({"tuning": {"max_evals": 0}})");
+  write_text(dir / "negative-seed.json", R"({"tuning": {"seed": -1}})");
+  write_text(dir / "negative-weight.json", R"({"tuning": {"weights": {"effort": -1}}})");
+  write_text(dir / "weight-name.json", R"({"tuning": {"scenario_weights": {"nowhere": 1}}})");
+  write_text(dir / "fractional.json", R"({"tuning": {"robust": {"samples": 1.5}}})");
+  write_text(dir / "nan-bound.json", R"({"tuning": {"constraints": ["max_tilt_deg<=nan"]}})");
+  write_text(dir / "no-free.json", R"({"tuning": {"free": []}})");
+  write_text(dir / "empty-free.json", R"({"tuning": {"free": ["x.kp", ""]}})");
+  write_text(dir / "twice-free.json", R"({"tuning": {"free": ["x.kp", "x.kp"]}})");
+  write_text(dir / "residual.json", R"({"tuning": {"residual_interval_s": 1e-9}})");
+  write_text(dir / "bad.csv", "t,x\n1,2,3\n");
+  write_text(dir / "sim-only-schema.json", R"({"schema": "quadtune.sim/1"})");
+  write_text(dir / "unknown-kind.json", R"({"schema": "quadtune.unknown/1"})");
   fs::create_directories(dir / "a-directory");
   const std::string sim = QUADTUNE_SIM_BINARY, tune = QUADTUNE_TUNE_BINARY,
                     bench = QUADTUNE_BENCH_BINARY, report = QUADTUNE_REPORT_BINARY,
@@ -72,6 +100,50 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {tune, "--max-evals 1e3", "--max-evals: expected an integer in [1, 10000000], got \"1e3\""},
       {tune, "--max-time -1", "--max-time: expected a number in [0, 1e+07]"},
       {sim, "--log-every 0", "--log-every: expected an integer in [1, 100000000]"},
+      {sim, "--config word.json", "word.json: /vehicle/mass: expected a number"},
+      {sim, "--config nan.json", "nan.json: malformed JSON"},
+      {sim, "--config overflow.json", "overflow.json: malformed JSON: number overflow"},
+      {sim, "--config negative-inertia.json", "/vehicle/Ix: expected a finite number >= 0"},
+      {sim, "--config zero-voltage.json", "/vehicle/motor/max_voltage: expected a positive"},
+      {sim, "--config period.json", "/simulation/controller_period_steps: expected a positive"},
+      {sim, "--config log.json", "/simulation/log_every_steps: expected an integer >= 0"},
+      {sim, "--config duration.json", "/scenario/duration_s: expected a positive finite"},
+      {sim, "--config too-long.json", "/scenario/duration_s: expected at most 1e5 s"},
+      {sim, "--config no-scenarios.json", "/scenarios: expected a non-empty array"},
+      {sim, "--config negative-gain.json", "/gains/x.kp: expected a finite number >= 0"},
+      {sim, "--config unknown-gain.json", "/gains/x.kq: unknown gain for cascade-pid"},
+      {sim, "--config schema.json", "/schema: expected \"quadtune.config/1\""},
+      {sim, "--config array.json", "array.json: /: expected an object"},
+      {sim, "--config empty.json", "empty.json: malformed JSON"},
+      {sim, "--config missing.json", "missing.json: cannot open file"},
+      {sim, "--scenario nowhere", "unknown scenario \"nowhere\""},
+      {sim, "--controller pid --scenario mrac-sine", "--controller"},
+      {tune, "--config zero-evals.json", "/tuning/max_evals: expected a positive integer"},
+      {tune, "--config negative-seed.json", "/tuning/seed: expected an integer >= 0"},
+      {tune, "--config negative-weight.json", "/tuning/weights/effort: expected a finite number"},
+      {tune, "--config weight-name.json", "/tuning/scenario_weights/nowhere: no scenario"},
+      {tune, "--config fractional.json", "/tuning/robust/samples: expected an integer in"},
+      {tune, "--config nan-bound.json", "/tuning/constraints/0: constraint"},
+      {tune, "--config no-free.json", "/tuning/free: expected at least one gain name"},
+      {tune, "--config empty-free.json", "/tuning/free/1: expected a non-empty string"},
+      {tune, "--config twice-free.json", "\"x.kp\" is listed twice"},
+      {tune, "--config residual.json", "residual_interval_s must be at least"},
+      {tune, "--free ''", "--free: \"\": an empty gain name"},
+      {tune, "--free ,", "--free: \",\": an empty gain name"},
+      {tune, "--free x.kp,", "an empty gain name"},
+      {tune, "--scenario ''", "unknown scenario \"\""},
+      {tune, "--max-time nan", "--max-time: expected a number in"},
+      {tune, "--optimizer ''", "unknown optimizer"},
+      {bench, "--controller ''", "--controller: an empty controller name"},
+      {bench, "--tuned nowhere.json", "nowhere.json: cannot open file"},
+      {bench, "--scenario mrac-sine", "single-state example"},
+      {lin, "--hover 1,2", "--hover: \"1,2\": expected x,y,z,psi"},
+      {lin, "--hover a,b,c,d", "expected four numbers"},
+      {lin, "--hover nan,0,0,0", "expected four numbers"},
+      {report, "nothing.csv", "nothing.csv: cannot be read"},
+      {report, "bad.csv", "bad.csv: line 2"},
+      {report, "sim-only-schema.json", "sim-only-schema.json: /law: missing"},
+      {report, "unknown-kind.json", "/schema: unknown kind"},
   };
   for (const BadInput& c : cases) {
     const CommandResult r = run_command(c.tool, c.args + " --out o.json", dir);
@@ -83,7 +155,6 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
     CHECK_FALSE(fs::exists(dir / "o.json"));
     CHECK_FALSE(fs::exists(dir / "r"));
   }
-  (void)lin;
 }
 
 TEST_CASE("Colliding or impossible output paths are refused before anything is written",

@@ -32,7 +32,8 @@ inline void check_run_size(const SimulationOptions& sim, const Scenario& s) {
 }
 
 // --controller NAME onto m (empty: keep the config's).
-inline void select_controller(const std::string& name, Mission& m) {
+inline void select_controller(const std::string& name, Mission& m, bool allow_empty = true) {
+  if (name.empty() && !allow_empty) throw InputError("--controller: an empty controller name");
   if (!name.empty() && !parse_controller_name(name, &m.controller.kind))
     throw InputError("--controller: unknown controller \"" + name + "\" (expected " +
                      controller_names_help() + ")");

@@ -33,8 +33,15 @@ std::vector<std::string> split_commas(const std::vector<std::string>& items) {
   std::vector<std::string> out;
   for (const std::string& item : items) {
     std::stringstream ss(item);
-    for (std::string part; std::getline(ss, part, ',');)
-      if (!part.empty()) out.push_back(part);
+    bool any = false;
+    for (std::string part; std::getline(ss, part, ',');) {
+      if (part.empty())
+        throw InputError("--free: \"" + item.substr(0, 40) + "\": an empty gain name");
+      out.push_back(part);
+      any = true;
+    }
+    if (!any || item.back() == ',')
+      throw InputError("--free: \"" + item.substr(0, 40) + "\": an empty gain name");
   }
   return out;
 }
@@ -69,9 +76,10 @@ int main(int argc, char** argv) {
   app.add_option("--gains", gains_path, "starting gains: a gains object or a tune report");
   app.add_option("--out", out_path, "write the tune report here (default: stdout)");
   app.add_option("--gains-out", gains_out, "write the best gains here as a config fragment");
-  app.add_option("--optimizer", optimizer,
-                 "nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA, nlopt:GN_CRS2_LM, nlopt:LD_SLSQP), "
-                 "ceres or ipopt");
+  auto* optimizer_opt =
+      app.add_option("--optimizer", optimizer,
+                     "nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA, nlopt:GN_CRS2_LM, nlopt:LD_SLSQP), "
+                     "ceres or ipopt");
   app.add_option("--max-evals", max_evals, "evaluation budget (default 1000, at most 1e7)")
       ->check(tools::integer_in(1, 10000000));
   app.add_option("--max-time", max_time, "wall-clock budget [s] (default: none)")
@@ -126,9 +134,10 @@ int main(int argc, char** argv) {
     GainTuningOptions& problem = settings.problem;
     OptimizerOptions& opt = settings.optimizer;
     std::string why;
-    if (!optimizer.empty() && !parse_optimizer(optimizer, &opt, &why))
+    const bool optimizer_named = optimizer_opt->count() > 0;
+    if (optimizer_named && !parse_optimizer(optimizer, &opt, &why))
       throw InputError("--optimizer: " + why);
-    settings.optimizer_given = settings.optimizer_given || !optimizer.empty();
+    settings.optimizer_given = settings.optimizer_given || optimizer_named;
     if (max_evals > 0) opt.max_evaluations = max_evals;
     if (max_time >= 0.0) opt.max_time_s = max_time;
     if (!free.empty()) problem.free = split_commas(free);

@@ -289,8 +289,8 @@ Config parse_config(const nlohmann::json& doc, const std::string& file) {
   Config c = default_config();
   Mission& m = c.mission;
   if (auto schema = top.string("schema"))
-    if (schema->rfind("quadtune.config/", 0) != 0)
-      top.fail("schema", "expected \"quadtune.config/1\", got \"" + *schema + "\"");
+    if (*schema != "quadtune.config/1")  // the one version there is; a newer file may mean more
+      top.fail("schema", "expected \"quadtune.config/1\", got \"" + schema->substr(0, 40) + "\"");
   if (auto v = top.object("vehicle")) m.vehicle = parse_vehicle(*v, m.vehicle);
   if (const nlohmann::json* ctl = top.get("controller")) {
     m.controller = parse_controller(*ctl, file, m.controller);

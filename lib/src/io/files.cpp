@@ -99,7 +99,10 @@ Json read_strict(const std::string& path) {
     if (what.size() > 200) what = what.substr(0, 197) + "...";
     throw InputError(path + ": malformed JSON: " + what);
   } catch (const typename Json::exception& e) {
-    throw InputError(path + ": malformed JSON: " + std::string(e.what()));
+    std::string what = e.what();  // "[json.exception.out_of_range.406] number overflow ..."
+    const auto pos = what.find("] ");
+    what = pos == std::string::npos ? what : what.substr(pos + 2);
+    throw InputError(path + ": malformed JSON: " + what.substr(0, 200));
   }
 }
 

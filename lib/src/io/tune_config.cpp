@@ -25,6 +25,9 @@ std::vector<std::string> string_list(JsonObject& obj, const std::string& key) {
     if (!(*v)[i].is_string())
       throw_input_error(obj.file(), obj.path_of(key) + "/" + std::to_string(i),
                         "expected a string, got " + describe((*v)[i]));
+    if ((*v)[i].get<std::string>().empty())
+      throw_input_error(obj.file(), obj.path_of(key) + "/" + std::to_string(i),
+                        "expected a non-empty string");
     out.push_back((*v)[i].get<std::string>());
   }
   return out;
@@ -95,7 +98,14 @@ void parse_tuning(const nlohmann::json& tuning, const std::string& file, const s
     o.seed = seed->get<unsigned long>();
     p.robust.seed = o.seed;
   }
-  if (t.has("free")) p.free = string_list(t, "free");
+  if (t.has("free")) {
+    p.free = string_list(t, "free");
+    if (p.free.empty())
+      t.fail("free", "expected at least one gain name (omit it to free them all)");
+    for (size_t i = 0; i < p.free.size(); ++i)
+      if (p.free[i].empty())
+        throw_input_error(file, t.path_of("free") + "/" + std::to_string(i), "an empty gain name");
+  }
   if (auto b = t.object("bounds")) {
     const nlohmann::json& raw = *t.get("bounds");
     for (auto it = raw.begin(); it != raw.end(); ++it) {

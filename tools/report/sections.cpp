@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "quadtune/io/input_error.hpp"
+#include "quadtune/linear/loop_response.hpp"
 #include "quadtune/linear/state_space.hpp"
 #include "svg_plot.hpp"
 
@@ -67,12 +68,6 @@ Eigen::MatrixXd matrix(const json& rows, const std::string& file, const std::str
     }
   }
   return m;
-}
-
-std::vector<double> logspace(double a, double b, int n) {
-  std::vector<double> w(n);
-  for (int i = 0; i < n; ++i) w[i] = a * std::pow(b / a, static_cast<double>(i) / (n - 1));
-  return w;
 }
 
 Series series(const std::string& title, const std::vector<double>& x, const std::vector<double>& y,
@@ -404,28 +399,9 @@ void add_linearize(Document& d, const json& j, const std::string& file, const st
       throw InputError(file + ": " + base +
                        "/loop_transfer: inconsistent sizes (expected A n x n, B n x 1, C 1 x n, "
                        "D 1 x 1)");
-    const FrequencyResponse f(L);
-    const double w_max = L.sample_time_s > 0.0 ? std::min(1e3, 0.999 * kPi / L.sample_time_s) : 1e3;
-    const std::vector<double> w = logspace(1e-2, w_max, 400);
-    std::vector<double> mag, phase, re, im;
-    double unwrap = 0.0, prev = 0.0;
-    for (size_t i = 0; i < w.size(); ++i) {
-      const std::complex<double> g = f.siso(w[i]);
-      mag.push_back(20.0 * std::log10(std::abs(g)));
-      double ph = std::arg(g) * 180.0 / kPi;
-      if (i > 0) {
-        while (ph + unwrap - prev > 180.0) unwrap -= 360.0;
-        while (ph + unwrap - prev < -180.0) unwrap += 360.0;
-      }
-      prev = ph + unwrap;
-      phase.push_back(prev);
-      re.push_back(g.real());
-      im.push_back(g.imag());
-    }
-    // Unwrapped phase shifted by whole turns so that it starts in (−360°, 0]: −180° crossings
-    // read as usual.
-    const double turns = std::ceil(phase.front() / 360.0);
-    for (double& ph : phase) ph -= 360.0 * turns;
+    const LoopResponse response = loop_response(L);
+    const std::vector<double>&w = response.frequency_rad_s, &mag = response.magnitude_db,
+          &phase = response.phase_deg, &re = response.real, &im = response.imag;
     Panel pm, pp;
     pm.title = "|L(jω)|, loop " + name;
     pm.xlabel = pp.xlabel = "frequency ω [rad/s]";

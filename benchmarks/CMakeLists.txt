@@ -1,7 +1,6 @@
 # quadtune-bench, the batch comparison of controllers: a tool, always built.
-find_package(CLI11 REQUIRED)
 add_executable(quadtune-bench bench_main.cpp)
-target_link_libraries(quadtune-bench PRIVATE quadtune CLI11::CLI11)
+target_link_libraries(quadtune-bench PRIVATE quadtune-tool-support)
 
 # Throughput micro-benchmarks (printed, never asserted).
 if(QUADTUNE_BUILD_BENCHMARKS)

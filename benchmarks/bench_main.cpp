@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "../tools/common/mission_args.hpp"
-#include "../tools/common/progress_line.hpp"
-#include "../tools/common/robust_args.hpp"
-#include "../tools/common/tool_main.hpp"
+#include "common/mission_args.hpp"
+#include "common/progress_line.hpp"
+#include "common/robust_args.hpp"
+#include "common/tool_main.hpp"
 #include "quadtune/io/comparison_report.hpp"
 
 using namespace quadtune;

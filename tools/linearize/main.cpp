@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "../common/mission_args.hpp"
-#include "../common/tool_main.hpp"
+#include "common/mission_args.hpp"
+#include "common/tool_main.hpp"
 #include "quadtune/io/linearize_report.hpp"
 
 using namespace quadtune;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "../common/tool_main.hpp"
+#include "common/tool_main.hpp"
 #include "document.hpp"
 #include "quadtune/io/config.hpp"
 #include "quadtune/io/files.hpp"

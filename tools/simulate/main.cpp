@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "../common/mission_args.hpp"
-#include "../common/tool_main.hpp"
+#include "common/mission_args.hpp"
+#include "common/tool_main.hpp"
 #include "quadtune/io/config.hpp"
 #include "quadtune/io/files.hpp"
 #include "quadtune/io/sim_report.hpp"

@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "../common/mission_args.hpp"
-#include "../common/progress_line.hpp"
-#include "../common/robust_args.hpp"
-#include "../common/tool_main.hpp"
+#include "common/mission_args.hpp"
+#include "common/progress_line.hpp"
+#include "common/robust_args.hpp"
+#include "common/tool_main.hpp"
 #include "quadtune/io/tune_config.hpp"
 #include "quadtune/io/tune_report.hpp"
 #include "quadtune/tune/default_tuning.hpp"

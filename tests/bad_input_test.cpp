@@ -209,8 +209,12 @@ TEST_CASE("Signals at any moment leave complete outputs or none, and no temporar
     REQUIRE(std::system(cmd.c_str()) == 0);
     const std::string rc = read_text(dir / "rc.txt");
     INFO("signal " << signal << " after " << delay_ms << " ms: exit " << rc);
-    CHECK((rc == "0\n" || rc == "130\n"));
-    interrupted += rc == "130\n" ? 1 : 0;
+    // 0: finished first; 130: the tool's policy ran. A signal that lands while the process is
+    // still starting (before main installs the policy; seen under ASan at 57 ms) ends it by the
+    // default action, 128 + 15 for SIGTERM, before any output exists — also acceptable.
+    const bool before_main = rc == "143\n" && !fs::exists(dir / "s.json");
+    CHECK((rc == "0\n" || rc == "130\n" || before_main));
+    interrupted += rc != "0\n" ? 1 : 0;
     // Both outputs appear together or not at all, and complete.
     CHECK(fs::exists(dir / "s.json") == fs::exists(dir / "s.csv"));
     if (fs::exists(dir / "s.json")) {

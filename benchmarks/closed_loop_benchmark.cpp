@@ -96,19 +96,19 @@ static void PidGradient_aerodrome(benchmark::State& state) {
   const VehicleParams v = thesis_vehicle();
   const QuadrotorPlant plant = make_plant(v, s);
   const NamedGains defaults = CascadePid::default_gains();
-  std::array<PidGainJet, 18> g;
-  for (int k = 0; k < 18; ++k) g[k] = PidGainJet(defaults.specs()[k].value, k);
+  std::array<GainJet, 18> g;
+  for (int k = 0; k < 18; ++k) g[k] = GainJet(defaults.specs()[k].value, k);
   long steps = 0;
   for (auto _ : state) {
-    CascadePidT<PidGainJet> pid(v, s.reference, g);
-    QuadState<PidGainJet> x = initial_state(plant, s).cast<PidGainJet>();
+    CascadePidT<GainJet> pid(v, s.reference, g);
+    QuadState<GainJet> x = initial_state(plant, s).cast<GainJet>();
     pid.reset(0.0, x);
-    PidGainJet ise(0.0);
-    auto observe = [&](double t, const QuadState<PidGainJet>& st, const QuadInput<PidGainJet>&,
+    GainJet ise(0.0);
+    auto observe = [&](double t, const QuadState<GainJet>& st, const QuadInput<GainJet>&,
                        double dt) {
-      const PidGainJet ex = st[idx::x] - s.reference.x.value(t);
-      const PidGainJet ey = st[idx::y] - s.reference.y.value(t);
-      const PidGainJet ez = st[idx::z] - s.reference.z.value(t);
+      const GainJet ex = st[idx::x] - s.reference.x.value(t);
+      const GainJet ey = st[idx::y] - s.reference.y.value(t);
+      const GainJet ez = st[idx::z] - s.reference.z.value(t);
       ise += (ex * ex + ey * ey + ez * ez) * dt;
       return FailureKind::kNone;
     };

@@ -56,7 +56,16 @@ TEST_CASE("Every law in the registry has named, bounded default gains", "[regist
   CHECK(law_of(ControllerKind::kAdaptive, ScenarioKind::kQuadrotor).adaptation_gains.size() == 4);
   CHECK(law_of(ControllerKind::kAdaptive, ScenarioKind::kMrac).default_gains().get("gamma") ==
         2.0);  // SPEC §4.4
-  // Exact Jet gradients of J: the cascade PID today (the other laws are double-only).
-  CHECK(law_of(ControllerKind::kPid, ScenarioKind::kQuadrotor).jet_gradient);
-  CHECK_FALSE(law_of(ControllerKind::kBackstepping, ScenarioKind::kQuadrotor).jet_gradient);
+  // Exact Jet gradients of J: every quadrotor law (one template over the scalar); the
+  // single-state examples are not tuned.
+  for (ControllerKind k : controller_kinds())
+    CHECK(law_of(k, ScenarioKind::kQuadrotor).jet_gradient);
+  CHECK_FALSE(law_of(ControllerKind::kAdaptive, ScenarioKind::kMrac).jet_gradient);
+  // The gain counts each law's scalar template takes, equal to its registry entry's.
+  CHECK(CascadePid::kGains == 18);
+  CHECK(Backstepping::kGains == 12);
+  CHECK(AdaptiveBackstepping::kGains ==
+        static_cast<int>(law_of(ControllerKind::kAdaptive, ScenarioKind::kQuadrotor)
+                             .default_gains()
+                             .size()));
 }

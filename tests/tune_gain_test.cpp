@@ -50,14 +50,19 @@ TEST_CASE("The tuner's J at the thesis gains is the J of quadtune-sim's metrics"
   CHECK(e.cases[0].terms.position_itae == Approx(6150.0 / 1250.0).epsilon(2e-3));
 }
 
-TEST_CASE("Exact gradients of J equal central differences", "[tune][autodiff]") {
+namespace {
+
+// The Jet gradient of J and of two constraint quantities against central differences of the
+// double evaluation (the oracle), for every gain of `kind`'s law.
+void check_exact_gradient(ControllerKind kind, int gains, int informative_at_least) {
   GainTuningOptions o;
+  o.base.controller.kind = kind;
   o.scenarios = {{gentle(), 1.0}};
   o.constraints = {{"max_tilt_deg", 10.0, true}, {"position_rms_m", 1.0, true}};
   GainProblem p(o);
   REQUIRE(p.exact_gradient());
   const int n = p.dimension();
-  REQUIRE(n == 18);
+  REQUIRE(n == gains);
   // Off the bounds: on the square-root scale dg/dz = 0 at a zero gain, where a one-sided
   // difference is O(h) and says nothing about the chain rule being right.
   std::vector<double> z = p.start(), g(n);
@@ -86,7 +91,24 @@ TEST_CASE("Exact gradients of J equal central differences", "[tune][autodiff]") 
     CHECK(Jc[n + j] == Approx((cu[1] - cd[1]) / step).epsilon(1e-4).margin(1e-9));
     if (std::abs(fd) > 1e-8) ++informative;
   }
-  CHECK(informative >= 16);
+  CHECK(informative >= informative_at_least);
+}
+
+}  // namespace
+
+TEST_CASE("Exact gradients of J equal central differences", "[tune][autodiff]") {
+  check_exact_gradient(ControllerKind::kPid, 18, 16);
+}
+
+// Issue 11: every quadrotor law is one template over the scalar, so backstepping's 12 gains and
+// adaptive backstepping's 12 design + 4 adaptation gains are differentiated exactly too.
+TEST_CASE("Exact gradients of J for backstepping equal central differences", "[tune][autodiff]") {
+  check_exact_gradient(ControllerKind::kBackstepping, 12, 12);
+}
+
+TEST_CASE("Exact gradients of J for adaptive backstepping equal central differences",
+          "[tune][autodiff]") {
+  check_exact_gradient(ControllerKind::kAdaptive, 16, 14);
 }
 
 TEST_CASE("Residual Jacobians equal central differences, and Σr² approximates the ISE",
@@ -120,25 +142,6 @@ TEST_CASE("Residual Jacobians equal central differences, and Σr² approximates 
     INFO(p.free_names()[j] << ": worst difference " << worst << " of " << scale);
     CHECK(scale > 0.0);
     CHECK(worst <= 1e-5 * scale);
-  }
-}
-
-TEST_CASE("Backstepping gradients come from central differences of the same J", "[tune]") {
-  GainTuningOptions o;
-  o.base.controller.kind = ControllerKind::kBackstepping;
-  o.scenarios = {{gentle(), 1.0}};
-  o.free = {"roll.k1", "y.k9", "z.k11"};
-  GainProblem p(o);
-  CHECK_FALSE(p.exact_gradient());
-  std::vector<double> z = p.start(), g(3);
-  p.cost(z.data(), g.data());
-  for (int j = 0; j < 3; ++j) {
-    std::vector<double> up = z, down = z;
-    up[j] += 1e-3;
-    down[j] -= 1e-3;
-    const double wide = (p.evaluate(up.data()).cost - p.evaluate(down.data()).cost) / 2e-3;
-    INFO(p.free_names()[j] << ": " << g[j] << " vs " << wide);
-    CHECK(g[j] == Approx(wide).epsilon(1e-3));  // O(h²) agreement between two step sizes
   }
 }
 

@@ -10,8 +10,9 @@ namespace quadtune {
 // Derivatives with respect to the 16 states and 4 inputs: linearization about a trim.
 using LinearizationJet = ceres::Jet<double, kStateSize + kInputSize>;
 
-// Derivatives with respect to the 18 gains of the cascade PID: gradients of a mission cost.
-using PidGainJet = ceres::Jet<double, 18>;
+// Derivatives with respect to up to 18 gains (the cascade PID's 18, backstepping's 12, adaptive
+// backstepping's 16): gradients of a mission cost.
+using GainJet = ceres::Jet<double, 18>;
 
 // Derivatives with respect to the closed loop of plant and PID: 16 states, 6 integrators and up
 // to 4 signals injected where loops are broken (linear/closed_loop_model.hpp).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "quadtune/autodiff.hpp"
 #include "quadtune/model/kinematics.hpp"
 
 namespace quadtune {
@@ -20,13 +21,15 @@ std::string design_gain(int channel, int which) {
 }
 
 // Box projection: an estimate never leaves [lo, hi].
-double project(double v, double lo, double hi) {
-  return std::clamp(v, lo, hi);
+template <typename T>
+T project(const T& v, double lo, double hi) {
+  return clamp_value(v, lo, hi);
 }
 
 }  // namespace
 
-NamedGains AdaptiveBackstepping::default_gains() {
+template <typename T>
+NamedGains AdaptiveBacksteppingT<T>::default_gains() {
   // Closed-loop error dynamics of an attitude channel: s² + (c1 + c2/h) s + (c1 c2 + 1)/h with
   // h = Ix/d = 0.0153 (roll, pitch) or Iz = 0.00766 (yaw). c1 = 5, c2 = 0.15 give ωn ≈ 10.7 rad/s,
   // ζ ≈ 0.69; yaw c5 = 2, c6 = 0.1 give ωn ≈ 12.5, ζ ≈ 0.6; altitude (h = m) c11 = 1, c12 = 2
@@ -47,44 +50,56 @@ NamedGains AdaptiveBackstepping::default_gains() {
   return NamedGains(std::move(specs));
 }
 
-AdaptiveBackstepping::AdaptiveBackstepping(const VehicleParams& nominal,
-                                           const QuadReference& reference, const NamedGains& gains,
-                                           BacksteppingOptions options)
-    : QuadrotorControllerBase(nominal, options.drive),
+template <typename T>
+AdaptiveBacksteppingT<T>::AdaptiveBacksteppingT(const VehicleParams& nominal,
+                                                const QuadReference& reference,
+                                                const NamedGains& gains,
+                                                BacksteppingOptions options)
+    : AdaptiveBacksteppingT(nominal, reference, gain_array<T, kGains>(gains, default_gains()),
+                            options) {}
+
+// gains: the 12 design gains c1 … c12 (channel order roll, pitch, yaw, x, y, z), then γφ, γθ,
+// γψ, γz — default_gains() order.
+template <typename T>
+AdaptiveBacksteppingT<T>::AdaptiveBacksteppingT(const VehicleParams& nominal,
+                                                const QuadReference& reference,
+                                                const std::array<T, kGains>& gains,
+                                                BacksteppingOptions options)
+    : QuadrotorControllerBaseT<T>(nominal, options.drive),
       nominal_(nominal),
       model_(SynthesisModel::from(nominal)),
       opt_(options),
       ref_(reference),
       shaper_(reference, options.reference_bandwidth_rad_s),
-      position_(gains.get("x.c7"), gains.get("x.c8"), gains.get("y.c9"), gains.get("y.c10"),
-                options.attitude_filter_bandwidth_rad_s, options.max_tilt_deg * kDegToRad) {
-  for (int ch = 0; ch < 6; ++ch)
-    for (int w = 0; w < 2; ++w) c_[2 * ch + w] = gains.get(design_gain(ch, w));
-  gamma_ = {gains.get("gamma.phi"), gains.get("gamma.theta"), gains.get("gamma.psi"),
-            gains.get("gamma.z")};
+      position_(gains[6], gains[7], gains[8], gains[9], options.attitude_filter_bandwidth_rad_s,
+                options.max_tilt_deg * kDegToRad) {
+  for (int k = 0; k < 12; ++k) c_[k] = gains[k];
+  gamma_ = {gains[12], gains[13], gains[14], gains[15]};
 }
 
-void AdaptiveBackstepping::reset(double t0, const QuadState<double>&) {
+template <typename T>
+void AdaptiveBacksteppingT<T>::reset(double t0, const QuadState<T>&) {
   shaper_.reset(t0);
   position_.reset();
   const SynthesisModel& m = model_;
   // Start from the nominal model (the thesis's "table values").
-  roll_ = {1.0 / m.b1, {m.a1 / m.b1, m.a2 / m.b1, m.a3 / m.b1}};
-  pitch_ = {1.0 / m.b2, {m.a4 / m.b2, m.a5 / m.b2, m.a6 / m.b2}};
-  yaw_ = {1.0 / m.b3, {m.a7 / m.b3, m.a8 / m.b3, 0.0}};
-  lambda11_ = -nominal_.Kfdz;
-  mass_ = nominal_.mass;
+  roll_ = {T(1.0 / m.b1), {T(m.a1 / m.b1), T(m.a2 / m.b1), T(m.a3 / m.b1)}};
+  pitch_ = {T(1.0 / m.b2), {T(m.a4 / m.b2), T(m.a5 / m.b2), T(m.a6 / m.b2)}};
+  yaw_ = {T(1.0 / m.b3), {T(m.a7 / m.b3), T(m.a8 / m.b3), T(0.0)}};
+  lambda11_ = T(-nominal_.Kfdz);
+  mass_ = T(nominal_.mass);
   comp_ = {};
   have_last_ = false;
   // Projection boxes: h and m within [0.2, 5] x nominal; inertia differences within ±5 h;
   // friction and rotor-inertia terms keep their physical sign, up to 100x nominal.
-  auto set_channel = [&](int off, const Channel& ch, int sign_l2, int sign_l3) {
-    lower_[off] = 0.2 * ch.h;
-    upper_[off] = 5.0 * ch.h;
-    lower_[off + 1] = -5.0 * ch.h;
-    upper_[off + 1] = 5.0 * ch.h;
-    const double l2 = std::max(std::abs(ch.lambda[1]), 1e-6) * 100.0;
-    const double l3 = std::max(std::abs(ch.lambda[2]), 1e-6) * 100.0;
+  auto set_channel = [&](int off, const Channel& c, int sign_l2, int sign_l3) {
+    const double h = value_of(c.h);
+    lower_[off] = 0.2 * h;
+    upper_[off] = 5.0 * h;
+    lower_[off + 1] = -5.0 * h;
+    upper_[off + 1] = 5.0 * h;
+    const double l2 = std::max(std::abs(value_of(c.lambda[1])), 1e-6) * 100.0;
+    const double l3 = std::max(std::abs(value_of(c.lambda[2])), 1e-6) * 100.0;
     lower_[off + 2] = sign_l2 < 0 ? -l2 : 0.0;
     upper_[off + 2] = sign_l2 < 0 ? 0.0 : l2;
     lower_[off + 3] = sign_l3 < 0 ? -l3 : (sign_l3 > 0 ? 0.0 : -l3);
@@ -99,104 +114,116 @@ void AdaptiveBackstepping::reset(double t0, const QuadState<double>&) {
   upper_[13] = 5.0 * nominal_.mass;
 }
 
-double AdaptiveBackstepping::attitude_channel(const Channel& ch, double c_e, double c_z,
-                                              double gamma, double e, double e_rate,
-                                              const SignalSample& ref,
-                                              const std::array<double, 3>& W, double xi2, double dt,
-                                              Channel& step) const {
-  const double z1 = e;                                 // angle error
-  const double z2 = e_rate + c_e * z1;                 // x2 + c1 z1 − φ̇d
-  const double Y = ref.accel - c_e * (z2 - c_e * z1);  // φ̈d − c1 (z2 − c1 z1)
-  const double u = -z1 - c_z * z2 -
-                   (ch.lambda[0] * W[0] + ch.lambda[1] * W[1] + ch.lambda[2] * W[2]) +
-                   ch.h * Y;  // (4.21), sgn(h) = +1
+template <typename T>
+T AdaptiveBacksteppingT<T>::attitude_channel(const Channel& ch, const T& c_e, const T& c_z,
+                                             const T& gamma, const T& e, const T& e_rate,
+                                             const SignalSampleT<T>& ref,
+                                             const std::array<T, 3>& W, const T& xi2, double dt,
+                                             Channel& step) const {
+  const T z1 = e;                                 // angle error
+  const T z2 = e_rate + c_e * z1;                 // x2 + c1 z1 − φ̇d
+  const T Y = ref.accel - c_e * (z2 - c_e * z1);  // φ̈d − c1 (z2 − c1 z1)
+  const T u = -z1 - c_z * z2 - (ch.lambda[0] * W[0] + ch.lambda[1] * W[1] + ch.lambda[2] * W[2]) +
+              ch.h * Y;  // (4.21), sgn(h) = +1
   // Adaptation (4.29) on the compensated error z̄2 = z2 − ξ2, one forward-Euler step.
-  const double z2c = z2 - xi2;
+  const T z2c = z2 - xi2;
   for (int i = 0; i < 3; ++i) step.lambda[i] = dt * gamma * z2c * W[i];
   step.h = -dt * gamma * z2c * Y;
   return u;
 }
 
-void AdaptiveBackstepping::apply(Channel& ch, const Channel& step, int off) {
+template <typename T>
+void AdaptiveBacksteppingT<T>::apply(Channel& ch, const Channel& step, int off) {
   for (int i = 0; i < 3; ++i)
     ch.lambda[i] = project(ch.lambda[i] + step.lambda[i], lower_[off + 1 + i], upper_[off + 1 + i]);
   ch.h = project(ch.h + step.h, lower_[off], upper_[off]);
 }
 
-QuadInput<double> AdaptiveBackstepping::update(double t, const QuadState<double>& s, double dt) {
+template <typename T>
+QuadInput<T> AdaptiveBacksteppingT<T>::update(double t, const QuadState<T>& s, double dt) {
+  using std::cos;
   const SmoothReference& r = shaper_.update(t, dt);
-  const SynthesisState X = synthesis_state(s);
-  const double omega_bar = s[idx::w1] - s[idx::w1 + 1] + s[idx::w1 + 2] - s[idx::w1 + 3];
-  const double tilt = std::max(std::cos(X[0]) * std::cos(X[2]), 0.1);
+  const SynthesisStateT<T> X = synthesis_state(s);
+  const T omega_bar = rotor_speed_sum(s);
+  const T c = cos(X[0]) * cos(X[2]);
+  const T tilt = c < T(0.1) ? T(0.1) : c;
   if (have_last_) {
     // δ over the last period: delivered (measured rotor speeds) minus asked.
-    const VirtualInputs<double> got = drive_.delivered(s);
+    const VirtualInputs<T> got = this->drive_.delivered(s);
     comp_[0].step(c_[0], c_[1], roll_.h, got.U2 - last_law_.U2, dt);
     comp_[1].step(c_[2], c_[3], pitch_.h, got.U3 - last_law_.U3, dt);
     comp_[2].step(c_[4], c_[5], yaw_.h, got.U4 - last_law_.U4, dt);
     comp_[3].step(c_[10], c_[11], mass_, tilt * (got.U1 - last_law_.U1), dt);
   }
+  VirtualInputs<T>& u = this->u_;
   // Altitude (4.31c, 4.32c).
-  const double z11 = X[10] - r.z.value;
-  const double z12 = X[11] + c_[10] * z11 - r.z.rate;
-  const double Yz = r.z.accel + kGravity - c_[10] * (z12 - c_[10] * z11);
-  u_.U1 = (-lambda11_ * X[11] - c_[11] * z12 - z11 + mass_ * Yz) / tilt;
+  const T z11 = X[10] - r.z.value;
+  const T z12 = X[11] + c_[10] * z11 - r.z.rate;
+  const T Yz = r.z.accel + kGravity - c_[10] * (z12 - c_[10] * z11);
+  u.U1 = (-lambda11_ * X[11] - c_[11] * z12 - z11 + mass_ * Yz) / tilt;
   // x and y: non-adaptive backstepping, with the estimated mass.
-  const AttitudeSetpoint sp = position_.update(X, r, ref_.attitude_mode, model_, mass_, u_.U1, dt,
-                                               [this](double& ux, double& uy) {
-                                                 ux = pass(LoopPoint::kUx, ux);
-                                                 uy = pass(LoopPoint::kUy, uy);
-                                               });
-  const SignalSample& phi_ref = sp.phi;
-  const SignalSample& theta_ref = sp.theta;
-  phi_d_ = phi_ref.value;
-  theta_d_ = theta_ref.value;
+  const AttitudeSetpointT<T> sp = position_.update(X, r, ref_.attitude_mode, model_, mass_, u.U1,
+                                                   dt, [this](T& ux, T& uy) {
+                                                     ux = this->pass(LoopPoint::kUx, ux);
+                                                     uy = this->pass(LoopPoint::kUy, uy);
+                                                   });
+  const SignalSampleT<T>& phi_ref = sp.phi;
+  const SignalSampleT<T>& theta_ref = sp.theta;
+  const SignalSampleT<T> psi_ref = sample_as<T>(r.psi);
+  this->phi_d_ = phi_ref.value;
+  this->theta_d_ = theta_ref.value;
   Channel roll_step{}, pitch_step{}, yaw_step{};
-  u_.U2 = attitude_channel(
+  u.U2 = attitude_channel(
       roll_, c_[0], c_[1], gamma_[0], X[0] - phi_ref.value, X[1] - phi_ref.rate, phi_ref,
-      {X[3] * X[5], X[1] * std::abs(X[1]), omega_bar * X[3]}, comp_[0].xi2, dt, roll_step);
-  u_.U3 = attitude_channel(
+      {X[3] * X[5], X[1] * abs_value(X[1]), omega_bar * X[3]}, comp_[0].xi2, dt, roll_step);
+  u.U3 = attitude_channel(
       pitch_, c_[2], c_[3], gamma_[1], X[2] - theta_ref.value, X[3] - theta_ref.rate, theta_ref,
-      {X[1] * X[5], X[3] * std::abs(X[3]), omega_bar * X[1]}, comp_[1].xi2, dt, pitch_step);
-  u_.U4 = attitude_channel(yaw_, c_[4], c_[5], gamma_[2], wrap_angle(X[4] - r.psi.value),
-                           X[5] - r.psi.rate, r.psi, {X[1] * X[3], X[5] * std::abs(X[5]), 0.0},
-                           comp_[2].xi2, dt, yaw_step);
-  last_law_ = u_;
+      {X[1] * X[5], X[3] * abs_value(X[3]), omega_bar * X[1]}, comp_[1].xi2, dt, pitch_step);
+  u.U4 = attitude_channel(yaw_, c_[4], c_[5], gamma_[2], wrap_angle(X[4] - r.psi.value),
+                          X[5] - r.psi.rate, psi_ref, {X[1] * X[3], X[5] * abs_value(X[5]), T(0.0)},
+                          comp_[2].xi2, dt, yaw_step);
+  last_law_ = u;
   have_last_ = true;
-  u_.U1 = pass(LoopPoint::kU1, u_.U1);
-  u_.U2 = pass(LoopPoint::kU2, u_.U2);
-  u_.U3 = pass(LoopPoint::kU3, u_.U3);
-  u_.U4 = pass(LoopPoint::kU4, u_.U4);
-  const QuadInput<double> input = drive_rotors(s);
-  if (std::abs(X[0]) < kSmallAngleRad && std::abs(X[2]) < kSmallAngleRad) {
+  u.U1 = this->pass(LoopPoint::kU1, u.U1);
+  u.U2 = this->pass(LoopPoint::kU2, u.U2);
+  u.U3 = this->pass(LoopPoint::kU3, u.U3);
+  u.U4 = this->pass(LoopPoint::kU4, u.U4);
+  const QuadInput<T> input = this->drive_rotors(s);
+  if (std::abs(value_of(X[0])) < kSmallAngleRad && std::abs(value_of(X[2])) < kSmallAngleRad) {
     apply(roll_, roll_step, 0);
     apply(pitch_, pitch_step, 4);
     apply(yaw_, yaw_step, 8);
     // Altitude adaptation (4.32c) on the compensated z̄12.
-    const double z12c = z12 - comp_[3].xi2;
-    lambda11_ = project(lambda11_ + dt * gamma_[3] * z12c * X[11], lower_[12], upper_[12]);
-    mass_ = project(mass_ - dt * gamma_[3] * z12c * Yz, lower_[13], upper_[13]);
+    const T z12c = z12 - comp_[3].xi2;
+    lambda11_ = project(T(lambda11_ + dt * gamma_[3] * z12c * X[11]), lower_[12], upper_[12]);
+    mass_ = project(T(mass_ - dt * gamma_[3] * z12c * Yz), lower_[13], upper_[13]);
   }
   return input;
 }
 
-const std::vector<std::string>& AdaptiveBackstepping::estimate_names() const {
+template <typename T>
+const std::vector<std::string>& AdaptiveBacksteppingT<T>::estimate_names() const {
   static const std::vector<std::string> names = {
       "Ix",       "Iy_minus_Iz", "Kfax",        "Jr_roll", "Iy",   "Iz_minus_Ix", "Kfay",
       "Jr_pitch", "Iz",          "Ix_minus_Iy", "Kfaz",    "Kfdz", "mass"};
   return names;
 }
 
-std::array<double, AdaptiveBackstepping::kEstimates> AdaptiveBackstepping::estimate_values() const {
+template <typename T>
+std::array<double, AdaptiveBacksteppingT<T>::kEstimates> AdaptiveBacksteppingT<T>::estimate_values()
+    const {
   const double d = nominal_.arm_length;
+  auto v = [](const T& x) { return value_of(x); };
   // h = I/d, λ = a/b: undo the scaling to physical units.
-  return {roll_.h * d,  roll_.lambda[0] * d,  -roll_.lambda[1] * d,  -roll_.lambda[2] * d,
-          pitch_.h * d, pitch_.lambda[0] * d, -pitch_.lambda[1] * d, pitch_.lambda[2] * d,
-          yaw_.h,       yaw_.lambda[0],       -yaw_.lambda[1],       -lambda11_,
-          mass_};
+  return {v(roll_.h) * d,          v(roll_.lambda[0]) * d,  -v(roll_.lambda[1]) * d,
+          -v(roll_.lambda[2]) * d, v(pitch_.h) * d,         v(pitch_.lambda[0]) * d,
+          -v(pitch_.lambda[1]) * d, v(pitch_.lambda[2]) * d, v(yaw_.h),
+          v(yaw_.lambda[0]),       -v(yaw_.lambda[1]),      -v(lambda11_),
+          v(mass_)};
 }
 
-std::array<double, AdaptiveBackstepping::kEstimates> AdaptiveBackstepping::true_estimates(
+template <typename T>
+std::array<double, AdaptiveBacksteppingT<T>::kEstimates> AdaptiveBacksteppingT<T>::true_estimates(
     const QuadrotorPlant& plant, double t_end) const {
   const VehicleParams& p = plant.params;
   return {p.Ix,
@@ -214,15 +241,17 @@ std::array<double, AdaptiveBackstepping::kEstimates> AdaptiveBackstepping::true_
           plant.mass.at(t_end)};
 }
 
-std::vector<double> AdaptiveBackstepping::loop_state() const {
-  std::vector<double> v;
-  for (double f : position_.filter_state()) v.push_back(f);
+template <typename T>
+std::vector<T> AdaptiveBacksteppingT<T>::loop_state() const {
+  std::vector<T> v;
+  for (const T& f : position_.filter_state()) v.push_back(f);
   for (const Compensator& c : comp_) v.push_back(c.xi1), v.push_back(c.xi2);
-  for (double u : {last_law_.U1, last_law_.U2, last_law_.U3, last_law_.U4}) v.push_back(u);
+  for (const T& u : {last_law_.U1, last_law_.U2, last_law_.U3, last_law_.U4}) v.push_back(u);
   return v;
 }
 
-void AdaptiveBackstepping::set_loop_state(const std::vector<double>& v) {
+template <typename T>
+void AdaptiveBacksteppingT<T>::set_loop_state(const std::vector<T>& v) {
   position_.set_filter_state({v[0], v[1], v[2], v[3]});
   for (int i = 0; i < 4; ++i) comp_[i].xi1 = v[4 + 2 * i], comp_[i].xi2 = v[5 + 2 * i];
   last_law_.U1 = v[12];
@@ -231,5 +260,9 @@ void AdaptiveBackstepping::set_loop_state(const std::vector<double>& v) {
   last_law_.U4 = v[15];
   have_last_ = true;
 }
+
+template class AdaptiveBacksteppingT<double>;
+template class AdaptiveBacksteppingT<GainJet>;
+template class AdaptiveBacksteppingT<ClosedLoopJet>;
 
 }  // namespace quadtune

@@ -142,7 +142,7 @@ QuadInput<T> CascadePidT<T>::update(double t, const QuadState<T>& s, double dt) 
 }
 
 template class CascadePidT<double>;
-template class CascadePidT<PidGainJet>;
+template class CascadePidT<GainJet>;
 template class CascadePidT<ClosedLoopJet>;
 
 }  // namespace quadtune

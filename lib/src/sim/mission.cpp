@@ -18,13 +18,15 @@ NamedGains mission_gains(const Mission& m) {
   return g;
 }
 
+QuadrotorPlant mission_plant(const Mission& m) {
+  QuadrotorPlant p = make_plant(m.vehicle, m.scenario);
+  p.ideal_rotors = m.controller.drive.ideal_rotors;
+  return p;
+}
+
 QuadrotorRun run_mission(const Mission& m) {
   assert(m.scenario.kind == ScenarioKind::kQuadrotor && "use run_tracking_mission");
-  const QuadrotorPlant plant = [&] {
-    QuadrotorPlant p = make_plant(m.vehicle, m.scenario);
-    p.ideal_rotors = m.controller.drive.ideal_rotors;
-    return p;
-  }();
+  const QuadrotorPlant plant = mission_plant(m);
   return with_quadrotor_law(
       m.controller, m.vehicle, m.scenario.reference, mission_gains(m),
       [&](auto& law) { return simulate_quadrotor(plant, law, m.scenario, m.simulation); });

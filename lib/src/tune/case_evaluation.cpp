@@ -36,14 +36,15 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
   };
   const bool jet = law_of(m.controller.kind, ScenarioKind::kQuadrotor).jet_gradient;
   if (jet && derivatives) {
-    std::array<PidGainJet, CascadePid::kGains> gj;
-    for (size_t k = 0; k < gj.size(); ++k) gj[k] = PidGainJet(g.specs()[k].value);
+    // Every gain a Jet; the free ones carry the derivative direction dg/dz.
+    std::vector<GainJet> gj(g.size());
+    for (size_t k = 0; k < gj.size(); ++k) gj[k] = GainJet(g.specs()[k].value);
     for (size_t j = 0; j < n; ++j) {
       const GainSpec& s = gains_.specs()[free_[j]];
       const double dg_dz = square_root_ ? 2.0 * std::clamp(z[j], 0.0, 1.0) : 1.0;
       gj[free_[j]].v[j] = dg_dz * (s.upper - s.lower);
     }
-    const CaseFlight<PidGainJet> f = fly_pid(m, gj, layout);
+    const CaseFlight<GainJet> f = fly_case<GainJet>(m, gj, layout);
     CostTerms<double> terms;
     terms.position_itae = f.terms.position_itae.a;
     terms.position_ise = f.terms.position_ise.a;
@@ -55,7 +56,7 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
     terms.saturation = f.terms.saturation;
     terms.max_tilt_deg = f.terms.max_tilt_deg.a;
     take_values(f.status, terms, f.final_position_error_m.a);
-    const PidGainJet J = weighted_cost(f.terms, options_.weights);
+    const GainJet J = weighted_cost(f.terms, options_.weights);
     out.grad.assign(n, 0.0);
     if (!f.status.failed)
       for (size_t j = 0; j < n; ++j) out.grad[j] = J.v[j];
@@ -75,47 +76,12 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
     }
     return out;
   }
-  if (jet) {
-    std::array<double, CascadePid::kGains> gd;
-    for (size_t k = 0; k < gd.size(); ++k) gd[k] = g.specs()[k].value;
-    const CaseFlight<double> f = fly_pid(m, gd, layout);
-    take_values(f.status, f.terms, f.final_position_error_m);
-    out.q = flight_quantities(f);
-    out.r = f.residuals;
-    return out;
-  }
-  // Backstepping and adaptive backstepping: double through run_mission.
-  Mission mm = m;
-  mm.gains.clear();
-  for (const GainSpec& s : g.specs()) mm.gains.emplace_back(s.name, s.value);
-  if (layout) mm.simulation.log_every_steps = layout->every_steps;
-  const QuadrotorRun run = run_mission(mm);
-  CaseFlight<double> f;
-  f.status = run.status;
-  f.terms = cost_terms(run.metrics);
-  f.final_position_error_m = run.metrics.final_position_error_m;
+  std::vector<double> gd(g.size());
+  for (size_t k = 0; k < gd.size(); ++k) gd[k] = g.specs()[k].value;
+  const CaseFlight<double> f = fly_case<double>(m, gd, layout);
   take_values(f.status, f.terms, f.final_position_error_m);
   out.q = flight_quantities(f);
-  if (layout) {
-    const ResidualLayout& L = *layout;
-    out.r.assign(static_cast<size_t>(L.rows * L.per_row), 0.0);
-    const QuadReference& ref = m.scenario.reference;
-    const size_t rows = std::min<size_t>(run.trajectory.rows(), static_cast<size_t>(L.rows));
-    for (size_t k = 0; k < rows; ++k) {
-      const double t = run.trajectory.at(k, 0);
-      double* r = &out.r[k * L.per_row];
-      int c = 0;
-      if (!ref.attitude_mode) {
-        r[c++] = L.position_scale * (run.trajectory.at(k, 1 + idx::x) - ref.x.value(t));
-        r[c++] = L.position_scale * (run.trajectory.at(k, 1 + idx::y) - ref.y.value(t));
-      }
-      r[c++] = L.position_scale * (run.trajectory.at(k, 1 + idx::z) - ref.z.value(t));
-      r[c++] = L.yaw_scale * wrap_angle(run.trajectory.at(k, 1 + idx::psi) - ref.psi.value(t));
-    }
-    // A failed run logs its last sample at the failure; the rest are unflown.
-    const int flown = run.status.failed ? static_cast<int>(rows) - 1 : static_cast<int>(rows);
-    if (run.status.failed) fill_failed_rows(out.r, std::max(0, flown), L);
-  }
+  out.r = f.residuals;
   return out;
 }
 

@@ -1,6 +1,5 @@
-// One tuning case — a scenario on one plant — flown at a gain set, for any scalar (internal).
-// The cascade PID runs here in double or ceres::Jet; the other controllers run through
-// run_mission in double.
+// One tuning case — a scenario on one plant — flown at a gain set, for any scalar (internal):
+// in double, or in ceres::Jet for exact gradients, for every quadrotor law.
 #pragma once
 
 #include <array>
@@ -8,9 +7,10 @@
 #include <numbers>
 #include <vector>
 
-#include "quadtune/control/cascade_pid.hpp"
-#include "quadtune/model/trim.hpp"
-#include "quadtune/sim/closed_loop.hpp"
+#include <span>
+
+#include "quadtune/control/registry.hpp"
+#include "quadtune/sim/flight.hpp"
 #include "quadtune/sim/mission.hpp"
 #include "quadtune/tune/cost_terms.hpp"
 #include "quadtune/tune/gain_problem.hpp"
@@ -46,31 +46,19 @@ void fill_failed_rows(std::vector<T>& r, int first_unflown, const ResidualLayout
                                                  : L.yaw_scale * std::numbers::pi);
 }
 
-// The cascade PID of mission m (its scenario already perturbed) with gains g.
+// Mission m (its scenario already perturbed) flown by its law with `gains` (all of the law's
+// gains in default_gains() order, as T) through the one kernel (sim/flight.hpp); residuals
+// are sampled in flight when `layout` is given.
 template <typename T>
-CaseFlight<T> fly_pid(const Mission& m, const std::array<T, CascadePid::kGains>& g,
-                      const ResidualLayout* layout) {
+CaseFlight<T> fly_case(const Mission& m, std::span<const T> gains, const ResidualLayout* layout) {
   CaseFlight<T> out;
   const Scenario& s = m.scenario;
-  QuadrotorPlant plant = make_plant(m.vehicle, s);
-  plant.ideal_rotors = m.controller.drive.ideal_rotors;
-  const CascadePidOptions o = pid_options(m.controller);
-  CascadePidT<T> pid(m.vehicle, s.reference, g, o);
-  QuadState<T> x = initial_state(plant, s).cast<T>();
-  const HoverTrim trim = hover_trim(plant.params, plant.mass.at(0.0));
-  const bool volts = !plant.ideal_rotors;
-  CostTermsAccumulator<T> acc(
-      s.reference, volts ? trim.voltage : trim.rotor_speed_rad_s,
-      volts ? plant.params.motor.max_voltage : max_rotor_speed(plant.params.motor));
-  const SimulationOptions& opt = m.simulation;
-  const double max_att = opt.max_attitude_deg * std::numbers::pi / 180.0;
+  const QuadrotorPlant plant = mission_plant(m);
+  MissionAccumulatorT<T> acc = mission_accumulator<T>(plant, s, false);
   if (layout) out.residuals.assign(static_cast<size_t>(layout->rows * layout->per_row), T(0.0));
   long step = 0;
   int row = 0;
-  pid.reset(0.0, x);
-  auto observe = [&](double t, const QuadState<T>& st, const QuadInput<T>& u,
-                     double dt) -> FailureKind {
-    acc.add(t, st, u, dt);
+  auto sample_residuals = [&](double t, const QuadState<T>& st, const QuadInput<T>&, double dt) {
     if (layout && dt > 0.0 && step % layout->every_steps == 0 && row < layout->rows) {
       const QuadReference& ref = s.reference;
       T* r = &out.residuals[static_cast<size_t>(row * layout->per_row)];
@@ -84,13 +72,11 @@ CaseFlight<T> fly_pid(const Mission& m, const std::array<T, CascadePid::kGains>&
       ++row;
     }
     ++step;
-    if (std::abs(value_of(st[idx::phi])) >= max_att ||
-        std::abs(value_of(st[idx::theta])) >= max_att)
-      return FailureKind::kAttitudeLimit;
-    if (acc.last_position_error_m() > opt.max_position_error_m) return FailureKind::kPositionError;
-    return FailureKind::kNone;
   };
-  out.status = run_closed_loop(plant, pid, x, s.duration_s, opt, observe);
+  QuadState<T> x;
+  out.status = with_quadrotor_law<T>(m.controller, m.vehicle, s.reference, gains, [&](auto& law) {
+    return fly(plant, law, s, m.simulation, acc, x, sample_residuals);
+  });
   out.terms = acc.terms();
   out.final_position_error_m = acc.last_position_error();
   if (layout && out.status.failed) fill_failed_rows(out.residuals, row, *layout);

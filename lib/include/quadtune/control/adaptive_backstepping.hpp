@@ -31,21 +31,27 @@
 
 namespace quadtune {
 
-class AdaptiveBackstepping : public QuadrotorControllerBase {
+// Written for any scalar T like the other laws (estimates, compensators and gains in T).
+// Explicit instances: double, GainJet, ClosedLoopJet.
+template <typename T>
+class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
  public:
   static constexpr int kEstimates = 13;
+  static constexpr int kGains = 16;
   static NamedGains default_gains();
 
-  AdaptiveBackstepping(const VehicleParams& nominal, const QuadReference& reference,
-                       const NamedGains& gains, BacksteppingOptions options = {});
+  AdaptiveBacksteppingT(const VehicleParams& nominal, const QuadReference& reference,
+                        const NamedGains& gains, BacksteppingOptions options = {});
+  AdaptiveBacksteppingT(const VehicleParams& nominal, const QuadReference& reference,
+                        const std::array<T, kGains>& gains, BacksteppingOptions options = {});
 
-  void reset(double t0, const QuadState<double>& x0);
-  QuadInput<double> update(double t, const QuadState<double>& x, double dt);
+  void reset(double t0, const QuadState<T>& x0);
+  QuadInput<T> update(double t, const QuadState<T>& x, double dt);
 
   // The states of the loop for linearization: the φd, θd command filters, the compensators ξ
   // and the law's previous output (the estimates are parameters there, frozen with γ = 0).
-  std::vector<double> loop_state() const;
-  void set_loop_state(const std::vector<double>& v);
+  std::vector<T> loop_state() const;
+  void set_loop_state(const std::vector<T>& v);
 
   // Estimates in physical units: Ix, Iy−Iz, Kfax, Jr (roll), Iy, Iz−Ix, Kfay, Jr (pitch), Iz,
   // Ix−Iy, Kfaz, Kfdz, mass.
@@ -57,38 +63,39 @@ class AdaptiveBackstepping : public QuadrotorControllerBase {
  private:
   // Parameter vector θ of one attitude channel: h and λ1..λ3 (yaw uses λ1, λ2).
   struct Channel {
-    double h;
-    std::array<double, 3> lambda;
+    T h = T(0.0);
+    std::array<T, 3> lambda{};
   };
   // The compensating signals ξ1, ξ2 of one channel: ξ̇1 = −c1 ξ1 + ξ2, h ξ̇2 = −ξ1 − c2 ξ2 + δ.
   struct Compensator {
-    double xi1 = 0.0, xi2 = 0.0;
-    void step(double c1, double c2, double h, double delta, double dt) {
-      const double d1 = -c1 * xi1 + xi2, d2 = (-xi1 - c2 * xi2 + delta) / h;
+    T xi1 = T(0.0), xi2 = T(0.0);
+    void step(const T& c1, const T& c2, const T& h, const T& delta, double dt) {
+      const T d1 = -c1 * xi1 + xi2, d2 = (-xi1 - c2 * xi2 + delta) / h;
       xi1 += dt * d1;
       xi2 += dt * d2;
     }
   };
   // Control of one attitude channel; its adaptation step goes to `step` (applied later).
-  double attitude_channel(const Channel& ch, double c_e, double c_z, double gamma, double e,
-                          double e_rate, const SignalSample& ref, const std::array<double, 3>& W,
-                          double xi2, double dt, Channel& step) const;
+  T attitude_channel(const Channel& ch, const T& c_e, const T& c_z, const T& gamma, const T& e,
+                     const T& e_rate, const SignalSampleT<T>& ref, const std::array<T, 3>& W,
+                     const T& xi2, double dt, Channel& step) const;
   void apply(Channel& ch, const Channel& step, int bounds_offset);
 
   VehicleParams nominal_;
   SynthesisModel model_;
-  std::array<double, 12> c_{};
-  std::array<double, 4> gamma_{};  // φ, θ, ψ, z
+  std::array<T, 12> c_{};
+  std::array<T, 4> gamma_{};  // φ, θ, ψ, z
   BacksteppingOptions opt_;
   const QuadReference& ref_;
   ReferenceShaper shaper_;
-  PositionLoop position_;
+  PositionLoopT<T> position_;
   Channel roll_{}, pitch_{}, yaw_{};
-  double lambda11_ = 0.0, mass_ = 0.0;  // −Kfdz and m estimates
-  std::array<Compensator, 4> comp_{};   // roll, pitch, yaw, altitude
-  VirtualInputs<double> last_law_{};    // what the law asked for at the previous tick
+  T lambda11_ = T(0.0), mass_ = T(0.0);  // −Kfdz and m estimates
+  std::array<Compensator, 4> comp_{};    // roll, pitch, yaw, altitude
+  VirtualInputs<T> last_law_{};          // what the law asked for at the previous tick
   bool have_last_ = false;
   std::array<double, 15> lower_{}, upper_{};  // projection boxes of the raw estimates
 };
+using AdaptiveBackstepping = AdaptiveBacksteppingT<double>;
 
 }  // namespace quadtune

@@ -9,6 +9,11 @@
 //
 // Gains (thesis numbering): roll.k1 roll.k2, pitch.k3 pitch.k4, yaw.k5 yaw.k6, x.k7 x.k8,
 // y.k9 y.k10, z.k11 z.k12; the first of each pair acts on e, the second on z.
+//
+// Written for any scalar T (DESIGN principle 1), like the cascade PID: with T = ceres::Jet the
+// gains, or the state and the injected loop signals, carry derivatives (exact gradients of a
+// mission cost; continuous-time linearization). Explicit instances: double, GainJet,
+// ClosedLoopJet.
 #pragma once
 
 #include <array>
@@ -30,62 +35,94 @@ struct BacksteppingOptions {
 };
 
 // One (kA, kB) pair per channel, in the order roll, pitch, yaw, x, y, z.
-struct BacksteppingGains {
-  std::array<double, 6> ka{};
-  std::array<double, 6> kb{};
-  static BacksteppingGains from(const NamedGains& g);
+template <typename T>
+struct BacksteppingGainsT {
+  std::array<T, 6> ka{};
+  std::array<T, 6> kb{};
+  // From the 12 gains in default_gains() order (roll.k1, roll.k2, pitch.k3, ...).
+  static BacksteppingGainsT from(const std::array<T, 12>& g);
 };
 
-SynthesisState synthesis_state(const QuadState<double>& s);
+// The synthesis state (φ, φ̇, θ, θ̇, ψ, ψ̇, x, ẋ, y, ẏ, z, ż) of a plant state: Euler rates by (2.11).
+template <typename T>
+SynthesisStateT<T> synthesis_state(const QuadState<T>& s);
 
-class Backstepping : public QuadrotorControllerBase {
+// Ω̄ = ω1 − ω2 + ω3 − ω4 (2.35), the rotor-speed sum of the gyroscopic terms.
+template <typename T>
+T rotor_speed_sum(const QuadState<T>& s) {
+  return s[idx::w1] - s[idx::w1 + 1] + s[idx::w1 + 2] - s[idx::w1 + 3];
+}
+
+template <typename T>
+class BacksteppingT : public QuadrotorControllerBaseT<T> {
  public:
+  static constexpr int kGains = 12;
   static NamedGains default_gains();
 
-  Backstepping(const VehicleParams& nominal, const QuadReference& reference,
-               const NamedGains& gains, BacksteppingOptions options = {});
+  BacksteppingT(const VehicleParams& nominal, const QuadReference& reference,
+                const NamedGains& gains, BacksteppingOptions options = {});
+  BacksteppingT(const VehicleParams& nominal, const QuadReference& reference,
+                const std::array<T, kGains>& gains, BacksteppingOptions options = {});
 
-  void reset(double t0, const QuadState<double>& x0);
-  QuadInput<double> update(double t, const QuadState<double>& x, double dt);
+  void reset(double t0, const QuadState<T>& x0);
+  // Plant input for state x at time t; dt is the controller period [s]. With dt = 0 the
+  // filters hold and the output is that of their current state (continuous linearization).
+  QuadInput<T> update(double t, const QuadState<T>& x, double dt);
 
-  // The states of the loop for linearization (linear/sampled_closed_loop.hpp): the command
-  // filters of φd and θd (the reference pre-filters are driven by the reference alone).
-  std::vector<double> loop_state() const;
-  void set_loop_state(const std::vector<double>& v);
+  // The states of the loop for linearization: the command filters of φd and θd (the reference
+  // pre-filters are driven by the reference alone), and their continuous-time derivative at
+  // the last update.
+  std::vector<T> loop_state() const;
+  void set_loop_state(const std::vector<T>& v);
+  std::vector<T> loop_state_rate() const;
 
   // The attitude and altitude laws (3.27–3.30c) on the synthesis state, given smooth attitude
   // and altitude references. U1 uses the believed mass; Ω̄ is the measured rotor-speed sum.
-  VirtualInputs<double> attitude_altitude_law(const SynthesisState& X, double omega_bar,
-                                              const SignalSample& phi, const SignalSample& theta,
-                                              const SignalSample& psi, const SignalSample& z) const;
+  VirtualInputs<T> attitude_altitude_law(const SynthesisStateT<T>& X, const T& omega_bar,
+                                         const SignalSampleT<T>& phi,
+                                         const SignalSampleT<T>& theta,
+                                         const SignalSampleT<T>& psi,
+                                         const SignalSampleT<T>& z) const;
   // Collective thrust U1 [N] of the altitude law for the shaped altitude reference.
-  double altitude_thrust(const SynthesisState& X, const SignalSample& z) const;
+  T altitude_thrust(const SynthesisStateT<T>& X, const SignalSampleT<T>& z) const;
   // Lyapunov function V = Σ ½e² + ½z² of the roll, pitch, yaw and z channels for these refs.
-  double lyapunov(const SynthesisState& X, const SignalSample& phi, const SignalSample& theta,
-                  const SignalSample& psi, const SignalSample& z) const;
+  T lyapunov(const SynthesisStateT<T>& X, const SignalSampleT<T>& phi,
+             const SignalSampleT<T>& theta, const SignalSampleT<T>& psi,
+             const SignalSampleT<T>& z) const;
   // Its derivative along the synthesis model, by design −Σ (kA e² + kB z²).
-  double lyapunov_rate(const SynthesisState& X, const SignalSample& phi, const SignalSample& theta,
-                       const SignalSample& psi, const SignalSample& z) const;
+  T lyapunov_rate(const SynthesisStateT<T>& X, const SignalSampleT<T>& phi,
+                  const SignalSampleT<T>& theta, const SignalSampleT<T>& psi,
+                  const SignalSampleT<T>& z) const;
   const SynthesisModel& model() const { return model_; }
 
  private:
   // Roll, pitch and yaw laws (U2, U3, U4; U1 left 0).
-  VirtualInputs<double> attitude_law(const SynthesisState& X, double omega_bar,
-                                     const SignalSample& phi, const SignalSample& theta,
-                                     const SignalSample& psi) const;
+  VirtualInputs<T> attitude_law(const SynthesisStateT<T>& X, const T& omega_bar,
+                                const SignalSampleT<T>& phi, const SignalSampleT<T>& theta,
+                                const SignalSampleT<T>& psi) const;
   struct ErrorPair {
-    double e, z, ka, kb;  // tracking error, second error variable and the channel's gains
+    T e, z, ka, kb;  // tracking error, second error variable and the channel's gains
   };
-  std::array<ErrorPair, 4> error_pairs(const SynthesisState& X, const SignalSample& phi,
-                                       const SignalSample& theta, const SignalSample& psi,
-                                       const SignalSample& z) const;
+  std::array<ErrorPair, 4> error_pairs(const SynthesisStateT<T>& X, const SignalSampleT<T>& phi,
+                                       const SignalSampleT<T>& theta,
+                                       const SignalSampleT<T>& psi,
+                                       const SignalSampleT<T>& z) const;
 
   SynthesisModel model_;
-  BacksteppingGains k_;
+  BacksteppingGainsT<T> k_;
   BacksteppingOptions opt_;
   const QuadReference& ref_;
   ReferenceShaper shaper_;
-  PositionLoop position_;
+  PositionLoopT<T> position_;
 };
+using Backstepping = BacksteppingT<double>;
+
+// The gains of a named set in default_gains() order, as scalars T.
+template <typename T, size_t N>
+std::array<T, N> gain_array(const NamedGains& g, const NamedGains& defaults) {
+  std::array<T, N> out;
+  for (size_t i = 0; i < N; ++i) out[i] = T(g.get(defaults.specs()[i].name));
+  return out;
+}
 
 }  // namespace quadtune

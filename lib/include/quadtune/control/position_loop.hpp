@@ -3,7 +3,7 @@
 //   ux = m (ẍcmd − a9 ẋ) / U1,   uy = m (ÿcmd − a10 ẏ) / U1,
 // becomes desired roll and pitch by (3.5) under the tilt limit, and a critically damped command
 // filter supplies the φ̇d, φ̈d the attitude laws need. In attitude mode (thesis 4.37) the
-// user's φd, θd pass through instead.
+// user's φd, θd pass through instead. Written for any scalar T (gains, state and filter).
 #pragma once
 
 #include <array>
@@ -14,15 +14,17 @@
 
 namespace quadtune {
 
-struct AttitudeSetpoint {
-  SignalSample phi, theta;  // [rad], with rates and accelerations
+template <typename T>
+struct AttitudeSetpointT {
+  SignalSampleT<T> phi, theta;  // [rad], with rates and accelerations
 };
 
-class PositionLoop {
+template <typename T>
+class PositionLoopT {
  public:
   // Gains (kA, kB) of x and y; filter bandwidth [rad/s]; tilt limit [rad].
-  PositionLoop(double ka_x, double kb_x, double ka_y, double kb_y, double filter_rad_s,
-               double max_tilt_rad)
+  PositionLoopT(const T& ka_x, const T& kb_x, const T& ka_y, const T& kb_y, double filter_rad_s,
+                double max_tilt_rad)
       : ka_x_(ka_x),
         kb_x_(kb_x),
         ka_y_(ka_y),
@@ -32,41 +34,57 @@ class PositionLoop {
         theta_(filter_rad_s) {}
 
   void reset() {
-    phi_.reset(0.0);
-    theta_.reset(0.0);
+    phi_.reset(T(0.0));
+    theta_.reset(T(0.0));
   }
 
   // Set-points for synthesis state X, shaped reference r, believed mass [kg], the thrust U1 [N]
   // the altitude law asks for, and the controller period dt [s].
   // `tap(ux, uy)` may replace the thrust direction (a loop broken at ux, uy for margins).
   template <typename Tap>
-  AttitudeSetpoint update(const SynthesisState& X, const SmoothReference& r, bool attitude_mode,
-                          const SynthesisModel& model, double mass, double U1, double dt,
-                          Tap&& tap) {
-    if (attitude_mode) return {r.phi, r.theta};
-    const double thrust = std::max(U1, 1e-3);
-    const BackstepResult bx = backstep(X[6] - r.x.value, X[7] - r.x.rate, r.x.accel, ka_x_, kb_x_);
-    const BackstepResult by = backstep(X[8] - r.y.value, X[9] - r.y.rate, r.y.accel, ka_y_, kb_y_);
-    double ux = mass * (bx.acceleration - model.a9 * X[7]) / thrust;
-    double uy = mass * (by.acceleration - model.a10 * X[9]) / thrust;
+  AttitudeSetpointT<T> update(const SynthesisStateT<T>& X, const SmoothReference& r,
+                              bool attitude_mode, const SynthesisModel& model, const T& mass,
+                              const T& U1, double dt, Tap&& tap) {
+    driven_ = !attitude_mode;
+    if (attitude_mode) return {sample_as<T>(r.phi), sample_as<T>(r.theta)};
+    const T thrust = U1 < T(1e-3) ? T(1e-3) : U1;
+    const BackstepResult<T> bx =
+        backstep(X[6] - r.x.value, X[7] - r.x.rate, T(r.x.accel), ka_x_, kb_x_);
+    const BackstepResult<T> by =
+        backstep(X[8] - r.y.value, X[9] - r.y.rate, T(r.y.accel), ka_y_, kb_y_);
+    T ux = mass * (bx.acceleration - model.a9 * X[7]) / thrust;
+    T uy = mass * (by.acceleration - model.a10 * X[9]) / thrust;
     tap(ux, uy);
-    const TiltCommand tilt = attitude_from_thrust_direction(ux, uy, r.psi.value, sin_max_tilt_);
-    return {phi_.step(tilt.phi_rad, dt), theta_.step(tilt.theta_rad, dt)};
+    tilt_ = attitude_from_thrust_direction(ux, uy, r.psi.value, sin_max_tilt_);
+    return {phi_.step(tilt_.phi_rad, dt), theta_.step(tilt_.theta_rad, dt)};
   }
 
   // The command filters' states (φd, φ̇d, θd, θ̇d), for linearization.
-  std::array<double, 4> filter_state() const {
+  std::array<T, 4> filter_state() const {
     return {phi_.value(), phi_.rate(), theta_.value(), theta_.rate()};
   }
-  void set_filter_state(const std::array<double, 4>& s) {
+  void set_filter_state(const std::array<T, 4>& s) {
     phi_.set_state(s[0], s[1]);
     theta_.set_state(s[2], s[3]);
   }
+  // The filters' continuous-time state derivative, in filter_state() order, driven by the tilt
+  // command of the last update (call update with dt = 0 to evaluate at the current state);
+  // zero in attitude mode, where the filters are not driven.
+  std::array<T, 4> filter_rate() const {
+    if (!driven_) return {T(0.0), T(0.0), T(0.0), T(0.0)};
+    const std::array<T, 2> a = phi_.state_rate(tilt_.phi_rad);
+    const std::array<T, 2> b = theta_.state_rate(tilt_.theta_rad);
+    return {a[0], a[1], b[0], b[1]};
+  }
 
  private:
-  double ka_x_, kb_x_, ka_y_, kb_y_;
+  T ka_x_, kb_x_, ka_y_, kb_y_;
   double sin_max_tilt_;
-  ReferencePrefilter phi_, theta_;
+  ReferencePrefilterT<T> phi_, theta_;
+  TiltCommandT<T> tilt_;  // the unfiltered set-points of the last update
+  bool driven_ = false;   // the last update was in position mode
 };
+using PositionLoop = PositionLoopT<double>;
+using AttitudeSetpoint = AttitudeSetpointT<double>;
 
 }  // namespace quadtune

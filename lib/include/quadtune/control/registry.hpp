@@ -14,7 +14,12 @@
 //                                       [&](auto& c) { return simulate_quadrotor(...); });
 #pragma once
 
+#include <algorithm>
+#include <array>
+#include <span>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <string_view>
 #include <vector>
 
@@ -101,6 +106,33 @@ decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams
     return f(law);
   }
   AdaptiveBackstepping law(nominal, reference, gains, backstepping_options(c));
+  return f(law);
+}
+
+// The same for any scalar T: `gains` are the law's gains in its default_gains() order (all of
+// them), as T — with T = ceres::Jet they carry the derivative directions of a gradient.
+template <typename T, typename F>
+decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams& nominal,
+                                  const QuadReference& reference, std::span<const T> gains,
+                                  F&& f) {
+  auto first = [&]<size_t N>(std::integral_constant<size_t, N>) {
+    if (gains.size() != N) throw std::invalid_argument("with_quadrotor_law: wrong gain count");
+    std::array<T, N> a;
+    std::copy_n(gains.begin(), N, a.begin());
+    return a;
+  };
+  if (c.kind == ControllerKind::kPid) {
+    CascadePidT<T> law(nominal, reference, first(std::integral_constant<size_t, CascadePidT<T>::kGains>{}),
+                       pid_options(c));
+    return f(law);
+  }
+  if (c.kind == ControllerKind::kBackstepping) {
+    BacksteppingT<T> law(nominal, reference, first(std::integral_constant<size_t, BacksteppingT<T>::kGains>{}),
+                         backstepping_options(c));
+    return f(law);
+  }
+  AdaptiveBacksteppingT<T> law(nominal, reference, first(std::integral_constant<size_t, AdaptiveBacksteppingT<T>::kGains>{}),
+                               backstepping_options(c));
   return f(law);
 }
 

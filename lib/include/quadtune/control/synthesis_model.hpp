@@ -12,7 +12,9 @@
 namespace quadtune {
 
 // The 12-element synthesis state X = (φ, φ̇, θ, θ̇, ψ, ψ̇, x, ẋ, y, ẏ, z, ż) of (3.1).
-using SynthesisState = std::array<double, 12>;
+template <typename T>
+using SynthesisStateT = std::array<T, 12>;
+using SynthesisState = SynthesisStateT<double>;
 
 struct SynthesisModel {
   double a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11;
@@ -44,13 +46,16 @@ struct SynthesisModel {
 // e = x − xd and z = ẋ − ẋd + kA e, the commanded acceleration
 //   ẍ = ẍd − e − kA (−kA e + z) − kB z
 // gives ė = −kA e + z, ż = −e − kB z, so V = ½e² + ½z² has V̇ = −kA e² − kB z².
+template <typename T>
 struct BackstepResult {
-  double acceleration;  // commanded ẍ [unit/s²]
-  double z;             // the second error variable
+  T acceleration;  // commanded ẍ [unit/s²]
+  T z;             // the second error variable
 };
 
-inline BackstepResult backstep(double e, double e_rate, double accel_ref, double kA, double kB) {
-  const double z = e_rate + kA * e;
+template <typename T>
+BackstepResult<T> backstep(const T& e, const T& e_rate, const T& accel_ref, const T& kA,
+                           const T& kB) {
+  const T z = e_rate + kA * e;
   return {accel_ref - e - kA * (-kA * e + z) - kB * z, z};
 }
 

@@ -1,5 +1,5 @@
 // Everything SPEC §6 measures on a quadrotor run, accumulated during the simulation without
-// allocation: error integrals per axis, Euclidean and yaw; step metrics of every step of a
+// allocation (mission_accumulator.hpp): error integrals per axis, Euclidean and yaw; step metrics of every step of a
 // piecewise reference; control effort; rotor saturation; peak tilt.
 #pragma once
 
@@ -36,33 +36,6 @@ struct QuadrotorMetrics {
   }
 };
 
-// Accumulates QuadrotorMetrics for one scenario; the reference is the scenario's (raw, not
-// pre-filtered: the metrics judge tracking of what the user asked for).
-class QuadrotorMetricsAccumulator {
- public:
-  // hover_input and max_input are Vh and Vmax, or ωh and ωmax when the inputs are rotor speeds.
-  QuadrotorMetricsAccumulator(const Scenario& scenario, double hover_input,
-                              double hover_speed_rad_s, double max_input,
-                              bool inputs_are_voltages = true);
-
-  // One sample at time t over the step dt. `allocation_limited`: the mixer had to cut a demand.
-  void add(double t, const QuadState<double>& x, const QuadInput<double>& u,
-           bool allocation_limited, double dt);
-  // Position error [m] of the last sample (for the failure bound).
-  double last_position_error() const { return last_position_error_; }
-
-  // The metrics so far.
-  const QuadrotorMetrics& metrics();
-
- private:
-  const Scenario& scenario_;
-  double hover_voltage_, hover_speed_, max_voltage_;
-  double last_position_error_ = 0.0;
-  double min_cos_tilt_ = 1.0;
-  double max_tilt_bound_ = 0.0;  // acos(min_cos_tilt_): the record tilt [rad]
-  QuadrotorMetrics m_;
-  std::array<std::vector<size_t>, 4> axis_steps_;  // per axis x y z ψ: indices into m_.steps
-  std::array<size_t, 4> cursor_{0, 0, 0, 0};       // per axis: the step being measured
-};
+// Accumulated by MissionAccumulatorT (mission_accumulator.hpp), the one accumulator of a run.
 
 }  // namespace quadtune

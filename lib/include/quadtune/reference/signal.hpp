@@ -14,12 +14,21 @@
 
 namespace quadtune {
 
-// Value [unit], first [unit/s] and second [unit/s^2] time derivative of a reference.
-struct SignalSample {
-  double value = 0.0;
-  double rate = 0.0;
-  double accel = 0.0;
+// Value [unit], first [unit/s] and second [unit/s^2] time derivative of a reference, for any
+// scalar (a set-point computed from the state carries the state's derivatives).
+template <typename T>
+struct SignalSampleT {
+  T value = T(0.0);
+  T rate = T(0.0);
+  T accel = T(0.0);
 };
+using SignalSample = SignalSampleT<double>;
+
+// A reference sample (double) as a sample of scalar T.
+template <typename T>
+SignalSampleT<T> sample_as(const SignalSample& s) {
+  return {T(s.value), T(s.rate), T(s.accel)};
+}
 
 // A step of a reference: at time_s the value jumps from `from` to `to`.
 struct StepEvent {

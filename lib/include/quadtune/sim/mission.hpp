@@ -40,6 +40,10 @@ std::string_view law_name(ControllerKind kind, ScenarioKind scenario);
 // Defaults with the mission's overrides applied (names must exist: checked at the edge).
 NamedGains mission_gains(const Mission& m);
 
+// The plant a quadrotor mission flies: the scenario's perturbation of m.vehicle, with the
+// controller's choice of ideal rotors.
+QuadrotorPlant mission_plant(const Mission& m);
+
 // Flies a quadrotor mission. The plant is the scenario's perturbation of m.vehicle.
 QuadrotorRun run_mission(const Mission& m);
 

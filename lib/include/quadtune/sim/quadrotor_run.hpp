@@ -13,10 +13,8 @@
 #include <vector>
 
 #include "quadtune/metrics/quadrotor_metrics.hpp"
-#include "quadtune/model/quadrotor.hpp"
-#include "quadtune/model/trim.hpp"
 #include "quadtune/reference/scenario.hpp"
-#include "quadtune/sim/closed_loop.hpp"
+#include "quadtune/sim/flight.hpp"
 #include "quadtune/sim/trajectory.hpp"
 
 namespace quadtune {
@@ -54,19 +52,15 @@ concept HasEstimates = requires(const C& c) {
   c.estimate_values();
 };
 
+// Flies `controller` (double) through the one kernel (flight.hpp) with the SPEC §6 metrics,
+// the trajectory when SimulationOptions::log_every_steps > 0, and the estimates of an
+// adaptive law.
 template <typename Controller>
 QuadrotorRun simulate_quadrotor(const QuadrotorPlant& plant, Controller& controller,
                                 const Scenario& scenario, const SimulationOptions& opt) {
   QuadrotorRun run;
-  QuadState<double> x = initial_state(plant, scenario);
-  const HoverTrim trim = hover_trim(plant.params, plant.mass.at(0.0));
-  const bool volts = !plant.ideal_rotors;
-  QuadrotorMetricsAccumulator metrics(
-      scenario, volts ? trim.voltage : trim.rotor_speed_rad_s, trim.rotor_speed_rad_s,
-      volts ? plant.params.motor.max_voltage : max_rotor_speed(plant.params.motor), volts);
-  const double max_att = opt.max_attitude_deg * std::numbers::pi / 180.0;
+  MissionAccumulatorT<double> acc = mission_accumulator<double>(plant, scenario, true);
   const QuadReference& ref = scenario.reference;
-
   constexpr int kBase = 1 + kStateSize + 4 + 2 + 4 + kInputSize;
   int n_estimates = 0;
   if (opt.log_every_steps > 0) {
@@ -84,10 +78,7 @@ QuadrotorRun simulate_quadrotor(const QuadrotorPlant& plant, Controller& control
   }
   std::vector<double> row(static_cast<size_t>(kBase + n_estimates));
   long sample = 0;
-  controller.reset(0.0, x);
-  auto observe = [&](double t, const QuadState<double>& s, const QuadInput<double>& u,
-                     double dt) -> FailureKind {
-    metrics.add(t, s, u, controller.allocation_limited(), dt);
+  auto log = [&](double t, const QuadState<double>& s, const QuadInput<double>& u, double dt) {
     if (opt.log_every_steps > 0 && (sample % opt.log_every_steps == 0 || dt == 0.0)) {
       size_t c = 0;
       row[c++] = t;
@@ -108,15 +99,9 @@ QuadrotorRun simulate_quadrotor(const QuadrotorPlant& plant, Controller& control
       run.trajectory.add_row(row);
     }
     ++sample;
-    if (std::abs(s[idx::phi]) >= max_att || std::abs(s[idx::theta]) >= max_att)
-      return FailureKind::kAttitudeLimit;
-    if (metrics.last_position_error() > opt.max_position_error_m)
-      return FailureKind::kPositionError;
-    return FailureKind::kNone;
   };
-  run.status = run_closed_loop(plant, controller, x, scenario.duration_s, opt, observe);
-  run.metrics = metrics.metrics();
-  run.final_state = x;
+  run.status = fly(plant, controller, scenario, opt, acc, run.final_state, log);
+  run.metrics = acc.metrics();
   if constexpr (HasEstimates<Controller>)
     run.estimates = collect_estimates(controller, plant, scenario.duration_s);
   return run;

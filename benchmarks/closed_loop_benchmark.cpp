@@ -5,14 +5,16 @@
 //   PlantOnly      open-loop RK4 of the 16-state model at hover voltage: the floor
 //   mission/<Controller>_<scenario>   a whole mission with metrics on (and one with a
 //                  trajectory logged every 10 steps)
+//   gradient/<Controller>_<scenario>  the same mission in ceres::Jet over all the law's gains
 //
 // Counters: steps_per_s (integration steps per second of wall time) and mission_ms.
 #include <benchmark/benchmark.h>
 
 #include "handwritten_baseline.hpp"
 #include "quadtune/autodiff.hpp"
-#include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/control/registry.hpp"
 #include "quadtune/model/trim.hpp"
+#include "quadtune/sim/flight.hpp"
 #include "quadtune/sim/mission.hpp"
 
 using namespace quadtune;
@@ -89,35 +91,40 @@ BENCHMARK_CAPTURE(mission, Mrac_mrac_sine, ControllerKind::kAdaptive, "mrac-sine
 BENCHMARK_CAPTURE(mission, RotorAsmc_rotor_asmc, ControllerKind::kAdaptive, "rotor-asmc", 0)
     ->Unit(benchmark::kMillisecond);
 
-// The gradient of the aerodrome position ISE with respect to all 18 PID gains, by forward-mode
-// ceres::Jet through the whole closed loop (one mission, no finite differences).
-static void PidGradient_aerodrome(benchmark::State& state) {
-  const Scenario s = *builtin_scenario("aerodrome");
-  const VehicleParams v = thesis_vehicle();
-  const QuadrotorPlant plant = make_plant(v, s);
-  const NamedGains defaults = CascadePid::default_gains();
-  std::array<GainJet, 18> g;
-  for (int k = 0; k < 18; ++k) g[k] = GainJet(defaults.specs()[k].value, k);
+// The gradient of a mission's cost terms with respect to all of a law's gains (PID 18,
+// backstepping 12, adaptive backstepping 16) by forward-mode ceres::Jet through the one kernel
+// (sim/flight.hpp) and accumulator the tuner uses: one mission, no finite differences. Compare
+// with mission/<Law>_<scenario> (double) of the same run for the multiple.
+static void gradient(benchmark::State& state, ControllerKind kind, const char* scenario) {
+  Mission m;
+  m.controller.kind = kind;
+  m.scenario = *builtin_scenario(scenario);
+  const QuadrotorPlant plant = mission_plant(m);
+  const NamedGains g = mission_gains(m);
+  std::vector<GainJet> gj(g.size());
+  for (size_t k = 0; k < g.size(); ++k) gj[k] = GainJet(g.specs()[k].value, static_cast<int>(k));
   long steps = 0;
   for (auto _ : state) {
-    CascadePidT<GainJet> pid(v, s.reference, g);
-    QuadState<GainJet> x = initial_state(plant, s).cast<GainJet>();
-    pid.reset(0.0, x);
-    GainJet ise(0.0);
-    auto observe = [&](double t, const QuadState<GainJet>& st, const QuadInput<GainJet>&,
-                       double dt) {
-      const GainJet ex = st[idx::x] - s.reference.x.value(t);
-      const GainJet ey = st[idx::y] - s.reference.y.value(t);
-      const GainJet ez = st[idx::z] - s.reference.z.value(t);
-      ise += (ex * ex + ey * ey + ez * ez) * dt;
-      return FailureKind::kNone;
-    };
-    steps += run_closed_loop(plant, pid, x, s.duration_s, SimulationOptions{}, observe).steps;
-    benchmark::DoNotOptimize(ise.v);
+    MissionAccumulatorT<GainJet> acc = mission_accumulator<GainJet>(plant, m.scenario, false);
+    QuadState<GainJet> x;
+    const RunStatus st =
+        with_quadrotor_law<GainJet>(m.controller, m.vehicle, m.scenario.reference,
+                                    std::span<const GainJet>(gj), [&](auto& law) {
+                                      return fly(plant, law, m.scenario, m.simulation, acc, x,
+                                                 [](double, const auto&, const auto&, double) {});
+                                    });
+    benchmark::DoNotOptimize(acc.terms().position_itae.v);
+    steps += st.steps;
   }
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["gains"] = static_cast<double>(g.size());
 }
-BENCHMARK(PidGradient_aerodrome)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gradient, Pid_aerodrome, ControllerKind::kPid, "aerodrome")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gradient, Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gradient, Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw")
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <unsupported/Eigen/MatrixFunctions>
+
 #include "quadtune/control/backstepping.hpp"
 #include "quadtune/linear/loop_analysis.hpp"
 #include "quadtune/linear/sampled_closed_loop.hpp"
@@ -195,27 +197,12 @@ TEST_CASE("The linear closed loop follows the nonlinear one after a small pertur
   CHECK(worst < 0.03 * peak);
 }
 
-namespace {
-// The PID with its integrators exposed as loop states, so that the sampled-data path can
-// linearize it too: an independent check of the continuous Jet model.
-struct SampledPid : CascadePid {
-  using CascadePid::CascadePid;
-  std::vector<double> loop_state() const {
-    const auto a = integrals();
-    return {a.begin(), a.end()};
-  }
-  void set_loop_state(const std::vector<double>& v) {
-    set_integrals({v[0], v[1], v[2], v[3], v[4], v[5]});
-  }
-};
-}  // namespace
-
 TEST_CASE("Sampled-data and continuous PID models agree, up to the zero-order hold",
           "[linear][sampled]") {
   const QuadrotorPlant plant = QuadrotorPlant::nominal(kV);
   const NamedGains g = CascadePid::default_gains();
   QuadReference ref;
-  SampledPid pid(kV, ref, g);
+  CascadePid pid(kV, ref, g);  // its integrators are its loop states (loop_state())
   const double T = 1e-3;
   const HoverTrim trim = hover_trim(kV, kV.mass);
   pid.reset(0.0, trim.state);
@@ -279,4 +266,79 @@ TEST_CASE("The sampled backstepping model follows the nonlinear simulation", "[l
   }
   INFO("worst difference " << worst << " against a peak of " << peak);
   CHECK(worst < 0.02 * peak);  // second-order terms only: the map is the simulation's own step
+}
+
+// Issue 11: every law is linearized the same way — continuous-time Jet Jacobians of plant + law
+// with the law's loop states — and the sampled-data (ZOH) model is an option for every law.
+// The hold delays by T/2: each phase margin of the sampled model is lower than the continuous
+// one by ω_c T/2 at the gain crossover ω_c (plus second-order terms: 0.5° allowed).
+TEST_CASE(
+    "Backstepping and adaptive backstepping: continuous and sampled margins differ by the hold",
+    "[linear][sampled]") {
+  for (ControllerKind kind : {ControllerKind::kBackstepping, ControllerKind::kAdaptive}) {
+    Mission m;
+    m.controller.kind = kind;
+    const QuadrotorPlant plant = QuadrotorPlant::nominal(kV);
+    const NamedGains g = mission_gains(m);
+    const LoopAnalysis c = analyze_mission(m, plant, g, HoverPoint{});
+    AnalysisOptions so;
+    so.sampled_data = true;
+    const LoopAnalysis d = analyze_mission(m, plant, g, HoverPoint{}, so);
+    const double T = m.simulation.dt_s * m.simulation.controller_period_steps;
+    CHECK(c.closed_loop.sys.sample_time_s == 0.0);
+    CHECK(d.closed_loop.sys.sample_time_s == T);
+    CHECK(c.closed_loop.equilibrium_residual < 1e-8);
+    CHECK(c.stable);
+    CHECK(d.stable);
+    // Plant states plus the law's continuous loop states (filters; and compensators).
+    CHECK(c.closed_loop.sys.states() == (kind == ControllerKind::kBackstepping ? 20 : 28));
+    for (size_t k = 0; k < c.loops.size(); ++k) {
+      const LoopMargins& mc = c.loops[k].margins;
+      const LoopMargins& md = d.loops[k].margins;
+      REQUIRE(std::isfinite(mc.phase_margin_deg));
+      const double lag_deg = mc.gain_crossover_rad_s * T / 2.0 * 180.0 / std::numbers::pi;
+      INFO(law_name(kind, ScenarioKind::kQuadrotor)
+           << " " << loop_name(c.loops[k].point) << ": continuous PM " << mc.phase_margin_deg
+           << "° at " << mc.gain_crossover_rad_s << " rad/s, sampled " << md.phase_margin_deg
+           << "°, hold lag " << lag_deg << "°");
+      CHECK(md.gain_crossover_rad_s == Approx(mc.gain_crossover_rad_s).epsilon(2e-2));
+      CHECK(std::abs(mc.phase_margin_deg - md.phase_margin_deg) <= lag_deg + 0.5);
+      CHECK(mc.phase_margin_deg >= md.phase_margin_deg - 0.5);  // the hold only costs phase
+    }
+  }
+}
+
+// The continuous backstepping model against the nonlinear simulation: a small roll and climb
+// perturbation decays as ẋ = A x predicts (first order), the law running every 1 ms.
+TEST_CASE("The continuous backstepping model follows the nonlinear simulation", "[linear]") {
+  Mission m;
+  m.controller.kind = ControllerKind::kBackstepping;
+  const QuadrotorPlant plant = QuadrotorPlant::nominal(kV);
+  const NamedGains g = mission_gains(m);
+  const ClosedLoopModel cl = continuous_closed_loop(m.controller, kV, plant, g, HoverPoint{}, {});
+  REQUIRE(cl.sys.states() == 20);
+  QuadReference ref;
+  Backstepping c(kV, ref, g);
+  const double T = 1e-3;
+  QuadState<double> x = cl.trim.state;
+  c.reset(0.0, x);
+  x[idx::phi] += 0.02;
+  x[idx::vz] += 0.1;
+  Eigen::VectorXd dX = Eigen::VectorXd::Zero(20);
+  dX[idx::phi] = 0.02;
+  dX[idx::vz] = 0.1;
+  // ẋ = A x by the exact matrix exponential over each ms.
+  const Eigen::MatrixXd Phi = (cl.sys.A * T).exp();
+  double worst = 0.0, peak = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    const QuadInput<double> u = c.update(k * T, x, T);
+    x = rk4_step(plant, k * T, x, u, T);
+    dX = Phi * dX;
+    for (int i : {idx::phi, idx::p, idx::z, idx::vz, idx::y}) {
+      worst = std::max(worst, std::abs(x[i] - cl.trim.state[i] - dX[i]));
+      peak = std::max(peak, std::abs(dX[i]));
+    }
+  }
+  INFO("worst difference " << worst << " against a peak of " << peak);
+  CHECK(worst < 0.03 * peak);  // second-order terms and the 1 ms hold
 }

@@ -95,31 +95,33 @@ TEST_CASE("quadtune-linearize refuses bad input with exit 2", "[cli][linear]") {
   }
 }
 
-TEST_CASE("quadtune-linearize covers backstepping and adaptive backstepping (sampled data)",
+TEST_CASE("quadtune-linearize covers backstepping and adaptive backstepping, continuous or sampled",
           "[cli][linear][sampled]") {
   const fs::path dir = scratch_dir("linearize-backstepping");
-  for (const char* controller : {"backstepping", "adaptive"}) {
-    const CommandResult r =
-        run_command(kLinearize, std::string("--controller ") + controller + " --out l.json", dir);
-    INFO(controller << ": " << r.err);
-    REQUIRE(r.exit_code == 0);
-    const auto j = nlohmann::json::parse(read_text(dir / "l.json"));
-    CHECK(j["controller"] == controller);
-    CHECK(j["closed_loop"]["sample_time_s"] == 0.001);
-    CHECK(j["closed_loop"]["stable"] == true);  // the SPEC §4.2 defaults are stable at hover
-    REQUIRE(j["loops"].size() == 6);
-    for (const auto& loop : j["loops"]) {
-      quadtune::StateSpace L;
-      L.A = matrix(loop["loop_transfer"]["A"]);
-      L.B = matrix(loop["loop_transfer"]["B"]);
-      L.C = matrix(loop["loop_transfer"]["C"]);
-      L.D = matrix(loop["loop_transfer"]["D"]);
-      L.sample_time_s = loop["loop_transfer"]["sample_time_s"];
-      CHECK(L.sample_time_s == 0.001);
-      const quadtune::LoopMargins m = quadtune::loop_margins(L);
-      CHECK(loop["phase_margin_deg"].get<double>() == Approx(m.phase_margin_deg).epsilon(1e-9));
-      CHECK(loop["closed_loop_stable"] == true);
-      CHECK(m.phase_margin_deg > 30.0);
+  for (const char* controller : {"backstepping", "adaptive"})
+    for (const double T : {0.0, 0.001}) {  // continuous by default; --sampled: over the 1 ms period
+      const std::string args = std::string("--controller ") + controller +
+                               (T > 0.0 ? " --sampled" : "") + " --out l.json";
+      const CommandResult r = run_command(kLinearize, args, dir);
+      INFO(args << ": " << r.err);
+      REQUIRE(r.exit_code == 0);
+      const auto j = nlohmann::json::parse(read_text(dir / "l.json"));
+      CHECK(j["controller"] == controller);
+      CHECK(j["closed_loop"]["sample_time_s"] == T);
+      CHECK(j["closed_loop"]["stable"] == true);  // the SPEC §4.2 defaults are stable at hover
+      REQUIRE(j["loops"].size() == 6);
+      for (const auto& loop : j["loops"]) {
+        quadtune::StateSpace L;
+        L.A = matrix(loop["loop_transfer"]["A"]);
+        L.B = matrix(loop["loop_transfer"]["B"]);
+        L.C = matrix(loop["loop_transfer"]["C"]);
+        L.D = matrix(loop["loop_transfer"]["D"]);
+        L.sample_time_s = loop["loop_transfer"]["sample_time_s"];
+        CHECK(L.sample_time_s == T);
+        const quadtune::LoopMargins m = quadtune::loop_margins(L);
+        CHECK(loop["phase_margin_deg"].get<double>() == Approx(m.phase_margin_deg).epsilon(1e-9));
+        CHECK(loop["closed_loop_stable"] == true);
+        CHECK(m.phase_margin_deg > 30.0);
+      }
     }
-  }
 }

@@ -65,7 +65,6 @@ TEST_CASE("Every law in the registry has named, bounded default gains", "[regist
   CHECK(CascadePid::kGains == 18);
   CHECK(Backstepping::kGains == 12);
   CHECK(AdaptiveBackstepping::kGains ==
-        static_cast<int>(law_of(ControllerKind::kAdaptive, ScenarioKind::kQuadrotor)
-                             .default_gains()
-                             .size()));
+        static_cast<int>(
+            law_of(ControllerKind::kAdaptive, ScenarioKind::kQuadrotor).default_gains().size()));
 }

@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
                  "linearize the plant of this scenario (its perturbation; default: nominal)");
   app.add_option("--hover", hover, "hover point x,y,z [m],psi [rad] (default 0,0,0,0)");
   app.add_option("--out", out_path, "write the report here (default: stdout)");
+  bool sampled = false;
+  app.add_flag("--sampled", sampled,
+               "sampled-data (ZOH) model over the controller period instead of the "
+               "continuous-time one: L(z) at z = e^{jwT}, margins lower by about wT/2");
   app.add_option("--threads", threads, "accepted for symmetry with the other tools");
   app.add_option("--seed", seed, "accepted for symmetry with the other tools");
   app.footer("Exit codes: 0 ok, 1 internal error, 2 bad input (nothing written).");
@@ -63,7 +67,9 @@ int main(int argc, char** argv) {
     if (m.controller.drive.ideal_rotors)
       throw InputError(
           "controller.ideal_rotors: the closed loop is linearized with rotor dynamics");
-    const LoopAnalysis a = analyze_mission(m, plant, gains, at);
+    AnalysisOptions ao;
+    ao.sampled_data = sampled;
+    const LoopAnalysis a = analyze_mission(m, plant, gains, at, ao);
     const std::string report = linearize_report(m, gains, at, a).dump(2) + "\n";
     AtomicOutputs outputs;
     if (!out_path.empty()) outputs.add(out_path, report);

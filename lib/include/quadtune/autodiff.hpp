@@ -14,8 +14,10 @@ using LinearizationJet = ceres::Jet<double, kStateSize + kInputSize>;
 // backstepping's 16): gradients of a mission cost.
 using GainJet = ceres::Jet<double, 18>;
 
-// Derivatives with respect to the closed loop of plant and PID: 16 states, 6 integrators and up
-// to 4 signals injected where loops are broken (linear/closed_loop_model.hpp).
-using ClosedLoopJet = ceres::Jet<double, 26>;
+// Derivatives with respect to the closed loop of plant and law: 16 states, the law's
+// continuous-time loop states (PID 6 integrators, backstepping 4 filter states, adaptive
+// backstepping 12 filter and compensator states) and up to 4 signals injected where loops are
+// broken (linear/closed_loop_model.hpp).
+using ClosedLoopJet = ceres::Jet<double, 32>;
 
 }  // namespace quadtune

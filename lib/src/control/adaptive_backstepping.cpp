@@ -117,9 +117,8 @@ void AdaptiveBacksteppingT<T>::reset(double t0, const QuadState<T>&) {
 template <typename T>
 T AdaptiveBacksteppingT<T>::attitude_channel(const Channel& ch, const T& c_e, const T& c_z,
                                              const T& gamma, const T& e, const T& e_rate,
-                                             const SignalSampleT<T>& ref,
-                                             const std::array<T, 3>& W, const T& xi2, double dt,
-                                             Channel& step) const {
+                                             const SignalSampleT<T>& ref, const std::array<T, 3>& W,
+                                             const T& xi2, double dt, Channel& step) const {
   const T z1 = e;                                 // angle error
   const T z2 = e_rate + c_e * z1;                 // x2 + c1 z1 − φ̇d
   const T Y = ref.accel - c_e * (z2 - c_e * z1);  // φ̈d − c1 (z2 − c1 z1)
@@ -162,26 +161,30 @@ QuadInput<T> AdaptiveBacksteppingT<T>::update(double t, const QuadState<T>& s, d
   const T Yz = r.z.accel + kGravity - c_[10] * (z12 - c_[10] * z11);
   u.U1 = (-lambda11_ * X[11] - c_[11] * z12 - z11 + mass_ * Yz) / tilt;
   // x and y: non-adaptive backstepping, with the estimated mass.
-  const AttitudeSetpointT<T> sp = position_.update(X, r, ref_.attitude_mode, model_, mass_, u.U1,
-                                                   dt, [this](T& ux, T& uy) {
-                                                     ux = this->pass(LoopPoint::kUx, ux);
-                                                     uy = this->pass(LoopPoint::kUy, uy);
-                                                   });
+  const AttitudeSetpointT<T> sp =
+      position_.update(X, r, ref_.attitude_mode, model_, mass_, u.U1, dt, [this](T& ux, T& uy) {
+        ux = this->pass(LoopPoint::kUx, ux);
+        uy = this->pass(LoopPoint::kUy, uy);
+      });
   const SignalSampleT<T>& phi_ref = sp.phi;
   const SignalSampleT<T>& theta_ref = sp.theta;
   const SignalSampleT<T> psi_ref = sample_as<T>(r.psi);
   this->phi_d_ = phi_ref.value;
   this->theta_d_ = theta_ref.value;
   Channel roll_step{}, pitch_step{}, yaw_step{};
-  u.U2 = attitude_channel(
-      roll_, c_[0], c_[1], gamma_[0], X[0] - phi_ref.value, X[1] - phi_ref.rate, phi_ref,
-      {X[3] * X[5], X[1] * abs_value(X[1]), omega_bar * X[3]}, comp_[0].xi2, dt, roll_step);
+  u.U2 = attitude_channel(roll_, c_[0], c_[1], gamma_[0], X[0] - phi_ref.value, X[1] - phi_ref.rate,
+                          phi_ref, {X[3] * X[5], X[1] * abs_value(X[1]), omega_bar * X[3]},
+                          comp_[0].xi2, dt, roll_step);
   u.U3 = attitude_channel(
       pitch_, c_[2], c_[3], gamma_[1], X[2] - theta_ref.value, X[3] - theta_ref.rate, theta_ref,
       {X[1] * X[5], X[3] * abs_value(X[3]), omega_bar * X[1]}, comp_[1].xi2, dt, pitch_step);
   u.U4 = attitude_channel(yaw_, c_[4], c_[5], gamma_[2], wrap_angle(X[4] - r.psi.value),
                           X[5] - r.psi.rate, psi_ref, {X[1] * X[3], X[5] * abs_value(X[5]), T(0.0)},
                           comp_[2].xi2, dt, yaw_step);
+  if (dt == 0.0) {  // the continuous-time model's δ (linearization only: sims have dt > 0)
+    const VirtualInputs<T> got = this->drive_.delivered(s);
+    delta_now_ = {tilt * (got.U1 - u.U1), got.U2 - u.U2, got.U3 - u.U3, got.U4 - u.U4};
+  }
   last_law_ = u;
   have_last_ = true;
   u.U1 = this->pass(LoopPoint::kU1, u.U1);
@@ -215,11 +218,11 @@ std::array<double, AdaptiveBacksteppingT<T>::kEstimates> AdaptiveBacksteppingT<T
   const double d = nominal_.arm_length;
   auto v = [](const T& x) { return value_of(x); };
   // h = I/d, λ = a/b: undo the scaling to physical units.
-  return {v(roll_.h) * d,          v(roll_.lambda[0]) * d,  -v(roll_.lambda[1]) * d,
-          -v(roll_.lambda[2]) * d, v(pitch_.h) * d,         v(pitch_.lambda[0]) * d,
-          -v(pitch_.lambda[1]) * d, v(pitch_.lambda[2]) * d, v(yaw_.h),
-          v(yaw_.lambda[0]),       -v(yaw_.lambda[1]),      -v(lambda11_),
-          v(mass_)};
+  return {
+      v(roll_.h) * d,  v(roll_.lambda[0]) * d,  -v(roll_.lambda[1]) * d,  -v(roll_.lambda[2]) * d,
+      v(pitch_.h) * d, v(pitch_.lambda[0]) * d, -v(pitch_.lambda[1]) * d, v(pitch_.lambda[2]) * d,
+      v(yaw_.h),       v(yaw_.lambda[0]),       -v(yaw_.lambda[1]),       -v(lambda11_),
+      v(mass_)};
 }
 
 template <typename T>
@@ -259,6 +262,19 @@ void AdaptiveBacksteppingT<T>::set_loop_state(const std::vector<T>& v) {
   last_law_.U3 = v[14];
   last_law_.U4 = v[15];
   have_last_ = true;
+}
+
+template <typename T>
+std::vector<T> AdaptiveBacksteppingT<T>::loop_state_rate() const {
+  std::vector<T> v;
+  for (const T& f : position_.filter_rate()) v.push_back(f);
+  // ξ̇ of roll, pitch, yaw and altitude, driven by the same-instant δ (see update()).
+  const std::array<std::array<T, 2>, 4> d = {comp_[0].rate(c_[0], c_[1], roll_.h, delta_now_[1]),
+                                             comp_[1].rate(c_[2], c_[3], pitch_.h, delta_now_[2]),
+                                             comp_[2].rate(c_[4], c_[5], yaw_.h, delta_now_[3]),
+                                             comp_[3].rate(c_[10], c_[11], mass_, delta_now_[0])};
+  for (const auto& r : d) v.push_back(r[0]), v.push_back(r[1]);
+  return v;
 }
 
 template class AdaptiveBacksteppingT<double>;

@@ -163,12 +163,11 @@ QuadInput<T> BacksteppingT<T>::update(double t, const QuadState<T>& s, double dt
   const T omega_bar = rotor_speed_sum(s);
   // Thrust first: it sets ux = m ẍcmd / U1 and does not depend on the attitude set-points.
   const T thrust = altitude_thrust(X, sample_as<T>(r.z));
-  const AttitudeSetpointT<T> sp =
-      position_.update(X, r, ref_.attitude_mode, model_, T(model_.mass), thrust, dt,
-                       [this](T& ux, T& uy) {
-                         ux = this->pass(LoopPoint::kUx, ux);
-                         uy = this->pass(LoopPoint::kUy, uy);
-                       });
+  const AttitudeSetpointT<T> sp = position_.update(X, r, ref_.attitude_mode, model_, T(model_.mass),
+                                                   thrust, dt, [this](T& ux, T& uy) {
+                                                     ux = this->pass(LoopPoint::kUx, ux);
+                                                     uy = this->pass(LoopPoint::kUy, uy);
+                                                   });
   this->phi_d_ = sp.phi.value;
   this->theta_d_ = sp.theta.value;
   VirtualInputs<T>& u = this->u_;

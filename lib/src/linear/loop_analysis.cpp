@@ -1,45 +1,61 @@
 #include "quadtune/linear/loop_analysis.hpp"
 
-#include <cassert>
-
 #include <algorithm>
 
 #include "quadtune/linear/sampled_closed_loop.hpp"
 
 namespace quadtune {
 
-LoopAnalysis analyze_pid(const VehicleParams& nominal, const QuadrotorPlant& plant,
-                         const NamedGains& gains, const CascadePidOptions& options,
-                         const HoverPoint& at, const AnalysisOptions& o) {
+namespace {
+
+// Eigenvalues sorted by real part (descending), then imaginary part.
+void sort_eigenvalues(std::vector<std::complex<double>>& ev) {
+  std::sort(ev.begin(), ev.end(), [](std::complex<double> p, std::complex<double> q) {
+    return p.real() != q.real() ? p.real() > q.real() : p.imag() > q.imag();
+  });
+}
+
+LoopAnalysis analyze_continuous(const ControllerConfig& c, const VehicleParams& nominal,
+                                const QuadrotorPlant& plant, const NamedGains& gains,
+                                const HoverPoint& at, const AnalysisOptions& o) {
   LoopAnalysis a;
   if (o.open_loop_models) {
     a.open_loop = open_loop_model(plant, at, false);
     a.open_loop_ideal = open_loop_model(plant, at, true);
   }
-  a.closed_loop = pid_closed_loop(nominal, plant, gains, options, at, {});
+  a.closed_loop = continuous_closed_loop(c, nominal, plant, gains, at, {});
   const Eigen::VectorXcd ev =
       Eigen::EigenSolver<Eigen::MatrixXd>(a.closed_loop.sys.A, false).eigenvalues();
   a.eigenvalues.assign(ev.data(), ev.data() + ev.size());
-  std::sort(a.eigenvalues.begin(), a.eigenvalues.end(),
-            [](std::complex<double> p, std::complex<double> q) {
-              return p.real() != q.real() ? p.real() > q.real() : p.imag() > q.imag();
-            });
+  sort_eigenvalues(a.eigenvalues);
   a.stable = std::all_of(a.eigenvalues.begin(), a.eigenvalues.end(),
                          [](std::complex<double> l) { return l.real() < 0.0; });
   for (LoopPoint p : kAllLoopPoints) {
     BrokenLoop b;
     b.point = p;
-    b.loop_transfer = loop_transfer(pid_closed_loop(nominal, plant, gains, options, at, {p}));
+    b.loop_transfer = loop_transfer(continuous_closed_loop(c, nominal, plant, gains, at, {p}));
     b.margins = loop_margins(b.loop_transfer, o.margins);
     a.loops.push_back(std::move(b));
   }
   if (o.multiloop) {
     const ClosedLoopModel all =
-        pid_closed_loop(nominal, plant, gains, options, at,
-                        {LoopPoint::kU1, LoopPoint::kU2, LoopPoint::kU3, LoopPoint::kU4});
+        continuous_closed_loop(c, nominal, plant, gains, at,
+                               {LoopPoint::kU1, LoopPoint::kU2, LoopPoint::kU3, LoopPoint::kU4});
     a.multiloop = multiloop_disk_margin(loop_transfer(all), o.margins);
   }
   return a;
+}
+
+}  // namespace
+
+LoopAnalysis analyze_pid(const VehicleParams& nominal, const QuadrotorPlant& plant,
+                         const NamedGains& gains, const CascadePidOptions& options,
+                         const HoverPoint& at, const AnalysisOptions& o) {
+  ControllerConfig c;
+  c.kind = ControllerKind::kPid;
+  c.pid = options;
+  c.drive = options.drive;
+  return analyze_continuous(c, nominal, plant, gains, at, o);
 }
 
 namespace {
@@ -61,10 +77,7 @@ LoopAnalysis analyze_sampled(const QuadrotorPlant& plant, const Controller& c0,
     a.stable = a.stable && std::abs(ev[i]) < 1.0;
     a.eigenvalues.push_back(std::log(ev[i]) / T);  // continuous equivalent
   }
-  std::sort(a.eigenvalues.begin(), a.eigenvalues.end(),
-            [](std::complex<double> p, std::complex<double> q) {
-              return p.real() != q.real() ? p.real() > q.real() : p.imag() > q.imag();
-            });
+  sort_eigenvalues(a.eigenvalues);
   for (LoopPoint p : kAllLoopPoints) {
     BrokenLoop b;
     b.point = p;
@@ -88,21 +101,14 @@ LoopAnalysis analyze_mission(const Mission& m, const QuadrotorPlant& plant, cons
   const QuadReference ref = hover_reference(at);
   const double T = m.simulation.dt_s * m.simulation.controller_period_steps;
   const LawEntry& law = law_of(m.controller.kind, ScenarioKind::kQuadrotor);
-  if (law.linearization == Linearization::kContinuousJet) {
-    return analyze_pid(m.vehicle, plant, gains, pid_options(m.controller), at, o);
-  }
   NamedGains frozen = gains;  // estimates frozen at their values: no adaptation
   for (std::string_view g : law.adaptation_gains) frozen.set(g, 0.0);
+  if (!o.sampled_data && law.linearization == Linearization::kContinuousJet)
+    return analyze_continuous(m.controller, m.vehicle, plant, frozen, at, o);
   return with_quadrotor_law(m.controller, m.vehicle, ref, frozen, [&](auto& c) -> LoopAnalysis {
-    // The sampled-data path needs the law's loop states (command filters, compensators).
-    if constexpr (requires { c.loop_state(); }) {
-      c.reset(0.0, trim.state);
-      c.update(0.0, trim.state, T);
-      return analyze_sampled(plant, c, trim, T, at, o);
-    } else {
-      assert(false && "a law without loop states is linearized by Jet (kContinuousJet)");
-      return {};
-    }
+    c.reset(0.0, trim.state);
+    c.update(0.0, trim.state, T);
+    return analyze_sampled(plant, c, trim, T, at, o);
   });
 }
 

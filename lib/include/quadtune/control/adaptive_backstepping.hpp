@@ -50,8 +50,18 @@ class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
 
   // The states of the loop for linearization: the φd, θd command filters, the compensators ξ
   // and the law's previous output (the estimates are parameters there, frozen with γ = 0).
+  // The first 12 are the continuous-time model's states: there the compensators are driven by
+  // δ = delivered − asked at the same instant, and the previous output is a sampled-data state
+  // only. loop_state_rate(): their derivatives at the last update.
+  static constexpr int kContinuousStates = 12;
   std::vector<T> loop_state() const;
   void set_loop_state(const std::vector<T>& v);
+  std::vector<T> loop_state_rate() const;
+  static std::vector<std::string> loop_state_names() {
+    return {"phi_d",     "phi_d_rate", "theta_d", "theta_d_rate", "xi1_roll", "xi2_roll",
+            "xi1_pitch", "xi2_pitch",  "xi1_yaw", "xi2_yaw",      "xi1_z",    "xi2_z",
+            "U1_prev",   "U2_prev",    "U3_prev", "U4_prev"};
+  }
 
   // Estimates in physical units: Ix, Iy−Iz, Kfax, Jr (roll), Iy, Iz−Ix, Kfay, Jr (pitch), Iz,
   // Ix−Iy, Kfaz, Kfdz, mass.
@@ -69,10 +79,13 @@ class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
   // The compensating signals ξ1, ξ2 of one channel: ξ̇1 = −c1 ξ1 + ξ2, h ξ̇2 = −ξ1 − c2 ξ2 + δ.
   struct Compensator {
     T xi1 = T(0.0), xi2 = T(0.0);
+    std::array<T, 2> rate(const T& c1, const T& c2, const T& h, const T& delta) const {
+      return {-c1 * xi1 + xi2, (-xi1 - c2 * xi2 + delta) / h};
+    }
     void step(const T& c1, const T& c2, const T& h, const T& delta, double dt) {
-      const T d1 = -c1 * xi1 + xi2, d2 = (-xi1 - c2 * xi2 + delta) / h;
-      xi1 += dt * d1;
-      xi2 += dt * d2;
+      const std::array<T, 2> d = rate(c1, c2, h, delta);
+      xi1 += dt * d[0];
+      xi2 += dt * d[1];
     }
   };
   // Control of one attitude channel; its adaptation step goes to `step` (applied later).
@@ -94,6 +107,7 @@ class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
   std::array<Compensator, 4> comp_{};    // roll, pitch, yaw, altitude
   VirtualInputs<T> last_law_{};          // what the law asked for at the previous tick
   bool have_last_ = false;
+  std::array<T, 4> delta_now_{};  // δ of U1 (tilt-scaled), U2, U3, U4 at the last update
   std::array<double, 15> lower_{}, upper_{};  // projection boxes of the raw estimates
 };
 using AdaptiveBackstepping = AdaptiveBacksteppingT<double>;

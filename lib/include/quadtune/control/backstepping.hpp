@@ -17,6 +17,7 @@
 #pragma once
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "quadtune/control/named_gains.hpp"
@@ -72,15 +73,18 @@ class BacksteppingT : public QuadrotorControllerBaseT<T> {
   // The states of the loop for linearization: the command filters of φd and θd (the reference
   // pre-filters are driven by the reference alone), and their continuous-time derivative at
   // the last update.
+  static constexpr int kContinuousStates = 4;
   std::vector<T> loop_state() const;
   void set_loop_state(const std::vector<T>& v);
   std::vector<T> loop_state_rate() const;
+  static std::vector<std::string> loop_state_names() {
+    return {"phi_d", "phi_d_rate", "theta_d", "theta_d_rate"};
+  }
 
   // The attitude and altitude laws (3.27–3.30c) on the synthesis state, given smooth attitude
   // and altitude references. U1 uses the believed mass; Ω̄ is the measured rotor-speed sum.
   VirtualInputs<T> attitude_altitude_law(const SynthesisStateT<T>& X, const T& omega_bar,
-                                         const SignalSampleT<T>& phi,
-                                         const SignalSampleT<T>& theta,
+                                         const SignalSampleT<T>& phi, const SignalSampleT<T>& theta,
                                          const SignalSampleT<T>& psi,
                                          const SignalSampleT<T>& z) const;
   // Collective thrust U1 [N] of the altitude law for the shaped altitude reference.
@@ -104,8 +108,7 @@ class BacksteppingT : public QuadrotorControllerBaseT<T> {
     T e, z, ka, kb;  // tracking error, second error variable and the channel's gains
   };
   std::array<ErrorPair, 4> error_pairs(const SynthesisStateT<T>& X, const SignalSampleT<T>& phi,
-                                       const SignalSampleT<T>& theta,
-                                       const SignalSampleT<T>& psi,
+                                       const SignalSampleT<T>& theta, const SignalSampleT<T>& psi,
                                        const SignalSampleT<T>& z) const;
 
   SynthesisModel model_;

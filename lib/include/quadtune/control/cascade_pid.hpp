@@ -12,6 +12,8 @@
 #pragma once
 
 #include <array>
+#include <string>
+#include <vector>
 
 #include "quadtune/control/named_gains.hpp"
 #include "quadtune/control/pid_axis.hpp"
@@ -59,6 +61,25 @@ class CascadePidT : public QuadrotorControllerBaseT<T> {
   std::array<T, kIntegrators> integrals() const;
   void set_integrals(const std::array<T, kIntegrators>& v);
   std::array<T, kIntegrators> integrated_errors() const;
+
+  // The loop-state interface every law shares (linear/closed_loop_model.hpp): its states (here
+  // the integrators), their continuous-time derivative at the last update, their names; the
+  // first kContinuousStates of them are states of the continuous-time model.
+  static constexpr int kContinuousStates = kIntegrators;
+  std::vector<T> loop_state() const {
+    const auto a = integrals();
+    return {a.begin(), a.end()};
+  }
+  void set_loop_state(const std::vector<T>& v) {
+    set_integrals({v[0], v[1], v[2], v[3], v[4], v[5]});
+  }
+  std::vector<T> loop_state_rate() const {
+    const auto a = integrated_errors();
+    return {a.begin(), a.end()};
+  }
+  static std::vector<std::string> loop_state_names() {
+    return {"int_x", "int_y", "int_z", "int_roll", "int_pitch", "int_yaw"};
+  }
 
  private:
   VehicleParams v_;

@@ -19,8 +19,8 @@
 #include <span>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "quadtune/control/adaptive_backstepping.hpp"
@@ -113,8 +113,7 @@ decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams
 // them), as T — with T = ceres::Jet they carry the derivative directions of a gradient.
 template <typename T, typename F>
 decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams& nominal,
-                                  const QuadReference& reference, std::span<const T> gains,
-                                  F&& f) {
+                                  const QuadReference& reference, std::span<const T> gains, F&& f) {
   auto first = [&]<size_t N>(std::integral_constant<size_t, N>) {
     if (gains.size() != N) throw std::invalid_argument("with_quadrotor_law: wrong gain count");
     std::array<T, N> a;
@@ -122,17 +121,20 @@ decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams
     return a;
   };
   if (c.kind == ControllerKind::kPid) {
-    CascadePidT<T> law(nominal, reference, first(std::integral_constant<size_t, CascadePidT<T>::kGains>{}),
+    CascadePidT<T> law(nominal, reference,
+                       first(std::integral_constant<size_t, CascadePidT<T>::kGains>{}),
                        pid_options(c));
     return f(law);
   }
   if (c.kind == ControllerKind::kBackstepping) {
-    BacksteppingT<T> law(nominal, reference, first(std::integral_constant<size_t, BacksteppingT<T>::kGains>{}),
+    BacksteppingT<T> law(nominal, reference,
+                         first(std::integral_constant<size_t, BacksteppingT<T>::kGains>{}),
                          backstepping_options(c));
     return f(law);
   }
-  AdaptiveBacksteppingT<T> law(nominal, reference, first(std::integral_constant<size_t, AdaptiveBacksteppingT<T>::kGains>{}),
-                               backstepping_options(c));
+  AdaptiveBacksteppingT<T> law(
+      nominal, reference, first(std::integral_constant<size_t, AdaptiveBacksteppingT<T>::kGains>{}),
+      backstepping_options(c));
   return f(law);
 }
 

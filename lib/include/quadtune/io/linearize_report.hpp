@@ -13,8 +13,8 @@
 //               "crossings": {"gain_margins_db", "phase_margins_deg", "delay_margins_s"}
 //                 (each [[frequency_rad_s, value], ...]),
 //               "loop_transfer": {"A", "B", "C", "D", "sample_time_s"}}],
-// Backstepping and adaptive backstepping are sampled-data models (sample_time_s = controller
-// period): their L is L(z), evaluated at z = e^{jωT}.
+// Every law is continuous-time by default (sample_time_s = 0); with quadtune-linearize --sampled
+// the models are sampled-data (sample_time_s = controller period): L is L(z), at z = e^{jωT}.
 //    "multiloop_disk_margin": {"break_at", "alpha_lower_bound", "gain_range", "phase_deg",
 //                              "frequency_rad_s"}}
 // Matrices are arrays of rows. An infinite margin is null with a "<key>_infinite": true

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/control/registry.hpp"
 #include "quadtune/linear/hover_model.hpp"
 
 namespace quadtune {
@@ -34,7 +35,16 @@ std::string_view break_point_name(LoopPoint p);  // "U1" … "U4", "ux", "uy"
 inline constexpr LoopPoint kAllLoopPoints[kLoopPoints] = {
     LoopPoint::kU1, LoopPoint::kU2, LoopPoint::kU3, LoopPoint::kU4, LoopPoint::kUx, LoopPoint::kUy};
 
-// `nominal` is the controller's model, `plant` the flown one.
+// The continuous-time closed loop of any quadrotor law (the registry builds it in
+// ClosedLoopJet): plant states, then the law's continuous loop states (its loop_state_names()),
+// exact Jacobians. `nominal` is the controller's model, `plant` the flown one; `gains` all of
+// the law's, in its default_gains() order.
+ClosedLoopModel continuous_closed_loop(const ControllerConfig& controller,
+                                       const VehicleParams& nominal, const QuadrotorPlant& plant,
+                                       const NamedGains& gains, const HoverPoint& at,
+                                       const std::vector<LoopPoint>& open);
+
+// The same for the cascade PID with these options.
 ClosedLoopModel pid_closed_loop(const VehicleParams& nominal, const QuadrotorPlant& plant,
                                 const NamedGains& gains, const CascadePidOptions& options,
                                 const HoverPoint& at, const std::vector<LoopPoint>& open);

@@ -37,16 +37,20 @@ struct AnalysisOptions {
   MarginOptions margins;
   bool open_loop_models = true;  // the tuner skips them
   bool multiloop = true;
+  // The sampled-data (ZOH) model over the controller period T instead of the continuous-time
+  // one: margins at z = e^{jωT}, lower than the continuous ones by about the hold's lag ωT/2.
+  bool sampled_data = false;
 };
 
 LoopAnalysis analyze_pid(const VehicleParams& nominal, const QuadrotorPlant& plant,
                          const NamedGains& gains, const CascadePidOptions& options,
                          const HoverPoint& at, const AnalysisOptions& o = {});
 
-// The same for any controller of a mission: the PID by exact continuous-time Jacobians
-// (analyze_pid); backstepping and adaptive backstepping (estimates frozen: every gamma.* = 0) as
-// sampled-data systems over the controller period (sampled_closed_loop.hpp), whose eigenvalues
-// are reported as continuous equivalents ln(z)/T.
+// The same for any quadrotor law of a mission (adaptive estimates frozen: every gamma.* = 0):
+// by exact continuous-time Jet Jacobians of plant + law with the law's loop states
+// (continuous_closed_loop), or, with o.sampled_data, as a sampled-data system over the
+// controller period (sampled_closed_loop.hpp) whose eigenvalues are reported as continuous
+// equivalents ln(z)/T.
 LoopAnalysis analyze_mission(const Mission& m, const QuadrotorPlant& plant, const NamedGains& gains,
                              const HoverPoint& at, const AnalysisOptions& o = {});
 

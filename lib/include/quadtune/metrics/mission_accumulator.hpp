@@ -185,7 +185,7 @@ class MissionAccumulatorT {
   double min_cos_ = 1.0, max_tilt_bound_ = 0.0;
   T min_cos_tilt_ = T(1.0);
   T last_error_ = T(0.0);
-  QuadrotorMetrics m_;  // the spec-only parts
+  QuadrotorMetrics m_;                             // the spec-only parts
   std::array<std::vector<size_t>, 4> axis_steps_;  // per axis x y z ψ: indices into m_.steps
   std::array<size_t, 4> cursor_{0, 0, 0, 0};       // per axis: the step being measured
 };

@@ -1,6 +1,6 @@
 // Everything SPEC §6 measures on a quadrotor run, accumulated during the simulation without
-// allocation (mission_accumulator.hpp): error integrals per axis, Euclidean and yaw; step metrics of every step of a
-// piecewise reference; control effort; rotor saturation; peak tilt.
+// allocation (mission_accumulator.hpp): error integrals per axis, Euclidean and yaw; step metrics
+// of every step of a piecewise reference; control effort; rotor saturation; peak tilt.
 #pragma once
 
 #include <array>

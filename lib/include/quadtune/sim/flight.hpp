@@ -48,8 +48,7 @@ RunStatus fly(const QuadrotorPlant& plant, Law& law, const Scenario& scenario,
     sink(t, s, u, dt);
     if (std::abs(value_of(s[idx::phi])) >= max_att || std::abs(value_of(s[idx::theta])) >= max_att)
       return FailureKind::kAttitudeLimit;
-    if (acc.last_position_error_m() > opt.max_position_error_m)
-      return FailureKind::kPositionError;
+    if (acc.last_position_error_m() > opt.max_position_error_m) return FailureKind::kPositionError;
     return FailureKind::kNone;
   };
   return run_closed_loop(plant, law, x, scenario.duration_s, opt, observe);

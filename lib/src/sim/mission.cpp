@@ -34,19 +34,11 @@ QuadrotorRun run_mission(const Mission& m) {
 
 TrackingRun run_tracking_mission(const Mission& m) {
   assert(m.scenario.kind != ScenarioKind::kQuadrotor && "use run_mission");
-  const NamedGains gains = mission_gains(m);
-  const Scenario& s = m.scenario;
-  if (s.kind == ScenarioKind::kMrac) {
-    const FirstOrderPlant plant;  // ẏ = y + 3u (SPEC §4.4)
-    Mrac c(s.scalar_reference, gains);
-    return simulate_tracking(plant, c, s, 0.0, "y", m.simulation);
-  }
-  const RotorPlant plant{make_plant(m.vehicle, s).params.motor};
-  RotorAsmcOptions o;
-  o.nominal = m.vehicle.motor;
-  RotorAsmc c(s.scalar_reference, gains, o);
-  const double w0 = s.initial.rotor_speed_rad_s.value_or(s.scalar_reference.at(0.0).value);
-  return simulate_tracking(plant, c, s, w0, "w", m.simulation);
+  return with_tracking_law(m.scenario, m.vehicle, mission_gains(m),
+                           [&](const auto& plant, auto& law, double x0, const char* state_name) {
+                             return simulate_tracking(plant, law, m.scenario, x0, state_name,
+                                                      m.simulation);
+                           });
 }
 
 template QuadrotorRun simulate_quadrotor(const QuadrotorPlant&, CascadePid&, const Scenario&,

@@ -26,7 +26,10 @@
 #include "quadtune/control/adaptive_backstepping.hpp"
 #include "quadtune/control/backstepping.hpp"
 #include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/control/mrac.hpp"
 #include "quadtune/control/named_gains.hpp"
+#include "quadtune/control/rotor_asmc.hpp"
+#include "quadtune/model/scalar_plants.hpp"
 #include "quadtune/reference/scenario.hpp"
 
 namespace quadtune {
@@ -136,6 +139,25 @@ decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams
       nominal, reference, first(std::integral_constant<size_t, AdaptiveBacksteppingT<T>::kGains>{}),
       backstepping_options(c));
   return f(law);
+}
+
+// Builds the single-state example law of scenario s — MRAC on mrac-* (plant ẏ = y + 3u,
+// SPEC §4.4), adaptive sliding-mode rotor control on rotor-asmc (the scenario's motor) — and
+// returns f(plant, law, initial_state, state_name). The one place their classes are chosen.
+template <typename F>
+decltype(auto) with_tracking_law(const Scenario& s, const VehicleParams& vehicle,
+                                 const NamedGains& gains, F&& f) {
+  if (s.kind == ScenarioKind::kMrac) {
+    const FirstOrderPlant plant;
+    Mrac law(s.scalar_reference, gains);
+    return f(plant, law, 0.0, "y");
+  }
+  const RotorPlant plant{make_plant(vehicle, s).params.motor};
+  RotorAsmcOptions o;
+  o.nominal = vehicle.motor;
+  RotorAsmc law(s.scalar_reference, gains, o);
+  const double w0 = s.initial.rotor_speed_rad_s.value_or(s.scalar_reference.at(0.0).value);
+  return f(plant, law, w0, "w");
 }
 
 }  // namespace quadtune

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "quadtune/io/input_error.hpp"
+#include "quadtune/io/report_readers.hpp"
 #include "quadtune/linear/loop_response.hpp"
 #include "quadtune/linear/state_space.hpp"
 #include "svg_plot.hpp"
@@ -18,57 +19,6 @@ namespace {
 
 using json = nlohmann::ordered_json;
 constexpr double kPi = std::numbers::pi;
-
-// The value at a JSON pointer, or InputError naming file and path.
-const json& at(const json& j, const std::string& pointer, const std::string& file) {
-  try {
-    return j.at(json::json_pointer(pointer));
-  } catch (const json::exception&) {
-    throw InputError(file + ": " + pointer + ": missing");
-  }
-}
-
-double number(const json& j, const std::string& pointer, const std::string& file) {
-  const json& v = at(j, pointer, file);
-  if (v.is_null()) return std::nan("");
-  if (!v.is_number()) throw InputError(file + ": " + pointer + ": expected a number");
-  return v.get<double>();
-}
-
-bool boolean(const json& j, const std::string& pointer, const std::string& file) {
-  const json& v = at(j, pointer, file);
-  if (!v.is_boolean()) throw InputError(file + ": " + pointer + ": expected true or false");
-  return v.get<bool>();
-}
-
-std::string text(const json& j, const std::string& pointer, const std::string& file) {
-  const json& v = at(j, pointer, file);
-  if (!v.is_string()) throw InputError(file + ": " + pointer + ": expected a string");
-  return v.get<std::string>();
-}
-
-const json& array(const json& j, const std::string& pointer, const std::string& file) {
-  const json& v = at(j, pointer, file);
-  if (!v.is_array()) throw InputError(file + ": " + pointer + ": expected an array");
-  return v;
-}
-
-Eigen::MatrixXd matrix(const json& rows, const std::string& file, const std::string& pointer) {
-  if (!rows.is_array()) throw InputError(file + ": " + pointer + ": expected an array of rows");
-  const int r = static_cast<int>(rows.size());
-  const int c = r > 0 && rows[0].is_array() ? static_cast<int>(rows[0].size()) : 0;
-  Eigen::MatrixXd m(r, c);
-  for (int i = 0; i < r; ++i) {
-    if (!rows[i].is_array() || static_cast<int>(rows[i].size()) != c)
-      throw InputError(file + ": " + pointer + "/" + std::to_string(i) + ": ragged matrix");
-    for (int k = 0; k < c; ++k) {
-      if (!rows[i][k].is_number())
-        throw InputError(file + ": " + pointer + "/" + std::to_string(i) + ": not a number");
-      m(i, k) = rows[i][k].get<double>();
-    }
-  }
-  return m;
-}
 
 Series series(const std::string& title, const std::vector<double>& x, const std::vector<double>& y,
               const std::string& style = "lines") {
@@ -123,36 +73,34 @@ Csv read_csv(const std::string& path) {
 
 void add_sim(Document& d, const json& sim, const std::string& file, const Csv* traj,
              const std::string& stem) {
-  const std::string law = at(sim, "/law", file).get<std::string>();
-  const std::string scenario = at(sim, "/scenario", file).get<std::string>();
-  d.heading(2, "Simulation: " + law + " on " + scenario + " (" + file + ")");
-  const bool failed = at(sim, "/failed", file).get<bool>();
-  const json& m = at(sim, "/metrics", file);
+  const SimReportView v = read_sim_report(sim, file);
+  d.heading(2, "Simulation: " + v.law + " on " + v.scenario + " (" + file + ")");
+  const FlightMetricsView& m = v.flight.metrics;
   std::vector<std::vector<std::string>> rows;
   rows.push_back(
-      {"failed", failed ? "yes, at " + fmt(number(sim, "/failure_time_s", file)) + " s" : "no"});
-  if (m.contains("position")) {
-    rows.push_back({"position ITAE [m s²]", fmt(number(m, "/position/itae", file))});
-    rows.push_back({"position RMS [m]", fmt(number(m, "/position/rms", file))});
-    rows.push_back({"final position error [m]", fmt(number(m, "/final_position_error_m", file))});
-    rows.push_back({"yaw RMS [rad]", fmt(number(m, "/yaw/rms", file))});
-    rows.push_back({"peak tilt [deg]", fmt(number(m, "/max_tilt_deg", file))});
-    rows.push_back({"saturation fraction", fmt(number(m, "/saturation_fraction", file))});
+      {"failed", v.flight.failed ? "yes, at " + fmt(v.flight.failure_time_s) + " s" : "no"});
+  if (m.quadrotor) {
+    rows.push_back({"position ITAE [m s²]", fmt(m.position_itae)});
+    rows.push_back({"position RMS [m]", fmt(m.position_rms_m)});
+    rows.push_back({"final position error [m]", fmt(m.final_position_error_m)});
+    rows.push_back({"yaw RMS [rad]", fmt(m.yaw_rms_rad)});
+    rows.push_back({"peak tilt [deg]", fmt(m.max_tilt_deg)});
+    rows.push_back({"saturation fraction", fmt(m.saturation_fraction)});
   } else {
-    rows.push_back({"tracking RMS", fmt(number(m, "/tracking/rms", file))});
-    rows.push_back({"final tracking error", fmt(number(m, "/final_tracking_error", file))});
+    rows.push_back({"tracking RMS", fmt(m.tracking_rms)});
+    rows.push_back({"final tracking error", fmt(m.final_tracking_error)});
   }
   d.table({"metric", "value"}, rows);
-  if (sim.contains("estimates")) {
+  if (!v.estimates.empty()) {
     std::vector<std::vector<std::string>> est;
-    for (auto it = sim["estimates"].begin(); it != sim["estimates"].end(); ++it)
-      est.push_back({it.key(), fmt(number(*it, "/final", file)), fmt(number(*it, "/true", file))});
+    for (const SimReportView::Estimate& e : v.estimates)
+      est.push_back({e.name, fmt(e.final_value), fmt(e.true_value)});
     d.table({"estimate", "final", "true"}, est);
   }
-  if (traj) add_trajectory(d, *traj, &sim, stem);
+  if (traj) add_trajectory(d, *traj, &v, stem);
 }
 
-void add_trajectory(Document& d, const Csv& c, const json* sim, const std::string& stem) {
+void add_trajectory(Document& d, const Csv& c, const SimReportView* sim, const std::string& stem) {
   const std::vector<double>* t = c.column("t");
   auto col = [&](const std::string& n) -> const std::vector<double>& {
     const std::vector<double>* v = c.column(n);
@@ -229,10 +177,11 @@ void add_trajectory(Document& d, const Csv& c, const json* sim, const std::strin
     p.xlabel = "time t [s]";
     p.ylabel = base;
     p.series = {series(base + " estimate", *t, col(name))};
-    if (sim && sim->contains("estimates") && (*sim)["estimates"].contains(base)) {
-      const double truth = number(*sim, "/estimates/" + base + "/true", c.file);
-      p.series.push_back(series(base + " true", {t->front(), t->back()}, {truth, truth}));
-    }
+    if (sim)
+      for (const SimReportView::Estimate& e : sim->estimates)
+        if (e.name == base)
+          p.series.push_back(
+              series(base + " true", {t->front(), t->back()}, {e.true_value, e.true_value}));
     est.push_back(p);
   }
   if (!est.empty())
@@ -241,34 +190,30 @@ void add_trajectory(Document& d, const Csv& c, const json* sim, const std::strin
              "Adaptive estimates against their true values");
 }
 
-void add_validation(Document& d, const json& j, const std::string& file);
+void add_validation(Document& d, const TuneReportView& v);
 
 void add_tune(Document& d, const json& j, const std::string& file, const std::string& stem) {
+  const TuneReportView v = read_tune_report(j, file);
   std::string scenarios;
-  for (const json& s : at(j, "/scenarios", file))
-    scenarios += (scenarios.empty() ? "" : ", ") + s.at("name").get<std::string>();
-  d.heading(2, "Tuning: " + at(j, "/law", file).get<std::string>() + " on " + scenarios + " (" +
-                   file + ")");
-  const double j0 = number(j, "/initial/cost", file), j1 = number(j, "/best/cost", file);
-  d.paragraph("Optimizer " + at(j, "/optimizer", file).get<std::string>() + ", " +
-              fmt(number(j, "/evaluations", file)) + " evaluations in " +
-              fmt(number(j, "/elapsed_s", file), 3) + " s on " + fmt(number(j, "/threads", file)) +
-              " thread(s), " + at(j, "/termination/reason", file).get<std::string>() + ". Cost J " +
-              fmt(j0) + " → " + fmt(j1) + " (" + fmt(100.0 * (1.0 - j1 / j0), 3) + " % lower).");
-  const json& g0 = at(j, "/initial/gains", file);
-  const json& g1 = at(j, "/best/gains", file);
+  for (const std::string& s : v.scenarios) scenarios += (scenarios.empty() ? "" : ", ") + s;
+  d.heading(2, "Tuning: " + v.law + " on " + scenarios + " (" + file + ")");
+  const double j0 = v.initial_cost, j1 = v.best_cost;
+  d.paragraph("Optimizer " + v.optimizer + ", " + fmt(v.evaluations) + " evaluations in " +
+              fmt(v.elapsed_s, 3) + " s on " + fmt(v.threads) + " thread(s), " +
+              v.termination_reason + ". Cost J " + fmt(j0) + " → " + fmt(j1) + " (" +
+              fmt(100.0 * (1.0 - j1 / j0), 3) + " % lower).");
   std::vector<std::vector<std::string>> rows;
-  for (auto it = g0.begin(); it != g0.end(); ++it) {
-    const double a = it->get<double>(), b = number(g1, "/" + it.key(), file);
-    rows.push_back(
-        {it.key(), fmt(a), fmt(b), a != 0.0 ? fmt(100.0 * (b / a - 1.0), 3) + " %" : "—"});
+  for (size_t k = 0; k < v.initial_gains.size(); ++k) {
+    const double a = v.initial_gains[k].second, b = v.best_gains[k].second;
+    rows.push_back({v.initial_gains[k].first, fmt(a), fmt(b),
+                    a != 0.0 ? fmt(100.0 * (b / a - 1.0), 3) + " %" : "—"});
   }
   d.table({"gain", "before", "after", "change"}, rows);
   std::vector<double> n, cost, best;
-  for (const json& h : at(j, "/history", file)) {
-    n.push_back(h.at(0).get<double>());
-    cost.push_back(h.at(1).get<double>());
-    best.push_back(h.at(2).get<double>());
+  for (const std::array<double, 3>& h : v.history) {
+    n.push_back(h[0]);
+    cost.push_back(h[1]);
+    best.push_back(h[2]);
   }
   Panel p;
   p.title = "convergence";
@@ -279,126 +224,88 @@ void add_tune(Document& d, const json& j, const std::string& file, const std::st
   p.series[0].width = 1;
   d.figure(stem + "-convergence", render_svg({p}, 900, 420), "Optimizer convergence");
   std::vector<std::vector<std::string>> flights;
-  const json& m0 = at(j, "/initial/metrics", file);
-  const json& m1 = at(j, "/best/metrics", file);
-  for (auto it = m0.begin(); it != m0.end(); ++it) {
-    const std::string s = "/" + it.key();
-    for (const auto& [label, pointer] : std::vector<std::pair<std::string, std::string>>{
-             {"ITAE [m s²]", "/metrics/position/itae"},
-             {"RMS [m]", "/metrics/position/rms"},
-             {"peak tilt [deg]", "/metrics/max_tilt_deg"},
-             {"saturation", "/metrics/saturation_fraction"}})
-      flights.push_back({it.key() + " " + label, fmt(number(m0, s + pointer, file)),
-                         fmt(number(m1, s + pointer, file))});
+  for (const TuneReportView::Flights& f : v.flights) {
+    const FlightMetricsView &a = f.initial.metrics, &b = f.best.metrics;
+    flights.push_back({f.scenario + " ITAE [m s²]", fmt(a.position_itae), fmt(b.position_itae)});
+    flights.push_back({f.scenario + " RMS [m]", fmt(a.position_rms_m), fmt(b.position_rms_m)});
+    flights.push_back({f.scenario + " peak tilt [deg]", fmt(a.max_tilt_deg), fmt(b.max_tilt_deg)});
+    flights.push_back(
+        {f.scenario + " saturation", fmt(a.saturation_fraction), fmt(b.saturation_fraction)});
   }
   d.table({"scenario, metric", "before", "after"}, flights);
-  if (j.contains("constraints") && !j["constraints"].empty()) {
+  if (!v.constraints.empty()) {
     std::vector<std::vector<std::string>> c;
-    for (const json& x : j["constraints"])
-      c.push_back({x.at("name").get<std::string>() + " " + x.at("sense").get<std::string>() + " " +
-                       fmt(x.at("bound").get<double>()),
-                   fmt(x.at("value").get<double>()), x.at("met").get<bool>() ? "met" : "NOT met"});
+    for (const TuneReportView::Constraint& x : v.constraints)
+      c.push_back(
+          {x.name + " " + x.sense + " " + fmt(x.bound), fmt(x.value), x.met ? "met" : "NOT met"});
     d.table({"constraint", "value", "status"}, c);
   }
-  if (j.contains("best") && j["best"].contains("margins") && !j["best"]["margins"].is_null() &&
-      !at(j, "/initial/margins", file).is_null()) {
+  if (v.initial_margins && v.best_margins) {
     std::vector<std::vector<std::string>> mr;
-    const json& a = at(j, "/initial/margins/loops", file);
-    const json& b = at(j, "/best/margins/loops", file);
+    const std::vector<LoopMarginsView>& a = v.initial_margins->loops;
+    const std::vector<LoopMarginsView>& b = v.best_margins->loops;
     for (size_t k = 0; k < a.size() && k < b.size(); ++k)
-      mr.push_back({a[k].at("name").get<std::string>(),
-                    fmt(number(a[k], "/phase_margin_deg", file), 3),
-                    fmt(number(b[k], "/phase_margin_deg", file), 3),
-                    fmt(number(a[k], "/gain_margin_db", file), 3),
-                    fmt(number(b[k], "/gain_margin_db", file), 3)});
+      mr.push_back({a[k].name, fmt(a[k].phase_margin_deg, 3), fmt(b[k].phase_margin_deg, 3),
+                    fmt(a[k].gain_margin_db, 3), fmt(b[k].gain_margin_db, 3)});
     d.table({"loop", "PM before [deg]", "PM after [deg]", "GM before [dB]", "GM after [dB]"}, mr);
-    d.paragraph(
-        std::string("Closed loop at hover: ") +
-        (at(j, "/initial/margins/stable", file).get<bool>() ? "stable" : "unstable") + " before, " +
-        (at(j, "/best/margins/stable", file).get<bool>() ? "stable" : "unstable") + " after.");
+    d.paragraph(std::string("Closed loop at hover: ") +
+                (v.initial_margins->stable ? "stable" : "unstable") + " before, " +
+                (v.best_margins->stable ? "stable" : "unstable") + " after.");
   }
-  if (j.contains("validation") && !array(j, "/validation", file).empty())
-    add_validation(d, j, file);
+  if (!v.validation.empty()) add_validation(d, v);
 }
 
 // The validation block of a tune report (issue 10): each scenario not tuned on, on every plant,
 // before and after, with the regression verdict.
-void add_validation(Document& d, const json& j, const std::string& file) {
-  const json& v = array(j, "/validation", file);
-  const bool regressed = boolean(j, "/regressed", file);
+void add_validation(Document& d, const TuneReportView& v) {
   d.heading(3, "Validation on scenarios not tuned on");
-  d.paragraph(regressed ? "REGRESSION: the tuned gains track worse than the start on at least "
-                          "one validation flight (see the rows marked below)."
-                        : "The tuned gains track no worse than the start on every validation "
-                          "scenario and plant (position ITAE, no new failure).");
+  d.paragraph(v.regressed ? "REGRESSION: the tuned gains track worse than the start on at least "
+                            "one validation flight (see the rows marked below)."
+                          : "The tuned gains track no worse than the start on every validation "
+                            "scenario and plant (position ITAE, no new failure).");
   std::vector<std::vector<std::string>> rows;
-  for (size_t k = 0; k < v.size(); ++k) {
-    const std::string base = "/validation/" + std::to_string(k);
-    const std::string name = text(j, base + "/scenario", file);
-    const json& plants = array(j, base + "/plants", file);
-    for (size_t p = 0; p < plants.size(); ++p) {
-      const std::string pb = base + "/plants/" + std::to_string(p);
-      auto metric = [&](const std::string& which, const std::string& m) {
-        return boolean(j, pb + "/" + which + "/failed", file)
-                   ? std::string("failed")
-                   : fmt(number(j, pb + "/" + which + "/metrics/" + m, file));
+  for (const TuneReportView::Validation& s : v.validation)
+    for (size_t p = 0; p < s.plants.size(); ++p) {
+      const TuneReportView::ValidationFlight& f = s.plants[p];
+      auto metric = [](const FlightView& x, double value) {
+        return x.failed ? std::string("failed") : fmt(value);
       };
-      rows.push_back({name, p == 0 ? "nominal" : "sample " + std::to_string(p),
-                      metric("initial", "position/itae"), metric("best", "position/itae"),
-                      metric("initial", "max_tilt_deg"), metric("best", "max_tilt_deg"),
-                      boolean(j, pb + "/regressed", file) ? "WORSE: " + text(j, pb + "/why", file)
-                                                          : "no worse"});
+      rows.push_back({s.scenario, p == 0 ? "nominal" : "sample " + std::to_string(p),
+                      metric(f.initial, f.initial.metrics.position_itae),
+                      metric(f.best, f.best.metrics.position_itae),
+                      metric(f.initial, f.initial.metrics.max_tilt_deg),
+                      metric(f.best, f.best.metrics.max_tilt_deg),
+                      f.regressed ? "WORSE: " + f.why : "no worse"});
     }
-  }
   d.table({"scenario", "plant", "ITAE before [m s²]", "ITAE after [m s²]", "peak tilt before [deg]",
            "peak tilt after [deg]", "verdict"},
           rows);
 }
 
 void add_linearize(Document& d, const json& j, const std::string& file, const std::string& stem) {
-  d.heading(2, "Linearization at hover: " + at(j, "/law", file).get<std::string>());
-  const bool stable = at(j, "/closed_loop/stable", file).get<bool>();
-  const json& eig = at(j, "/closed_loop/eigenvalues", file);
-  d.paragraph(std::string("The closed loop is ") + (stable ? "stable" : "UNSTABLE") + " (" +
-              std::to_string(eig.size()) + " states). Least stable eigenvalues:");
+  const LinearizeReportView v = read_linearize_report(j, file);
+  d.heading(2, "Linearization at hover: " + v.law);
+  d.paragraph(std::string("The closed loop is ") + (v.stable ? "stable" : "UNSTABLE") + " (" +
+              std::to_string(v.eigenvalues.size()) + " states). Least stable eigenvalues:");
   std::vector<std::vector<std::string>> er;
-  const json& zeta = at(j, "/closed_loop/damping_ratios", file);
-  for (size_t k = 0; k < eig.size() && k < 8; ++k)
-    er.push_back({fmt(eig[k].at(0).get<double>()), fmt(eig[k].at(1).get<double>()),
-                  fmt(zeta.at(k).get<double>(), 3)});
+  for (size_t k = 0; k < v.eigenvalues.size() && k < 8; ++k)
+    er.push_back(
+        {fmt(v.eigenvalues[k].real()), fmt(v.eigenvalues[k].imag()), fmt(v.damping_ratios[k], 3)});
   d.table({"Re λ [1/s]", "Im λ [rad/s]", "damping ζ"}, er);
   std::vector<std::vector<std::string>> rows;
-  const json& loops = at(j, "/loops", file);
-  for (size_t k = 0; k < loops.size(); ++k) {
-    const std::string base = "/loops/" + std::to_string(k);
-    const json& l = loops[k];
-    rows.push_back(
-        {l.at("name").get<std::string>() + " (" + l.at("break_at").get<std::string>() + ")",
-         fmt(number(j, base + "/gain_margin_db", file), 3),
-         fmt(number(j, base + "/phase_crossover_rad_s", file), 3),
-         fmt(number(j, base + "/phase_margin_deg", file), 3),
-         fmt(number(j, base + "/gain_crossover_rad_s", file), 3),
-         fmt(number(j, base + "/delay_margin_s", file), 3),
-         fmt(number(j, base + "/disk_margin_alpha", file), 3)});
+  for (const LinearizeReportView::Loop& l : v.loops) {
+    const LoopMarginsView& m = l.margins;
+    rows.push_back({m.name + " (" + m.break_at + ")", fmt(m.gain_margin_db, 3),
+                    fmt(m.phase_crossover_rad_s, 3), fmt(m.phase_margin_deg, 3),
+                    fmt(m.gain_crossover_rad_s, 3), fmt(m.delay_margin_s, 3),
+                    fmt(m.disk_margin_alpha, 3)});
   }
   d.table({"loop (break)", "GM [dB]", "at [rad/s]", "PM [deg]", "at [rad/s]", "delay margin [s]",
            "disk α"},
           rows);
-  for (size_t k = 0; k < loops.size(); ++k) {
-    const std::string base = "/loops/" + std::to_string(k);
-    const std::string name = loops[k].at("name").get<std::string>();
-    StateSpace L;
-    L.A = matrix(at(j, base + "/loop_transfer/A", file), file, base + "/loop_transfer/A");
-    L.B = matrix(at(j, base + "/loop_transfer/B", file), file, base + "/loop_transfer/B");
-    L.C = matrix(at(j, base + "/loop_transfer/C", file), file, base + "/loop_transfer/C");
-    L.D = matrix(at(j, base + "/loop_transfer/D", file), file, base + "/loop_transfer/D");
-    if (j.contains("loops") && loops[k]["loop_transfer"].contains("sample_time_s"))
-      L.sample_time_s = number(j, base + "/loop_transfer/sample_time_s", file);
-    if (L.B.cols() != 1 || L.C.rows() != 1 || L.A.rows() != L.A.cols() ||
-        L.B.rows() != L.A.rows() || L.C.cols() != L.A.rows() || L.D.rows() != 1 || L.D.cols() != 1)
-      throw InputError(file + ": " + base +
-                       "/loop_transfer: inconsistent sizes (expected A n x n, B n x 1, C 1 x n, "
-                       "D 1 x 1)");
+  for (const LinearizeReportView::Loop& l : v.loops) {
+    const std::string& name = l.margins.name;
+    const StateSpace& L = l.loop_transfer;
     const LoopResponse response = loop_response(L);
     const std::vector<double>&w = response.frequency_rad_s, &mag = response.magnitude_db,
           &phase = response.phase_deg, &re = response.real, &im = response.imag;
@@ -413,21 +320,21 @@ void add_linearize(Document& d, const json& j, const std::string& file, const st
     pp.ylabel = "phase [deg]";
     pp.series = {series("∠L", w, phase), series("−180°", {w.front(), w.back()}, {-180.0, -180.0})};
     pp.series[1].width = 1;
-    const double wgc = number(j, base + "/gain_crossover_rad_s", file);
-    const double wpc = number(j, base + "/phase_crossover_rad_s", file);
+    const double wgc = l.margins.gain_crossover_rad_s;
+    const double wpc = l.margins.phase_crossover_rad_s;
     if (std::isfinite(wgc)) {
-      const Marker m{wgc, "PM " + fmt(number(j, base + "/phase_margin_deg", file), 3) + "°"};
+      const Marker m{wgc, "PM " + fmt(l.margins.phase_margin_deg, 3) + "°"};
       pm.markers.push_back(m);
       pp.markers.push_back(m);
     }
     if (std::isfinite(wpc)) {
-      const Marker m{wpc, "GM " + fmt(number(j, base + "/gain_margin_db", file), 3) + " dB"};
+      const Marker m{wpc, "GM " + fmt(l.margins.gain_margin_db, 3) + " dB"};
       pm.markers.push_back(m);
       pp.markers.push_back(m);
     }
-    d.figure(stem + "-bode-" + name, render_svg({pm, pp}, 900, 640),
-             "Bode plot of the " + name + " loop broken at " +
-                 loops[k].at("break_at").get<std::string>() + ", margins marked");
+    d.figure(
+        stem + "-bode-" + name, render_svg({pm, pp}, 900, 640),
+        "Bode plot of the " + name + " loop broken at " + l.margins.break_at + ", margins marked");
     Panel ny;
     ny.title = "Nyquist plot, loop " + name;
     ny.xlabel = "Re L(jω)";
@@ -453,28 +360,23 @@ void add_linearize(Document& d, const json& j, const std::string& file, const st
 }
 
 void add_comparison(Document& d, const json& j, const std::string& file, const std::string& stem) {
+  const ComparisonReportView v = read_comparison_report(j, file);
   d.heading(2, "Controller comparison");
-  const json& results = at(j, "/results", file);
-  d.paragraph(fmt(number(j, "/simulations", file)) + " simulations (" +
-              std::to_string(at(j, "/plants", file).size()) + " plant(s) per scenario) in " +
-              fmt(number(j, "/elapsed_s", file), 3) + " s on " + fmt(number(j, "/threads", file)) +
+  d.paragraph(fmt(v.simulations) + " simulations (" + std::to_string(v.plants) +
+              " plant(s) per scenario) in " + fmt(v.elapsed_s, 3) + " s on " + fmt(v.threads) +
               " thread(s).");
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> entries, scenarios;
   std::map<std::pair<std::string, std::string>, double> itae;
-  for (size_t k = 0; k < results.size(); ++k) {
-    const std::string base = "/results/" + std::to_string(k);
-    const std::string e = at(j, base + "/entry", file).get<std::string>();
-    const std::string s = at(j, base + "/scenario", file).get<std::string>();
-    if (std::find(entries.begin(), entries.end(), e) == entries.end()) entries.push_back(e);
-    if (std::find(scenarios.begin(), scenarios.end(), s) == scenarios.end()) scenarios.push_back(s);
-    itae[{e, s}] = number(j, base + "/itae/mean", file);
-    rows.push_back({e, s, fmt(number(j, base + "/itae/mean", file)),
-                    fmt(number(j, base + "/itae/worst", file)),
-                    fmt(number(j, base + "/position_rms_m/mean", file), 3),
-                    fmt(number(j, base + "/yaw_rms_rad/mean", file), 3),
-                    fmt(number(j, base + "/effort_voltage/mean", file)),
-                    fmt(100.0 * number(j, base + "/failure_rate", file), 3) + " %"});
+  for (const ComparisonReportView::Cell& c : v.results) {
+    if (std::find(entries.begin(), entries.end(), c.entry) == entries.end())
+      entries.push_back(c.entry);
+    if (std::find(scenarios.begin(), scenarios.end(), c.scenario) == scenarios.end())
+      scenarios.push_back(c.scenario);
+    itae[{c.entry, c.scenario}] = c.itae_mean;
+    rows.push_back({c.entry, c.scenario, fmt(c.itae_mean), fmt(c.itae_worst),
+                    fmt(c.position_rms_mean, 3), fmt(c.yaw_rms_mean, 3), fmt(c.effort_mean),
+                    fmt(100.0 * c.failure_rate, 3) + " %"});
   }
   d.table({"controller", "scenario", "ITAE mean [m s²]", "ITAE worst", "RMS mean [m]",
            "yaw RMS [rad]", "effort [V² s]", "failures"},

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "document.hpp"
+#include "quadtune/io/report_readers.hpp"
 
 namespace quadtune::report {
 
@@ -21,7 +22,7 @@ Csv read_csv(const std::string& path);
 
 void add_sim(Document& d, const nlohmann::ordered_json& sim, const std::string& file,
              const Csv* traj, const std::string& stem);
-void add_trajectory(Document& d, const Csv& traj, const nlohmann::ordered_json* sim,
+void add_trajectory(Document& d, const Csv& traj, const SimReportView* sim,
                     const std::string& stem);
 void add_tune(Document& d, const nlohmann::ordered_json& tune, const std::string& file,
               const std::string& stem);

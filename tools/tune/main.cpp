@@ -18,6 +18,7 @@
 #include "common/progress_line.hpp"
 #include "common/robust_args.hpp"
 #include "common/tool_main.hpp"
+#include "common/tune_job.hpp"
 #include "quadtune/io/tune_config.hpp"
 #include "quadtune/io/tune_report.hpp"
 #include "quadtune/tune/default_tuning.hpp"
@@ -28,23 +29,6 @@ using namespace quadtune;
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-
-std::vector<std::string> split_commas(const std::vector<std::string>& items) {
-  std::vector<std::string> out;
-  for (const std::string& item : items) {
-    std::stringstream ss(item);
-    bool any = false;
-    for (std::string part; std::getline(ss, part, ',');) {
-      if (part.empty())
-        throw InputError("--free: \"" + item.substr(0, 40) + "\": an empty gain name");
-      out.push_back(part);
-      any = true;
-    }
-    if (!any || item.back() == ',')
-      throw InputError("--free: \"" + item.substr(0, 40) + "\": an empty gain name");
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -109,88 +93,27 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
-    Mission& m = cfg.mission;
-    tools::select_controller(controller, m);
-    std::vector<Scenario> list = cfg.scenarios;
-    if (!scenarios.empty()) {
-      list.clear();
-      for (const std::string& s : scenarios) list.push_back(tools::scenario_argument(s));
-    } else if (!cfg.scenarios_given) {
-      list.clear();
-      for (const std::string& s : default_training_scenarios())
-        list.push_back(*builtin_scenario(s));
-    }
-    for (const Scenario& s : list)
-      if (s.kind != ScenarioKind::kQuadrotor)
-        throw InputError("--scenario: \"" + s.name +
-                         "\" is a single-state example; quadtune-tune tunes quadrotor controllers");
-    m.scenario = list.front();
-    tools::load_gains(cfg, config_path, gains_path, m);
-
-    TuningSettings settings;
-    settings.problem.base = m;
-    for (const Scenario& s : list) settings.problem.scenarios.push_back({s, 1.0});
-    if (!cfg.tuning.is_null()) parse_tuning(cfg.tuning, config_path, "/tuning", &settings);
-    GainTuningOptions& problem = settings.problem;
-    OptimizerOptions& opt = settings.optimizer;
+    tools::TuneArgs a;
+    a.controller = controller;
+    a.gains_path = gains_path;
+    a.limits = limits;
+    a.aggregate = aggregate;
+    if (optimizer_opt->count() > 0) a.optimizer = optimizer;
+    a.scenarios = scenarios;
+    a.validate = validate_args;
+    a.free = free;
+    a.constraints = constraints;
+    a.no_validate = no_validate;
+    a.max_evals = max_evals;
+    a.max_time = max_time;
+    if (seed_opt->count() > 0) a.seed = seed;
+    a.samples = samples;
+    a.spreads = spreads;
+    const tools::TuneJob job = tools::prepare_tune(std::move(cfg), config_path, a);
+    const Mission& m = job.mission;
+    const GainTuningOptions& problem = job.problem;
+    const OptimizerOptions& opt = job.optimizer;
     std::string why;
-    const bool optimizer_named = optimizer_opt->count() > 0;
-    if (optimizer_named && !parse_optimizer(optimizer, &opt, &why))
-      throw InputError("--optimizer: " + why);
-    settings.optimizer_given = settings.optimizer_given || optimizer_named;
-    if (max_evals > 0) opt.max_evaluations = max_evals;
-    if (max_time >= 0.0) opt.max_time_s = max_time;
-    if (!free.empty()) problem.free = split_commas(free);
-    if (seed_opt->count() > 0) opt.seed = problem.robust.seed = seed;
-    if (samples >= 0) problem.robust.samples = samples;
-    if (!aggregate.empty()) {
-      if (aggregate != "mean" && aggregate != "worst")
-        throw InputError("--aggregate: expected mean or worst, got \"" + aggregate + "\"");
-      problem.robust.aggregate =
-          aggregate == "mean" ? RobustAggregate::kMean : RobustAggregate::kWorst;
-    }
-    spreads.apply(problem.robust);
-    for (const std::string& text : constraints) {
-      ConstraintSpec c;
-      if (!parse_constraint(text, &c, &why)) throw InputError("--constraint: " + why);
-      problem.constraints.push_back(c);
-    }
-    if (!aggregate.empty()) problem.scenario_aggregate = problem.robust.aggregate;
-    if (!limits.empty()) {
-      if (limits != "default" && limits != "none")
-        throw InputError("--limits: expected default or none, got \"" + limits + "\"");
-      settings.default_limits = limits == "default";
-    }
-    // Margins need the rotor dynamics; with ideal rotors the default limits keep the tilt only.
-    if (settings.default_limits) {
-      std::vector<ConstraintSpec> defaults = default_limits();
-      if (m.controller.drive.ideal_rotors) defaults.resize(1);
-      problem.constraints = merge_constraints(defaults, problem.constraints);
-    }
-    // A constrained problem with no optimizer named gets one that honours the constraints.
-    if (!settings.optimizer_given && !problem.constraints.empty()) opt.algorithm = "AUGLAG";
-    // Gradient back ends need a scale whose derivative does not vanish at a zero gain.
-    problem.variable_scale =
-        opt.uses_gradient() ? VariableScale::kLinear : VariableScale::kSquareRoot;
-    std::vector<Scenario> validation = settings.validation;
-    if (!validate_args.empty()) {
-      validation.clear();
-      for (const std::string& v : validate_args) {
-        Scenario sc = tools::scenario_argument(v);
-        if (sc.kind != ScenarioKind::kQuadrotor)
-          throw InputError("--validate: \"" + sc.name + "\" is a single-state example");
-        validation.push_back(std::move(sc));
-      }
-    } else if (!settings.validation_given) {
-      std::vector<std::string> trained;
-      for (const Scenario& s : list) trained.push_back(s.name);
-      for (const std::string& name : default_validation_scenarios(trained))
-        validation.push_back(*builtin_scenario(name));
-    }
-    if (no_validate) validation.clear();
-    for (const Scenario& s : list) tools::check_run_size(m.simulation, s);
-    for (const Scenario& s : validation) tools::check_run_size(m.simulation, s);
-    if (!validate(problem, &why)) throw InputError("tuning: " + why);
     GainProblem tuning(problem);
     if (!check_compatible(opt, tuning, &why)) throw InputError("--optimizer: " + why);
 
@@ -210,32 +133,10 @@ int main(int argc, char** argv) {
         std::string(law_name(m.controller.kind, ScenarioKind::kQuadrotor)).c_str(),
         tuning.free_names().size(), problem.scenarios.size(), tuning.plants().size(),
         opt.name().c_str(), threads);
-    TuneOutcome outcome;
-    outcome.problem = &tuning;
-    outcome.optimizer = opt;
-    outcome.threads = threads;
-    outcome.result = optimize(tuning, opt, control);
+    const TuneOutcome outcome = tools::run_tune(job, tuning, threads, control);
     line.finish();
-    // Verify: every case at the start and the best point, and each scenario flown by
-    // quadtune-sim's own path (run_mission) for the sim-style metrics.
     const OptimizerResult& r = outcome.result;
-    const std::vector<double> z0 = tuning.start();
-    outcome.initial = tuning.evaluate(z0.data());
-    outcome.best = tuning.evaluate(r.best_x.data());
     const NamedGains best = tuning.gains_at(r.best_x.data());
-    for (const TuningScenario& ts : problem.scenarios) {
-      Mission flown = m;
-      flown.scenario = ts.scenario;
-      outcome.initial_runs.push_back(run_mission(flown));
-      flown.gains.clear();
-      for (const GainSpec& g : best.specs()) flown.gains.emplace_back(g.name, g.value);
-      outcome.best_runs.push_back(run_mission(flown));
-    }
-    if (!m.controller.drive.ideal_rotors) {
-      outcome.initial_analysis = tuning.analyze(z0.data());
-      outcome.best_analysis = tuning.analyze(r.best_x.data());
-    }
-    outcome.validation = validate_gains(m, tuning.plants(), validation, tuning.start_gains(), best);
     const std::string report = tune_report(outcome).dump(2) + "\n";
     AtomicOutputs outputs;  // the report and the fragment appear together or not at all
     if (!gains_out.empty())

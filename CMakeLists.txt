@@ -12,6 +12,7 @@ endif()
 option(QUADTUNE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(QUADTUNE_BUILD_TESTS "Build the Catch2 tests" ON)
 option(QUADTUNE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(QUADTUNE_PYTHON "Build the Python package (pybind11; Debian pybind11-dev)" ON)
 
 # Every dependency is a Debian package installed by scripts/install-deps; nothing is downloaded.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -33,10 +34,46 @@ if(QUADTUNE_SANITIZE)
 endif()
 # No -ffast-math anywhere: failure detection relies on non-finite checks (std::isfinite).
 
+if(QUADTUNE_PYTHON)
+  # The extension module links the static library into a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
+if(QUADTUNE_BUILD_TESTS)
+  enable_testing()
+endif()
 add_subdirectory(lib)
 add_subdirectory(tools)
 add_subdirectory(benchmarks)  # quadtune-bench always; the micro-benchmarks if the option is on
+if(QUADTUNE_PYTHON)
+  add_subdirectory(python)
+endif()
+
+# The installable package: headers, library, tools and quadtuneConfig.cmake, so that another
+# project can find_package(quadtune CONFIG) and link quadtune::quadtune.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS quadtune EXPORT quadtuneTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY lib/include/quadtune DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS quadtune-sim quadtune-tune quadtune-linearize quadtune-report quadtune-bench
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT quadtuneTargets NAMESPACE quadtune::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quadtune)
+configure_package_config_file(cmake/quadtuneConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/quadtuneConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quadtune)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/quadtuneConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/quadtuneConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/quadtuneConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quadtune)
 if(QUADTUNE_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
+  # The installed package builds a consumer project (not under the sanitizers: the consumer
+  # would need their runtime).
+  if(NOT QUADTUNE_SANITIZE)
+    add_test(NAME install-and-consume
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test-install ${CMAKE_BINARY_DIR}
+                     ${Python_EXECUTABLE})
+  endif()
 endif()

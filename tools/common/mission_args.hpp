@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include <string>
+#include <vector>
 
 #include "quadtune/io/config.hpp"
 #include "quadtune/io/files.hpp"
@@ -54,6 +55,27 @@ inline void load_gains(const Config& cfg, const std::string& config_path,
       if (existing.first == g.first) existing.second = g.second, replaced = true;
     if (!replaced) m.gains.push_back(g);
   }
+}
+
+// The mission quadtune-sim flies for a config and its command line: the controller, at most one
+// scenario (name or file), the examples' own law when no controller is named, the gains.
+inline Mission sim_mission(const Config& cfg, const std::string& config_path,
+                           const std::string& controller, const std::vector<std::string>& scenarios,
+                           const std::string& gains_path) {
+  Mission m = cfg.mission;
+  select_controller(controller, m);
+  if (scenarios.size() > 1)
+    throw InputError("--scenario: quadtune-sim flies one scenario (quadtune-bench runs batches)");
+  if (!scenarios.empty()) m.scenario = scenario_argument(scenarios.front());
+  check_run_size(m.simulation, m.scenario);
+  if (controller.empty() && !cfg.controller_given && m.scenario.kind != ScenarioKind::kQuadrotor)
+    m.controller.kind = default_controller(m.scenario.kind);  // the examples' own adaptive law
+  if (!controller_flies(m.controller.kind, m.scenario))
+    throw InputError("--controller: the " + std::string(controller_name(m.controller.kind)) +
+                     " controller cannot fly scenario \"" + m.scenario.name +
+                     "\" (it is flown by --controller adaptive)");
+  load_gains(cfg, config_path, gains_path, m);
+  return m;
 }
 
 }  // namespace quadtune::tools

@@ -44,30 +44,11 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
-    Mission& m = cfg.mission;
-    tools::select_controller(controller, m);
-    if (scenarios.size() > 1)
-      throw InputError("--scenario: quadtune-sim flies one scenario (quadtune-bench runs batches)");
-    if (!scenarios.empty()) m.scenario = tools::scenario_argument(scenarios.front());
-    tools::check_run_size(m.simulation, m.scenario);
-    if (controller.empty() && !cfg.controller_given && m.scenario.kind != ScenarioKind::kQuadrotor)
-      m.controller.kind = default_controller(m.scenario.kind);  // the examples' own adaptive law
-    if (!controller_flies(m.controller.kind, m.scenario))
-      throw InputError("--controller: the " + std::string(controller_name(m.controller.kind)) +
-                       " controller cannot fly scenario \"" + m.scenario.name +
-                       "\" (it is flown by --controller adaptive)");
+    Mission m = tools::sim_mission(cfg, config_path, controller, scenarios, gains_path);
     if (list_gains) {
-      nlohmann::ordered_json out = {{"controller", controller_name(m.controller.kind)},
-                                    {"law", law_name(m.controller.kind, m.scenario.kind)},
-                                    {"gains", nlohmann::ordered_json::object()}};
-      const NamedGains gains = default_gains(m.controller.kind, m.scenario.kind);
-      for (const GainSpec& g : gains.specs())
-        out["gains"][g.name] = {
-            {"default", g.value}, {"lower", g.lower}, {"upper", g.upper}, {"unit", g.unit}};
-      std::cout << out.dump(2) << "\n";
+      std::cout << gain_listing(m.controller.kind, m.scenario.kind).dump(2) << "\n";
       return tools::kExitOk;
     }
-    tools::load_gains(cfg, config_path, gains_path, m);
     if (!trajectory_path.empty())
       m.simulation.log_every_steps = log_every > 0 ? log_every
                                      : m.simulation.log_every_steps > 0

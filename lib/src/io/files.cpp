@@ -75,17 +75,10 @@ class StrictJsonEvents {
 };
 
 template <typename Json>
-Json read_strict(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path + ": is a directory, not a JSON file");
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+Json parse_strict(const std::string& text, const std::string& path) {
   StrictJsonEvents events(path);
   try {
-    return Json::parse(buffer.str(), [&](int depth, nlohmann::json::parse_event_t e, Json& v) {
+    return Json::parse(text, [&](int depth, nlohmann::json::parse_event_t e, Json& v) {
       events.on(depth, e,
                 e == nlohmann::json::parse_event_t::key ? &v.template get_ref<const std::string&>()
                                                         : nullptr);
@@ -106,7 +99,23 @@ Json read_strict(const std::string& path) {
   }
 }
 
+template <typename Json>
+Json read_strict(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": is a directory, not a JSON file");
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse_strict<Json>(buffer.str(), path);
+}
+
 }  // namespace
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& name) {
+  return parse_strict<nlohmann::json>(text, name);
+}
 
 nlohmann::json read_json_file(const std::string& path) {
   return read_strict<nlohmann::json>(path);

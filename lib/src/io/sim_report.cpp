@@ -118,4 +118,15 @@ std::string trajectory_csv(const Trajectory& t) {
   return out;
 }
 
+nlohmann::ordered_json gain_listing(ControllerKind kind, ScenarioKind scenario) {
+  nlohmann::ordered_json out = {{"controller", controller_name(kind)},
+                                {"law", law_name(kind, scenario)},
+                                {"gains", nlohmann::ordered_json::object()}};
+  const NamedGains gains = default_gains(kind, scenario);
+  for (const GainSpec& g : gains.specs())
+    out["gains"][g.name] = {
+        {"default", g.value}, {"lower", g.lower}, {"upper", g.upper}, {"unit", g.unit}};
+  return out;
+}
+
 }  // namespace quadtune

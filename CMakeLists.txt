@@ -13,6 +13,8 @@ option(QUADTUNE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitiz
 option(QUADTUNE_BUILD_TESTS "Build the Catch2 tests" ON)
 option(QUADTUNE_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(QUADTUNE_PYTHON "Build the Python package (pybind11; Debian pybind11-dev)" ON)
+option(QUADTUNE_BUILD_TOOLS "Build the command-line tools and quadtune-bench" ON)
+option(QUADTUNE_FUZZ "Build the libFuzzer targets (clang; ASan + UBSan)" OFF)
 
 # Every dependency is a Debian package installed by scripts/install-deps; nothing is downloaded.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -28,6 +30,12 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # -fno-math-errno lets sin/cos pairs fuse into sincos and sqrt inline; unlike -ffast-math it
 # keeps IEEE semantics, NaN and infinity (failure detection needs them).
 add_compile_options(-fno-math-errno)
+if(QUADTUNE_FUZZ)
+  # Coverage instrumentation for libFuzzer everywhere; the targets link -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(QUADTUNE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -39,14 +47,19 @@ if(QUADTUNE_PYTHON)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
-if(QUADTUNE_BUILD_TESTS)
+if(QUADTUNE_BUILD_TESTS OR QUADTUNE_FUZZ)
   enable_testing()
 endif()
 add_subdirectory(lib)
-add_subdirectory(tools)
-add_subdirectory(benchmarks)  # quadtune-bench always; the micro-benchmarks if the option is on
+if(QUADTUNE_BUILD_TOOLS)
+  add_subdirectory(tools)
+  add_subdirectory(benchmarks)  # quadtune-bench always; the micro-benchmarks if the option is on
+endif()
 if(QUADTUNE_PYTHON)
   add_subdirectory(python)
+endif()
+if(QUADTUNE_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # The installable package: headers, library, tools and quadtuneConfig.cmake, so that another
@@ -55,8 +68,10 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS quadtune EXPORT quadtuneTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY lib/include/quadtune DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS quadtune-sim quadtune-tune quadtune-linearize quadtune-report quadtune-bench
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(QUADTUNE_BUILD_TOOLS)
+  install(TARGETS quadtune-sim quadtune-tune quadtune-linearize quadtune-report quadtune-bench
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 install(EXPORT quadtuneTargets NAMESPACE quadtune::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quadtune)
 configure_package_config_file(cmake/quadtuneConfig.cmake.in

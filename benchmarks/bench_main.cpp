@@ -101,6 +101,9 @@ int main(int argc, char** argv) {
     r.samples = samples;
     r.seed = seed;
     spreads.apply(r);
+    tools::check_batch_size(o.base.simulation, o.scenarios,
+                            static_cast<double>(o.entries.size()) * (samples + 1.0),
+                            "quadtune-bench: the comparison");
     omp_set_num_threads(threads);
     tools::install_signal_policy(&g_interrupted);
     tools::ProgressLine line(progress);

@@ -70,7 +70,24 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
   write_text(dir / "empty-free.json", R"({"tuning": {"free": ["x.kp", ""]}})");
   write_text(dir / "twice-free.json", R"({"tuning": {"free": ["x.kp", "x.kp"]}})");
   write_text(dir / "residual.json", R"({"tuning": {"residual_interval_s": 1e-9}})");
+  write_text(dir / "aggregate.json", R"({"tuning": {"aggregate": "median"}})");
+  write_text(dir / "normalize.json", R"({"tuning": {"normalize": "sometimes"}})");
+  write_text(dir / "validate-unknown.json", R"({"tuning": {"validate": ["nowhere"]}})");
+  write_text(dir / "huge-robust.json",
+             R"({"scenarios": ["aerodrome", "helix", "adaptive-yaw"],
+                "tuning": {"robust": {"samples": 100000}}})");
   write_text(dir / "bad.csv", "t,x\n1,2,3\n");
+  write_text(dir / "no-rows.csv", "t,x\n");
+  write_text(dir / "nan.csv", "t,x\n0,nan\n");
+  {  // The adaptive fixture's trajectory paired with a report of a law without estimates.
+    nlohmann::ordered_json other = nlohmann::ordered_json::parse(
+        read_text(fs::path(QUADTUNE_FIXTURES_DIR) / "report" / "sim.json"));
+    other["law"] = "cascade-pid";
+    other.erase("estimates");
+    write_text(dir / "pid-run.json", other.dump());
+    fs::copy_file(fs::path(QUADTUNE_FIXTURES_DIR) / "report" / "sim.csv", dir / "pid-run.csv",
+                  fs::copy_options::overwrite_existing);
+  }
   write_text(dir / "sim-only-schema.json", R"({"schema": "quadtune.sim/1"})");
   write_text(dir / "unknown-kind.json", R"({"schema": "quadtune.unknown/1"})");
   fs::create_directories(dir / "a-directory");
@@ -128,6 +145,20 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {tune, "--config empty-free.json", "/tuning/free/1: expected a non-empty string"},
       {tune, "--config twice-free.json", "\"x.kp\" is listed twice"},
       {tune, "--config residual.json", "residual_interval_s must be at least"},
+      {report, "no-rows.csv", "no-rows.csv: no rows after the header"},
+      {report, "nan.csv", "nan.csv: line 2: bad value \"nan\""},
+      {report, "pid-run.json pid-run.csv",
+       "pid-run.csv: line 1: column \"Ix_hat\" is an estimate pid-run.json (cascade-pid) does "
+       "not have"},
+      {tune, "--config aggregate.json",
+       "/tuning/aggregate: expected \"mean\" or \"worst\", got \"median\""},
+      {tune, "--config normalize.json", "/tuning/normalize: expected"},
+      {tune, "--config validate-unknown.json", "/tuning/validate/0"},
+      {tune, "--config huge-robust.json",
+       "tuning: one evaluation: 3 scenario(s) x 100001 flight(s) each is 1.5e+10 integration "
+       "steps; the limit is 1e+10"},
+      {bench, "--samples 100000 --scenario aerodrome --scenario helix --scenario adaptive-yaw",
+       "the comparison: 3 scenario(s) x 300003 flight(s) each"},
       {tune, "--free ''", "--free: \"\": an empty gain name"},
       {tune, "--free ,", "--free: \",\": an empty gain name"},
       {tune, "--free x.kp,", "an empty gain name"},
@@ -227,4 +258,59 @@ TEST_CASE("Signals at any moment leave complete outputs or none, and no temporar
       CHECK(e.path().filename().string().rfind(".qt-", 0) != 0);
   }
   CHECK(interrupted > 0);  // the schedule did catch runs in flight
+}
+
+// Issue 12, item 4 for the other tools (bounded for CI): SIGINT or SIGTERM at spread-out moments
+// of a tuning run, a batch comparison and a report. quadtune-tune and quadtune-bench stop at the
+// first signal and write what they have, marked interrupted (exit 130); quadtune-report leaves
+// (exit 130) with no figure temporaries. Every output present is complete; no temporary remains.
+TEST_CASE("Signals during tune, bench and report leave complete outputs and no temporary",
+          "[cli][signals]") {
+  const fs::path dir = scratch_dir("signal-faults-tools");
+  const std::string tune = QUADTUNE_TUNE_BINARY, bench = QUADTUNE_BENCH_BINARY,
+                    report = QUADTUNE_REPORT_BINARY, fixtures = QUADTUNE_FIXTURES_DIR;
+  struct Run {
+    std::string tool, args, output;
+  };
+  const std::vector<Run> runs = {
+      {tune, "--scenario helix --limits none --max-evals 200 --threads 2 --out o.json", "o.json"},
+      {bench, "--samples 3 --threads 2 --out o.json", "o.json"},
+      {report,
+       fixtures + "/report/sim.json " + fixtures + "/report/sim.csv " + fixtures +
+           "/report/linearize.json --out rep",
+       "rep/index.html"}};
+  int interrupted = 0;
+  for (const Run& r : runs)
+    for (int k = 0; k < 6; ++k) {
+      fs::remove_all(dir / "o.json");
+      fs::remove_all(dir / "rep");
+      const char* signal = k % 2 ? "TERM" : "INT";
+      const int delay_ms = 150 + 130 * k;  // 150 ms ... 800 ms: parsing, running, writing
+      const std::string cmd = "cd '" + dir.string() + "' && ('" + r.tool + "' " + r.args +
+                              " 2>/dev/null & p=$!; sleep " + std::to_string(delay_ms / 1000.0) +
+                              "; kill -" + signal + " $p 2>/dev/null; wait $p; echo $? > rc.txt)";
+      REQUIRE(std::system(cmd.c_str()) == 0);
+      const std::string rc = read_text(dir / "rc.txt");
+      INFO(r.tool << ": " << signal << " after " << delay_ms << " ms: exit " << rc);
+      const bool before_main = rc == "143\n" && !fs::exists(dir / r.output);
+      CHECK((rc == "0\n" || rc == "130\n" || before_main));
+      interrupted += rc != "0\n" ? 1 : 0;
+      if (fs::exists(dir / r.output)) {
+        const std::string text = read_text(dir / r.output);
+        if (r.output == "o.json") {
+          nlohmann::json j;
+          REQUIRE_NOTHROW(j = nlohmann::json::parse(text));
+          // What an interrupted tune or bench wrote says so.
+          if (rc == "130\n" && r.tool == tune) CHECK(j["termination"]["reason"] == "interrupted");
+          if (rc == "130\n" && r.tool == bench) CHECK(j["interrupted"] == true);
+        } else {
+          CHECK(text.find("</html>") != std::string::npos);
+        }
+      }
+      for (const fs::path& d : {dir, dir / "rep"})
+        if (fs::exists(d))
+          for (const auto& e : fs::directory_iterator(d))
+            CHECK(e.path().filename().string().rfind(".qt-", 0) != 0);
+    }
+  CHECK(interrupted >= 6);  // the schedule did catch runs in flight
 }

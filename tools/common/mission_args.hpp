@@ -32,6 +32,22 @@ inline void check_run_size(const SimulationOptions& sim, const Scenario& s) {
   }
 }
 
+// Refuses a batch of `runs` runs of the given scenarios (each flown `per_scenario` times, e.g. on
+// every plant) of more than kMaxStepsPerBatch integration steps, saying how much was asked.
+inline void check_batch_size(const SimulationOptions& sim, const std::vector<Scenario>& scenarios,
+                             double per_scenario, const char* what) {
+  double steps = 0.0;
+  for (const Scenario& s : scenarios) steps += s.duration_s / sim.dt_s * per_scenario;
+  if (steps > kMaxStepsPerBatch) {
+    char buf[240];
+    std::snprintf(buf, sizeof buf,
+                  "%s: %zu scenario(s) x %.6g flight(s) each is %.3g integration steps; the "
+                  "limit is %.3g",
+                  what, scenarios.size(), per_scenario, steps, kMaxStepsPerBatch);
+    throw InputError(buf);
+  }
+}
+
 // --controller NAME onto m (empty: keep the config's).
 inline void select_controller(const std::string& name, Mission& m, bool allow_empty = true) {
   if (name.empty() && !allow_empty) throw InputError("--controller: an empty controller name");

@@ -138,6 +138,9 @@ inline TuneJob prepare_tune(Config cfg, const std::string& config_path, const Tu
   if (a.no_validate) validation.clear();
   for (const Scenario& s : list) check_run_size(m.simulation, s);
   for (const Scenario& s : validation) check_run_size(m.simulation, s);
+  const double plants = problem.robust.samples + 1.0;
+  check_batch_size(m.simulation, list, plants, "tuning: one evaluation");
+  check_batch_size(m.simulation, validation, 2.0 * plants, "tuning: validation");
   if (!validate(problem, &why)) throw InputError("tuning: " + why);
   job.mission = m;
   job.training = std::move(list);

@@ -32,43 +32,12 @@ Series series(const std::string& title, const std::vector<double>& x, const std:
 
 }  // namespace
 
-const std::vector<double>* Csv::column(const std::string& name) const {
-  for (size_t i = 0; i < columns.size(); ++i)
-    if (columns[i] == name) return &data[i];
-  return nullptr;
-}
-
 Csv read_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot be read");
-  Csv c;
-  c.file = path;
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path + ": empty file");
-  std::stringstream hs(line);
-  for (std::string name; std::getline(hs, name, ',');) c.columns.push_back(name);
-  if (c.columns.empty() || c.columns[0] != "t")
-    throw InputError(path + ": line 1: expected a header starting with t (a quadtune trajectory)");
-  c.data.resize(c.columns.size());
-  int number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty()) continue;
-    std::stringstream ls(line);
-    size_t k = 0;
-    for (std::string cell; std::getline(ls, cell, ','); ++k) {
-      char* end = nullptr;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (k >= c.columns.size() || cell.empty() || *end != '\0')
-        throw InputError(path + ": line " + std::to_string(number) + ": bad value \"" + cell +
-                         "\"");
-      c.data[k].push_back(v);
-    }
-    if (k != c.columns.size())
-      throw InputError(path + ": line " + std::to_string(number) + ": expected " +
-                       std::to_string(c.columns.size()) + " values");
-  }
-  return c;
+  std::stringstream text;
+  text << in.rdbuf();
+  return read_trajectory_csv(text.str(), path);
 }
 
 void add_sim(Document& d, const json& sim, const std::string& file, const Csv* traj,
@@ -97,7 +66,23 @@ void add_sim(Document& d, const json& sim, const std::string& file, const Csv* t
       est.push_back({e.name, fmt(e.final_value), fmt(e.true_value)});
     d.table({"estimate", "final", "true"}, est);
   }
-  if (traj) add_trajectory(d, *traj, &v, stem);
+  if (traj) {
+    // The CSV must be this run's: its estimate columns are the report's estimates.
+    for (const SimReportView::Estimate& e : v.estimates)
+      if (!traj->column(e.name + "_hat"))
+        throw InputError(traj->file + ": line 1: no column \"" + e.name +
+                         "_hat\" for the estimate " + "in " + file +
+                         " (is it the trajectory of another run?)");
+    for (const std::string& c : traj->columns)
+      if (c.size() > 4 && c.substr(c.size() - 4) == "_hat") {
+        bool known = false;
+        for (const SimReportView::Estimate& e : v.estimates) known = known || e.name + "_hat" == c;
+        if (!known)
+          throw InputError(traj->file + ": line 1: column \"" + c + "\" is an estimate " + file +
+                           " (" + v.law + ") does not have (is it the trajectory of another run?)");
+      }
+    add_trajectory(d, *traj, &v, stem);
+  }
 }
 
 void add_trajectory(Document& d, const Csv& c, const SimReportView* sim, const std::string& stem) {

@@ -10,14 +10,9 @@
 
 namespace quadtune::report {
 
-struct Csv {
-  std::string file;
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> data;  // per column
-  const std::vector<double>* column(const std::string& name) const;
-};
+using Csv = TrajectoryCsvView;
 
-// Reads a trajectory CSV (a header row, then numbers); InputError names the file and line.
+// Reads a trajectory CSV file (read_trajectory_csv); InputError names the file and line.
 Csv read_csv(const std::string& path);
 
 void add_sim(Document& d, const nlohmann::ordered_json& sim, const std::string& file,

@@ -117,6 +117,10 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& name)
   return parse_strict<nlohmann::json>(text, name);
 }
 
+nlohmann::ordered_json parse_ordered_json_text(const std::string& text, const std::string& name) {
+  return parse_strict<nlohmann::ordered_json>(text, name);
+}
+
 nlohmann::json read_json_file(const std::string& path) {
   return read_strict<nlohmann::json>(path);
 }

@@ -1,6 +1,7 @@
 #include "quadtune/io/report_readers.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "quadtune/io/input_error.hpp"
 
@@ -264,6 +265,48 @@ ComparisonReportView read_comparison_report(const json& j, const std::string& fi
                          r.number(p + "/failure_rate")});
   }
   return v;
+}
+
+const std::vector<double>* TrajectoryCsvView::column(const std::string& name) const {
+  for (size_t i = 0; i < columns.size(); ++i)
+    if (columns[i] == name) return &data[i];
+  return nullptr;
+}
+
+TrajectoryCsvView read_trajectory_csv(const std::string& text, const std::string& file) {
+  std::istringstream in(text);
+  TrajectoryCsvView c;
+  c.file = file;
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(file + ": empty file");
+  std::stringstream hs(line);
+  for (std::string name; std::getline(hs, name, ',');) c.columns.push_back(name);
+  if (c.columns.empty() || c.columns[0] != "t")
+    throw InputError(file + ": line 1: expected a header starting with t (a quadtune trajectory)");
+  c.data.resize(c.columns.size());
+  size_t number = 1, cells = 0;
+  auto excerpt = [](const std::string& v) { return v.size() > 40 ? v.substr(0, 37) + "..." : v; };
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    std::stringstream ls(line);
+    size_t k = 0;
+    for (std::string cell; std::getline(ls, cell, ','); ++k) {
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      if (k >= c.columns.size() || cell.empty() || *end != '\0' || !std::isfinite(v))
+        throw InputError(file + ": line " + std::to_string(number) + ": bad value \"" +
+                         excerpt(cell) + "\"");
+      c.data[k].push_back(v);
+    }
+    if (k != c.columns.size())
+      throw InputError(file + ": line " + std::to_string(number) + ": expected " +
+                       std::to_string(c.columns.size()) + " values");
+    cells += k;
+    if (cells > kMaxCsvCells) throw InputError(file + ": more than 2e8 values");
+  }
+  if (c.data[0].empty()) throw InputError(file + ": no rows after the header");
+  return c;
 }
 
 }  // namespace quadtune

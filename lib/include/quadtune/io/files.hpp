@@ -19,6 +19,7 @@ nlohmann::json read_json_file(const std::string& path);
 // The same for JSON text that did not come from a file (a Python dict, ...): `name` stands for
 // the file in messages.
 nlohmann::json parse_json_text(const std::string& text, const std::string& name);
+nlohmann::ordered_json parse_ordered_json_text(const std::string& text, const std::string& name);
 // The same, keeping the order of object keys (the report tool shows gains in file order).
 nlohmann::ordered_json read_ordered_json_file(const std::string& path);
 

@@ -112,10 +112,23 @@ struct ComparisonReportView {
   std::vector<Cell> results;
 };
 
+// A trajectory CSV as quadtune-sim writes it (io/sim_report.hpp: a header row starting with t,
+// then rows of numbers), by column.
+struct TrajectoryCsvView {
+  std::string file;
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> data;  // per column, all of one length
+  const std::vector<double>* column(const std::string& name) const;  // nullptr if absent
+};
+
 SimReportView read_sim_report(const nlohmann::ordered_json& j, const std::string& file);
 TuneReportView read_tune_report(const nlohmann::ordered_json& j, const std::string& file);
 LinearizeReportView read_linearize_report(const nlohmann::ordered_json& j, const std::string& file);
 ComparisonReportView read_comparison_report(const nlohmann::ordered_json& j,
                                             const std::string& file);
+// InputError names the file and line: no header, a bad number, a short or long row, more than
+// kMaxCsvCells values.
+TrajectoryCsvView read_trajectory_csv(const std::string& text, const std::string& file);
+inline constexpr size_t kMaxCsvCells = 200'000'000;  // 1.6 GB of doubles
 
 }  // namespace quadtune

@@ -14,6 +14,9 @@ enum class Integrator {
 // integration steps one run may take (about 7 s of one core at 3 M steps/s).
 inline constexpr double kMinStepS = 1e-5;       // [s]
 inline constexpr double kMaxStepsPerRun = 2e7;  // duration_s / dt_s
+// The most integration steps one batch may take: one tuning evaluation (scenarios × plants), the
+// validation flights, or a whole batch comparison — about an hour of one core.
+inline constexpr double kMaxStepsPerBatch = 1e10;
 
 struct SimulationOptions {
   double dt_s = 1e-3;               // integration step [s]

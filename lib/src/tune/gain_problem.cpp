@@ -16,7 +16,8 @@ namespace quadtune {
 
 namespace {
 
-// Central-difference step in the scaled variables (the backstepping laws are double-only).
+// Central-difference step in the scaled variables, for what has no Jet path (the margin
+// constraints; a law registered without jet_gradient).
 constexpr double kFdStep = 1e-4;
 
 }  // namespace

@@ -1,10 +1,10 @@
-// The closed loop of plant, rotor-speed loop and a backstepping law linearized about hover as a
-// sampled-data system: x[k+1] = A x[k] + B d[k] over one controller period T (RK4 of the plant
-// with the law's output held), with the law's own loop states (command filters, compensators)
-// appended to the 16 plant states. The laws are written in double only, so the Jacobians are
-// central differences of the one-step map (DESIGN principle 1 keeps Jets for what is templated:
-// the PID path, closed_loop_model.hpp, is exact and continuous-time). The frequency response of
-// these models is G(e^{jωT}), up to the Nyquist frequency π/T.
+// The closed loop of plant, rotor-speed loop and any quadrotor law linearized about hover as a
+// sampled-data system (quadtune-linearize --sampled): x[k+1] = A x[k] + B d[k] over one
+// controller period T (RK4 of the plant with the law's output held), with the law's own loop
+// states (integrators, command filters, compensators, the adaptive law's previous output)
+// appended to the 16 plant states. The Jacobians are central differences of the one-step map;
+// the default, continuous-time model (closed_loop_model.hpp) is exact by Jet. The frequency
+// response of these models is G(e^{jωT}), up to the Nyquist frequency π/T.
 #pragma once
 
 #include <algorithm>

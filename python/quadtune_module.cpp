@@ -105,22 +105,16 @@ py::tuple tune(const std::string& config, const py::object& progress, int thread
   return py::make_tuple(report, interrupted.load());
 }
 
+// linearize → linearize report JSON, as quadtune-linearize --config [--sampled].
 std::string linearize(const std::string& config, bool sampled) {
   py::gil_scoped_release release;
-  const Config cfg = config_of(config);
-  Mission m = cfg.mission;
-  tools::load_gains(cfg, config.empty() ? "" : kConfigName, "", m);
-  if (m.scenario.kind != ScenarioKind::kQuadrotor)
-    throw InputError(std::string(kConfigName) + ": /scenario: \"" + m.scenario.name +
-                     "\" is not a quadrotor scenario");
-  if (m.controller.drive.ideal_rotors)
-    throw InputError("controller.ideal_rotors: the closed loop is linearized with rotor dynamics");
-  const QuadrotorPlant plant =
-      cfg.scenarios_given ? make_plant(m.vehicle, m.scenario) : QuadrotorPlant::nominal(m.vehicle);
-  const NamedGains gains = mission_gains(m);
+  const tools::LinearizeJob job =
+      tools::linearize_job(config_of(config), config.empty() ? "" : kConfigName, "", "", "");
+  const NamedGains gains = mission_gains(job.mission);
   AnalysisOptions o;
   o.sampled_data = sampled;
-  return linearize_report(m, gains, HoverPoint{}, analyze_mission(m, plant, gains, HoverPoint{}, o))
+  return linearize_report(job.mission, gains, HoverPoint{},
+                          analyze_mission(job.mission, job.plant, gains, HoverPoint{}, o))
       .dump(2);
 }
 

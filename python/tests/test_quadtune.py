@@ -152,6 +152,12 @@ def test_bad_input_raises_value_error_naming_the_path():
         quadtune.tune({"scenario": "helix", "tuning": {"max_evals": -3}})
     with pytest.raises(ValueError, match=r"log_every"):
         quadtune.simulate(None, log_every=-1)
+    with pytest.raises(ValueError, match=r"threads: expected 1 to 1024"):
+        quadtune.tune({"scenario": "helix", "tuning": {"max_evals": 2}}, threads=0)
+    with pytest.raises(ValueError, match=r"dt: expected a sample time >= 0"):
+        quadtune.margins([[-1.0]], [[1.0]], [[1.0]], [[0.0]], dt=-0.1)
+    with pytest.raises(ValueError, match=r"not finite"):
+        quadtune.margins([[float("nan")]], [[1.0]], [[1.0]], [[0.0]])
 
 
 def test_interrupting_a_tune_returns_the_best_so_far():

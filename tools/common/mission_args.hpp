@@ -94,4 +94,28 @@ inline Mission sim_mission(const Config& cfg, const std::string& config_path,
   return m;
 }
 
+// What quadtune-linearize analyses for a config and its command line: the mission (controller,
+// at most one scenario, gains) and the plant — the nominal vehicle, or the scenario's plant when
+// a scenario is named on the command line.
+struct LinearizeJob {
+  Mission mission;
+  QuadrotorPlant plant;
+};
+
+inline LinearizeJob linearize_job(const Config& cfg, const std::string& config_path,
+                                  const std::string& controller, const std::string& scenario,
+                                  const std::string& gains_path) {
+  Mission m = cfg.mission;
+  select_controller(controller, m);
+  if (!scenario.empty()) m.scenario = scenario_argument(scenario);
+  if (m.scenario.kind != ScenarioKind::kQuadrotor)
+    throw InputError("--scenario: \"" + m.scenario.name + "\" is not a quadrotor scenario");
+  load_gains(cfg, config_path, gains_path, m);
+  if (m.controller.drive.ideal_rotors)
+    throw InputError("controller.ideal_rotors: the closed loop is linearized with rotor dynamics");
+  QuadrotorPlant plant =
+      scenario.empty() ? QuadrotorPlant::nominal(m.vehicle) : make_plant(m.vehicle, m.scenario);
+  return {std::move(m), std::move(plant)};
+}
+
 }  // namespace quadtune::tools

@@ -40,12 +40,9 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
-    Mission& m = cfg.mission;
-    tools::select_controller(controller, m);
-    if (!scenario.empty()) m.scenario = tools::scenario_argument(scenario);
-    if (m.scenario.kind != ScenarioKind::kQuadrotor)
-      throw InputError("--scenario: \"" + m.scenario.name + "\" is not a quadrotor scenario");
-    tools::load_gains(cfg, config_path, gains_path, m);
+    const tools::LinearizeJob job =
+        tools::linearize_job(cfg, config_path, controller, scenario, gains_path);
+    const Mission& m = job.mission;
     HoverPoint at;
     {
       std::stringstream ss(hover);
@@ -60,16 +57,10 @@ int main(int argc, char** argv) {
       if (v.size() != 4) throw InputError("--hover: \"" + hover + "\": expected x,y,z,psi");
       at = {v[0], v[1], v[2], v[3]};
     }
-    // Without --scenario the plant is the nominal vehicle; with one, that scenario's plant.
-    QuadrotorPlant plant =
-        scenario.empty() ? QuadrotorPlant::nominal(m.vehicle) : make_plant(m.vehicle, m.scenario);
     const NamedGains gains = mission_gains(m);
-    if (m.controller.drive.ideal_rotors)
-      throw InputError(
-          "controller.ideal_rotors: the closed loop is linearized with rotor dynamics");
     AnalysisOptions ao;
     ao.sampled_data = sampled;
-    const LoopAnalysis a = analyze_mission(m, plant, gains, at, ao);
+    const LoopAnalysis a = analyze_mission(m, job.plant, gains, at, ao);
     const std::string report = linearize_report(m, gains, at, a).dump(2) + "\n";
     AtomicOutputs outputs;
     if (!out_path.empty()) outputs.add(out_path, report);

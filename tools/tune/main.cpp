@@ -39,51 +39,47 @@ int main(int argc, char** argv) {
       "peak tilt <= 35 deg, PM >= 30 deg and |GM| >= 6 dB on every loop, and validates the\n"
       "result on the other thesis scenarios.",
       "quadtune-tune"};
-  std::string config_path, controller, gains_path, out_path, gains_out, optimizer, aggregate,
-      limits;
-  std::vector<std::string> scenarios, free, constraints, validate_args;
-  bool no_validate = false;
-  int threads = omp_get_max_threads(), max_evals = 0, samples = -1;
-  double max_time = -1.0;
+  std::string config_path, out_path, gains_out, optimizer;
+  tools::TuneArgs a;  // the command line's additions to the config, bound directly
+  int threads = omp_get_max_threads();
   unsigned long seed = 0;
   bool progress = false;
-  tools::RobustSpreadArgs spreads;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller, tuning, ...)");
-  app.add_option("--controller", controller, "pid | backstepping | adaptive");
-  app.add_option("--scenario", scenarios,
+  app.add_option("--controller", a.controller, "pid | backstepping | adaptive");
+  app.add_option("--scenario", a.scenarios,
                  "train on this scenario (name or JSON file); repeat for several "
                  "(default: aerodrome, helix, adaptive-yaw)");
-  app.add_option("--validate", validate_args,
+  app.add_option("--validate", a.validate,
                  "also fly this scenario (name or JSON file), not tuned on; repeatable "
                  "(default: the thesis scenarios not trained on)");
-  app.add_flag("--no-validate", no_validate, "fly no validation scenarios");
-  app.add_option("--gains", gains_path, "starting gains: a gains object or a tune report");
+  app.add_flag("--no-validate", a.no_validate, "fly no validation scenarios");
+  app.add_option("--gains", a.gains_path, "starting gains: a gains object or a tune report");
   app.add_option("--out", out_path, "write the tune report here (default: stdout)");
   app.add_option("--gains-out", gains_out, "write the best gains here as a config fragment");
   auto* optimizer_opt =
       app.add_option("--optimizer", optimizer,
                      "nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA, nlopt:GN_CRS2_LM, nlopt:LD_SLSQP), "
                      "ceres or ipopt");
-  app.add_option("--max-evals", max_evals, "evaluation budget (default 1000, at most 1e7)")
+  app.add_option("--max-evals", a.max_evals, "evaluation budget (default 1000, at most 1e7)")
       ->check(tools::integer_in(1, 10000000));
-  app.add_option("--max-time", max_time, "wall-clock budget [s] (default: none)")
+  app.add_option("--max-time", a.max_time, "wall-clock budget [s] (default: none)")
       ->check(tools::number_in(0.0, 1e7));
-  app.add_option("--free", free, "gains the tuner may move (comma-separated or repeated)");
-  app.add_option("--constraint", constraints,
+  app.add_option("--free", a.free, "gains the tuner may move (comma-separated or repeated)");
+  app.add_option("--constraint", a.constraints,
                  "e.g. max_tilt_deg<=30 or saturation_fraction<=0.05 (repeatable; added to the "
                  "default limits, replacing one on the same quantity)");
-  app.add_option("--limits", limits,
+  app.add_option("--limits", a.limits,
                  "default: peak tilt <= 35 deg, PM >= 30 deg, |GM| >= 6 dB on every loop; "
                  "none: no limits but --constraint");
   app.add_option("--threads", threads, "OpenMP threads (default: all)")
       ->check(tools::integer_in(1, tools::kMaxThreads));
   auto* seed_opt = app.add_option("--seed", seed, "seed of the plant samples and of NLopt")
                        ->check(tools::integer_in(0, tools::kMaxSeed));
-  app.add_option("--samples", samples, "robust tuning: sampled plants besides the nominal one")
+  app.add_option("--samples", a.samples, "robust tuning: sampled plants besides the nominal one")
       ->check(tools::integer_in(0, 100000));
-  app.add_option("--aggregate", aggregate,
+  app.add_option("--aggregate", a.aggregate,
                  "mean | worst: over the scenarios (relative to the start) and over the plants");
-  spreads.add_to(app);
+  a.spreads.add_to(app);
   app.add_flag("--progress", progress, "show the progress line even when stderr is no terminal");
   app.footer(
       "The cost J is the weighted sum over scenarios of time-averaged ITAE, ISE, IAE of position\n"
@@ -93,22 +89,8 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
-    tools::TuneArgs a;
-    a.controller = controller;
-    a.gains_path = gains_path;
-    a.limits = limits;
-    a.aggregate = aggregate;
     if (optimizer_opt->count() > 0) a.optimizer = optimizer;
-    a.scenarios = scenarios;
-    a.validate = validate_args;
-    a.free = free;
-    a.constraints = constraints;
-    a.no_validate = no_validate;
-    a.max_evals = max_evals;
-    a.max_time = max_time;
     if (seed_opt->count() > 0) a.seed = seed;
-    a.samples = samples;
-    a.spreads = spreads;
     const tools::TuneJob job = tools::prepare_tune(std::move(cfg), config_path, a);
     const Mission& m = job.mission;
     const GainTuningOptions& problem = job.problem;

@@ -30,6 +30,8 @@ class Reader {
     if (!v.is_number()) fail(p, "expected a number");
     return v.get<double>();
   }
+  // A number that a report may leave out (NaN then), as number() otherwise.
+  double optional_number(const std::string& p) const { return has(p) ? number(p) : std::nan(""); }
   bool boolean(const std::string& p) const {
     const json& v = at(p);
     if (!v.is_boolean()) fail(p, "expected true or false");
@@ -112,13 +114,10 @@ LoopMarginsView loop_margins_view(const Reader& r, const std::string& p) {
   l.break_at = r.has(p + "/break_at") ? r.text(p + "/break_at") : "";
   l.gain_margin_db = r.number(p + "/gain_margin_db");
   l.phase_margin_deg = r.number(p + "/phase_margin_deg");
-  l.phase_crossover_rad_s =
-      r.has(p + "/phase_crossover_rad_s") ? r.number(p + "/phase_crossover_rad_s") : std::nan("");
-  l.gain_crossover_rad_s =
-      r.has(p + "/gain_crossover_rad_s") ? r.number(p + "/gain_crossover_rad_s") : std::nan("");
-  l.delay_margin_s = r.has(p + "/delay_margin_s") ? r.number(p + "/delay_margin_s") : std::nan("");
-  l.disk_margin_alpha =
-      r.has(p + "/disk_margin_alpha") ? r.number(p + "/disk_margin_alpha") : std::nan("");
+  l.phase_crossover_rad_s = r.optional_number(p + "/phase_crossover_rad_s");
+  l.gain_crossover_rad_s = r.optional_number(p + "/gain_crossover_rad_s");
+  l.delay_margin_s = r.optional_number(p + "/delay_margin_s");
+  l.disk_margin_alpha = r.optional_number(p + "/disk_margin_alpha");
   return l;
 }
 

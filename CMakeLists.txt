@@ -15,6 +15,9 @@ option(QUADTUNE_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(QUADTUNE_PYTHON "Build the Python package (pybind11; Debian pybind11-dev)" ON)
 option(QUADTUNE_BUILD_TOOLS "Build the command-line tools and quadtune-bench" ON)
 option(QUADTUNE_FUZZ "Build the libFuzzer targets (clang; ASan + UBSan)" OFF)
+# MPI (Open MPI: Debian libopenmpi-dev, openmpi-bin): on when found, unless switched off.
+find_package(MPI COMPONENTS CXX QUIET)
+option(QUADTUNE_MPI "Spread quadtune-bench over MPI ranks (mpirun)" ${MPI_CXX_FOUND})
 
 # Every dependency is a Debian package installed by scripts/install-deps; nothing is downloaded.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -86,6 +89,11 @@ if(QUADTUNE_BUILD_TESTS)
   add_subdirectory(tests)
   # The installed package builds a consumer project (not under the sanitizers: the consumer
   # would need their runtime).
+  if(QUADTUNE_MPI AND QUADTUNE_BUILD_TOOLS)
+    add_test(NAME mpi-bench-equals-one-process
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test-mpi-bench
+                     $<TARGET_FILE:quadtune-bench> ${MPIEXEC_EXECUTABLE})
+  endif()
   if(NOT QUADTUNE_SANITIZE)
     add_test(NAME install-and-consume
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test-install ${CMAKE_BINARY_DIR}

@@ -1,6 +1,11 @@
 # quadtune-bench, the batch comparison of controllers: a tool, always built.
 add_executable(quadtune-bench bench_main.cpp)
 target_link_libraries(quadtune-bench PRIVATE quadtune-tool-support)
+# `mpirun -np N quadtune-bench` spreads the flights over N ranks (issue 13) when MPI is found.
+if(QUADTUNE_MPI)
+  target_compile_definitions(quadtune-bench PRIVATE QUADTUNE_MPI)
+  target_link_libraries(quadtune-bench PRIVATE MPI::MPI_CXX)
+endif()
 
 # Throughput micro-benchmarks (printed, never asserted).
 if(QUADTUNE_BUILD_BENCHMARKS)

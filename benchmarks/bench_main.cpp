@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/mission_args.hpp"
+#include "common/mpi_batch.hpp"
 #include "common/progress_line.hpp"
 #include "common/robust_args.hpp"
 #include "common/tool_main.hpp"
@@ -26,6 +27,9 @@ std::atomic<bool> g_interrupted{false};
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under mpirun every rank parses the same command line; rank 0 alone speaks and writes.
+  tools::Ranks ranks(&argc, &argv);
+  if (!ranks.root() && !std::freopen("/dev/null", "w", stderr)) return tools::kExitInternal;
   CLI::App app{
       "quadtune-bench: compare controllers over scenarios and sampled plants (OpenMP).\n"
       "With no arguments: PID, backstepping and adaptive backstepping with their default gains\n"
@@ -106,16 +110,36 @@ int main(int argc, char** argv) {
                             "quadtune-bench: the comparison");
     omp_set_num_threads(threads);
     tools::install_signal_policy(&g_interrupted);
-    tools::ProgressLine line(progress);
+    tools::ProgressLine line(progress && ranks.root());
     const auto t0 = std::chrono::steady_clock::now();
-    const ComparisonResult result = run_comparison(
-        o,
-        [&](int done, int total) {
-          const double el =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          line.update_batch(done, total, el);
-        },
-        &g_interrupted);
+    auto on_flight = [&](int done, int total) {
+      const double el =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      line.update_batch(done, total, el);
+    };
+    ComparisonResult result;
+    if (ranks.size() == 1) {
+      result = run_comparison(o, on_flight, &g_interrupted);
+    } else {
+      // MPI: each rank flies its share of the flights with its OpenMP threads; rank 0 gathers
+      // them and summarises in the fixed order, so the result equals the one-process run.
+      std::vector<PlantSample> plants = sample_plants(o.robust);
+      const size_t total = comparison_flights(o, plants.size());
+      std::vector<ComparisonRun> runs(total);
+      std::vector<char> done(total, 0);
+      try {
+        fly_comparison(o, plants, ranks.share(total), runs, done, on_flight, &g_interrupted);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "quadtune-bench: rank %d: internal error: %s\n", ranks.rank(),
+                     e.what());
+        ranks.abort(tools::kExitInternal);
+      }
+      ranks.gather(runs, done);
+      if (!ranks.root()) return g_interrupted.load() ? tools::kExitInterrupted : tools::kExitOk;
+      result = summarize_comparison(o, std::move(plants), runs, done);
+      result.elapsed_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
     line.finish();
     const std::string report = comparison_report(o, result, threads).dump(2) + "\n";
     AtomicOutputs outputs;

@@ -25,40 +25,55 @@ ComparisonRun reduce(const QuadrotorRun& run) {
 
 }  // namespace
 
-ComparisonResult run_comparison(const ComparisonOptions& o,
-                                const std::function<void(int, int)>& progress,
-                                const std::atomic<bool>* interrupt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  ComparisonResult out;
-  out.plants = sample_plants(o.robust);
-  const size_t E = o.entries.size(), S = o.scenarios.size(), P = out.plants.size();
-  const long total = static_cast<long>(E * S * P);
-  out.runs.resize(static_cast<size_t>(total));
-  std::vector<char> done(static_cast<size_t>(total), 0);
+size_t comparison_flights(const ComparisonOptions& o, size_t plants) {
+  return o.entries.size() * o.scenarios.size() * plants;
+}
+
+ComparisonRun fly_comparison_run(const ComparisonOptions& o, const std::vector<PlantSample>& plants,
+                                 size_t k) {
+  const size_t S = o.scenarios.size(), P = plants.size();
+  const size_t e = k / (S * P), s = (k / P) % S, p = k % P;
+  Mission m = o.base;
+  m.controller.kind = o.entries[e].controller;
+  m.gains = o.entries[e].gains;
+  m.scenario = perturbed(o.scenarios[s], plants[p]);
+  m.simulation.log_every_steps = 0;
+  ComparisonRun r = reduce(run_mission(m));
+  r.entry = e;
+  r.scenario = s;
+  r.plant = p;
+  return r;
+}
+
+void fly_comparison(const ComparisonOptions& o, const std::vector<PlantSample>& plants,
+                    const std::vector<size_t>& flights, std::vector<ComparisonRun>& runs,
+                    std::vector<char>& done, const std::function<void(int, int)>& progress,
+                    const std::atomic<bool>* interrupt) {
+  const long n = static_cast<long>(flights.size());
   int finished = 0;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (long k = 0; k < total; ++k) {
+  for (long i = 0; i < n; ++i) {
     if (interrupt && interrupt->load()) continue;
-    const size_t e = static_cast<size_t>(k) / (S * P), s = (static_cast<size_t>(k) / P) % S,
-                 p = static_cast<size_t>(k) % P;
-    Mission m = o.base;
-    m.controller.kind = o.entries[e].controller;
-    m.gains = o.entries[e].gains;
-    m.scenario = perturbed(o.scenarios[s], out.plants[p]);
-    m.simulation.log_every_steps = 0;
-    ComparisonRun r = reduce(run_mission(m));
-    r.entry = e;
-    r.scenario = s;
-    r.plant = p;
-    out.runs[static_cast<size_t>(k)] = r;
-    done[static_cast<size_t>(k)] = 1;
+    const size_t k = flights[static_cast<size_t>(i)];
+    runs[k] = fly_comparison_run(o, plants, k);
+    done[k] = 1;
 #pragma omp critical(quadtune_comparison_progress)
     {
       ++finished;
-      if (progress) progress(finished, static_cast<int>(total));
+      if (progress) progress(finished, static_cast<int>(n));
     }
   }
-  out.interrupted = finished < total;
+}
+
+ComparisonResult summarize_comparison(const ComparisonOptions& o, std::vector<PlantSample> plants,
+                                      const std::vector<ComparisonRun>& runs,
+                                      const std::vector<char>& done) {
+  ComparisonResult out;
+  out.plants = std::move(plants);
+  const size_t E = o.entries.size(), S = o.scenarios.size(), P = out.plants.size();
+  size_t flown_total = 0;
+  for (char d : done) flown_total += d ? 1 : 0;
+  out.interrupted = flown_total < done.size();
   for (size_t e = 0; e < E; ++e) {
     for (size_t s = 0; s < S; ++s) {
       ComparisonCell c;
@@ -70,7 +85,7 @@ ComparisonResult run_comparison(const ComparisonOptions& o,
       for (size_t p = 0; p < P; ++p) {
         const size_t k = (e * S + s) * P + p;
         if (!done[k]) continue;
-        const ComparisonRun& r = out.runs[k];
+        const ComparisonRun& r = runs[k];
         ++c.runs;
         if (r.failed) {
           ++c.failures;
@@ -98,10 +113,23 @@ ComparisonResult run_comparison(const ComparisonOptions& o,
     }
   }
   // Runs not flown (interrupted) are dropped from the list.
-  std::vector<ComparisonRun> kept;
-  for (size_t k = 0; k < out.runs.size(); ++k)
-    if (done[k]) kept.push_back(out.runs[k]);
-  out.runs = std::move(kept);
+  for (size_t k = 0; k < runs.size(); ++k)
+    if (done[k]) out.runs.push_back(runs[k]);
+  return out;
+}
+
+ComparisonResult run_comparison(const ComparisonOptions& o,
+                                const std::function<void(int, int)>& progress,
+                                const std::atomic<bool>* interrupt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<PlantSample> plants = sample_plants(o.robust);
+  const size_t total = comparison_flights(o, plants.size());
+  std::vector<ComparisonRun> runs(total);
+  std::vector<char> done(total, 0);
+  std::vector<size_t> all(total);
+  for (size_t k = 0; k < total; ++k) all[k] = k;
+  fly_comparison(o, plants, all, runs, done, progress, interrupt);
+  ComparisonResult out = summarize_comparison(o, std::move(plants), runs, done);
   out.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

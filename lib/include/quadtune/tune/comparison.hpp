@@ -70,6 +70,21 @@ struct ComparisonResult {
   double elapsed_s = 0.0;
 };
 
+// The batch in pieces, for distributing it (tools/common/mpi_batch.hpp): flight k (entry-major,
+// then scenario, then plant) of comparison_flights() flights; fly_comparison flies the listed
+// ones in parallel (OpenMP) into runs[k], done[k]; summarize_comparison turns every flown run
+// into the cells, in the fixed order, whoever flew them.
+size_t comparison_flights(const ComparisonOptions& o, size_t plants);
+ComparisonRun fly_comparison_run(const ComparisonOptions& o, const std::vector<PlantSample>& plants,
+                                 size_t k);
+void fly_comparison(const ComparisonOptions& o, const std::vector<PlantSample>& plants,
+                    const std::vector<size_t>& flights, std::vector<ComparisonRun>& runs,
+                    std::vector<char>& done, const std::function<void(int, int)>& progress,
+                    const std::atomic<bool>* interrupt);
+ComparisonResult summarize_comparison(const ComparisonOptions& o, std::vector<PlantSample> plants,
+                                      const std::vector<ComparisonRun>& runs,
+                                      const std::vector<char>& done);
+
 // `progress(done, total)` after each flight (from any thread, serialised); `interrupt` stops
 // the batch early (the result then says interrupted and holds the flights finished).
 ComparisonResult run_comparison(const ComparisonOptions& o,

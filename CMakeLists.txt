@@ -87,13 +87,18 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/quadtuneConfig.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quadtune)
 if(QUADTUNE_BUILD_TESTS)
   add_subdirectory(tests)
+  # MPI (issue 13): 2 ranks write what one process writes; an interrupted MPI run leaves a
+  # whole report.
+  if(QUADTUNE_MPI AND QUADTUNE_BUILD_TOOLS)
+    foreach(mode equal interrupt)
+      add_test(NAME mpi-${mode}
+               COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test-mpi ${mode}
+                       $<TARGET_FILE:quadtune-bench> $<TARGET_FILE:quadtune-tune>
+                       ${MPIEXEC_EXECUTABLE})
+    endforeach()
+  endif()
   # The installed package builds a consumer project (not under the sanitizers: the consumer
   # would need their runtime).
-  if(QUADTUNE_MPI AND QUADTUNE_BUILD_TOOLS)
-    add_test(NAME mpi-bench-equals-one-process
-             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test-mpi-bench
-                     $<TARGET_FILE:quadtune-bench> ${MPIEXEC_EXECUTABLE})
-  endif()
   if(NOT QUADTUNE_SANITIZE)
     add_test(NAME install-and-consume
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test-install ${CMAKE_BINARY_DIR}

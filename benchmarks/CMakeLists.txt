@@ -1,14 +1,7 @@
 # quadtune-bench, the batch comparison of controllers: a tool, always built.
 add_executable(quadtune-bench bench_main.cpp)
 # `mpirun -np N quadtune-bench` spreads the flights over N ranks (issue 13) when MPI is found.
-# Open MPI goes first on the link line: Debian's Ipopt pulls in MUMPS's sequential build, whose
-# libraries define stub MPI_Init/MPI_Comm_rank (rank 0 of 1); linked after them, libmpi's would
-# lose the dynamic symbol lookup and every rank would think it is rank 0.
-if(QUADTUNE_MPI)
-  target_compile_definitions(quadtune-bench PRIVATE QUADTUNE_MPI)
-  target_link_libraries(quadtune-bench PRIVATE MPI::MPI_CXX)
-endif()
-target_link_libraries(quadtune-bench PRIVATE quadtune-tool-support)
+target_link_libraries(quadtune-bench PRIVATE quadtune-mpi-support quadtune-tool-support)
 
 # Throughput micro-benchmarks (printed, never asserted).
 if(QUADTUNE_BUILD_BENCHMARKS)

@@ -29,7 +29,6 @@ std::atomic<bool> g_interrupted{false};
 int main(int argc, char** argv) {
   // Under mpirun every rank parses the same command line; rank 0 alone speaks and writes.
   tools::Ranks ranks(&argc, &argv);
-  if (!ranks.root() && !std::freopen("/dev/null", "w", stderr)) return tools::kExitInternal;
   CLI::App app{
       "quadtune-bench: compare controllers over scenarios and sampled plants (OpenMP).\n"
       "With no arguments: PID, backstepping and adaptive backstepping with their default gains\n"
@@ -40,7 +39,7 @@ int main(int argc, char** argv) {
   int threads = omp_get_max_threads(), samples = 0;
   unsigned long seed = 0;
   tools::RobustSpreadArgs spreads;
-  bool progress = false;
+  bool progress = false, keep_runs = false;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller options, ...)");
   app.add_option("--controller", controllers,
                  "pid | backstepping | adaptive with default gains (repeatable)");
@@ -55,6 +54,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "OpenMP threads (default: all)")
       ->check(tools::integer_in(1, tools::kMaxThreads));
   app.add_option("--out", out_path, "write the comparison JSON here (default: stdout)");
+  app.add_flag("--runs", keep_runs,
+               "list every flight and plant sample in the report (memory and output grow with "
+               "--samples; without it, per-cell statistics only)");
   app.add_flag("--progress", progress, "show the progress line even when stderr is no terminal");
   app.footer("Exit codes: 0 ok, 1 internal error, 2 bad input (nothing written), 130 interrupted.");
 
@@ -101,6 +103,7 @@ int main(int argc, char** argv) {
       e.source = file;
       o.entries.push_back(e);
     }
+    o.keep_runs = keep_runs;
     RobustOptions& r = o.robust;
     r.samples = samples;
     r.seed = seed;
@@ -117,39 +120,30 @@ int main(int argc, char** argv) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       line.update_batch(done, total, el);
     };
+    // Under MPI every rank flies its share of each block with its OpenMP threads and rank 0
+    // folds them in the fixed order: the result equals the one-process run.
     ComparisonResult result;
-    if (ranks.size() == 1) {
-      result = run_comparison(o, on_flight, &g_interrupted);
-    } else {
-      // MPI: each rank flies its share of the flights with its OpenMP threads; rank 0 gathers
-      // them and summarises in the fixed order, so the result equals the one-process run.
-      std::vector<PlantSample> plants = sample_plants(o.robust);
-      const size_t total = comparison_flights(o, plants.size());
-      std::vector<ComparisonRun> runs(total);
-      std::vector<char> done(total, 0);
-      try {
-        fly_comparison(o, plants, ranks.share(total), runs, done, on_flight, &g_interrupted);
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "quadtune-bench: rank %d: internal error: %s\n", ranks.rank(),
-                     e.what());
-        ranks.abort(tools::kExitInternal);
-      }
-      ranks.gather(runs, done);
-      if (!ranks.root()) return g_interrupted.load() ? tools::kExitInterrupted : tools::kExitOk;
-      result = summarize_comparison(o, std::move(plants), runs, done);
-      result.elapsed_s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    try {
+      result = run_comparison(o, on_flight, &g_interrupted, tools::comparison_processes(ranks));
+    } catch (const std::exception& e) {
+      if (ranks.size() == 1) throw;
+      ranks.fail("quadtune-bench", std::string("internal error: ") + e.what(),
+                 tools::kExitInternal);
     }
+    if (!ranks.root()) return g_interrupted.load() ? tools::kExitInterrupted : tools::kExitOk;
     line.finish();
     const std::string report = comparison_report(o, result, threads).dump(2) + "\n";
     AtomicOutputs outputs;
     if (!out_path.empty()) outputs.add(out_path, report);
     outputs.commit();
     if (out_path.empty()) std::cout << report;
-    std::fprintf(stderr, "quadtune-bench: %zu simulations in %.2f s (%.1f /s, %d threads)%s%s\n",
-                 result.runs.size(), result.elapsed_s,
-                 result.elapsed_s > 0 ? result.runs.size() / result.elapsed_s : 0.0, threads,
-                 out_path.empty() ? "" : " -> ", out_path.c_str());
+    std::fprintf(
+        stderr,
+        "quadtune-bench: %zu simulations in %.2f s (%.1f /s, %d rank(s) x %d threads)%s%s%s\n",
+        result.simulations, result.elapsed_s,
+        result.elapsed_s > 0 ? result.simulations / result.elapsed_s : 0.0, ranks.size(), threads,
+        result.interrupted ? ", interrupted" : "", out_path.empty() ? "" : " -> ",
+        out_path.c_str());
     return result.interrupted ? tools::kExitInterrupted : tools::kExitOk;
   });
 }

@@ -136,7 +136,7 @@ TEST_CASE("quadtune-bench figures equal separate quadtune-sim runs", "[cli][benc
       kBench, "--controller pid --controller backstepping --scenario helix --out c.json", dir);
   REQUIRE(r.exit_code == 0);
   const auto c = nlohmann::json::parse(read_text(dir / "c.json"));
-  CHECK(c["schema"] == "quadtune.comparison/1");
+  CHECK(c["schema"] == "quadtune.comparison/2");
   REQUIRE(c["results"].size() == 2);
   for (const auto& cell : c["results"]) {
     const std::string controller = cell["controller"];
@@ -157,7 +157,7 @@ TEST_CASE("quadtune-bench figures equal separate quadtune-sim runs", "[cli][benc
 TEST_CASE("quadtune-bench over sampled plants: same figures on 1 and 2 threads",
           "[cli][bench][threads]") {
   const fs::path dir = scratch_dir("bench-threads");
-  const std::string args = "--controller pid --scenario helix --samples 3 --seed 2 --out ";
+  const std::string args = "--controller pid --scenario helix --samples 3 --seed 2 --runs --out ";
   REQUIRE(run_command(kBench, args + "one.json --threads 1", dir).exit_code == 0);
   REQUIRE(run_command(kBench, args + "two.json --threads 2", dir).exit_code == 0);
   auto one = nlohmann::json::parse(read_text(dir / "one.json"));
@@ -168,5 +168,15 @@ TEST_CASE("quadtune-bench over sampled plants: same figures on 1 and 2 threads",
   double worst = 0.0;
   for (const auto& run : one["runs"]) worst = std::max(worst, run["itae"].get<double>());
   CHECK(one["results"][0]["itae"]["worst"] == worst);
-  CHECK(one["plants"].size() == 4);
+  CHECK(one["plants"] == 4);
+  CHECK(one["plant_samples"].size() == 4);
+  CHECK(one["plant_samples"][0] == "nominal");
+  // Without --runs, no record grows with the samples: the cells alone.
+  REQUIRE(run_command(kBench,
+                      "--controller pid --scenario helix --samples 3 --seed 2 --out lean.json", dir)
+              .exit_code == 0);
+  auto lean = nlohmann::json::parse(read_text(dir / "lean.json"));
+  CHECK(lean["results"] == one["results"]);
+  CHECK_FALSE(lean.contains("runs"));
+  CHECK_FALSE(lean.contains("plant_samples"));
 }

@@ -178,6 +178,10 @@ TEST_CASE("The comparison report reads back as its cells", "[io][report][bench]"
     CHECK(v.results[k].scenario == "gentle");
     CHECK(v.results[k].itae_mean == c.itae.mean);
     CHECK(v.results[k].itae_worst == c.itae.worst);
+    CHECK(v.results[k].itae_p50 == c.itae.p50);
+    CHECK(v.results[k].itae_p95 == c.itae.p95);
+    CHECK(v.results[k].itae_p99 == c.itae.p99);
+    CHECK(v.results[k].position_rms_p95 == c.position_rms_m.p95);
     CHECK(v.results[k].position_rms_mean == c.position_rms_m.mean);
     CHECK(v.results[k].failure_rate == c.failure_rate);
   }

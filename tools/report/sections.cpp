@@ -359,13 +359,19 @@ void add_comparison(Document& d, const json& j, const std::string& file, const s
     if (std::find(scenarios.begin(), scenarios.end(), c.scenario) == scenarios.end())
       scenarios.push_back(c.scenario);
     itae[{c.entry, c.scenario}] = c.itae_mean;
-    rows.push_back({c.entry, c.scenario, fmt(c.itae_mean), fmt(c.itae_worst),
-                    fmt(c.position_rms_mean, 3), fmt(c.yaw_rms_mean, 3), fmt(c.effort_mean),
+    rows.push_back({c.entry, c.scenario, fmt(c.itae_mean), fmt(c.itae_p50), fmt(c.itae_p95),
+                    fmt(c.itae_p99), fmt(c.itae_worst), fmt(c.position_rms_mean, 3),
+                    fmt(c.position_rms_p95, 3), fmt(c.yaw_rms_mean, 3), fmt(c.effort_mean),
                     fmt(100.0 * c.failure_rate, 3) + " %"});
   }
-  d.table({"controller", "scenario", "ITAE mean [m s²]", "ITAE worst", "RMS mean [m]",
-           "yaw RMS [rad]", "effort [V² s]", "failures"},
-          rows);
+  d.table(
+      {"controller", "scenario", "ITAE mean [m s²]", "ITAE p50", "ITAE p95", "ITAE p99",
+       "ITAE worst", "RMS mean [m]", "RMS p95 [m]", "yaw RMS [rad]", "effort [V² s]", "failures"},
+      rows);
+  d.paragraph(
+      "Percentiles are nearest-rank over the flights that did not fail, within 0.5 % of "
+      "the exact value (a log-binned sketch: memory does not grow with the sample "
+      "count); mean and worst are exact.");
   Panel p;
   p.title = "mean position ITAE per scenario";
   p.xlabel = "scenario";

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/mission_args.hpp"
+#include "common/mpi_batch.hpp"
 #include "common/progress_line.hpp"
 #include "common/robust_args.hpp"
 #include "common/tool_main.hpp"
@@ -33,6 +34,8 @@ std::atomic<bool> g_interrupted{false};
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under mpirun every rank parses the same command line; rank 0 alone speaks and writes.
+  tools::Ranks ranks(&argc, &argv);
   CLI::App app{
       "quadtune-tune: tune a controller's gains in simulation (NLopt, Ceres or Ipopt).\n"
       "With no arguments it tunes the thesis PID on aerodrome, helix and adaptive-yaw under\n"
@@ -101,6 +104,19 @@ int main(int argc, char** argv) {
 
     omp_set_num_threads(threads);
     tools::install_signal_policy(&g_interrupted);
+    // Under MPI rank 0 optimizes and the other ranks fly their share of every evaluation until
+    // it releases them (when `tuning` goes out of scope on rank 0).
+    tools::RankFlightExchange exchange(ranks);
+    if (ranks.size() > 1) tuning.distribute(&exchange);
+    if (!ranks.root()) {
+      try {
+        tuning.serve();
+      } catch (const std::exception& e) {
+        ranks.fail("quadtune-tune", std::string("internal error: ") + e.what(),
+                   tools::kExitInternal);
+      }
+      return g_interrupted.load() ? tools::kExitInterrupted : tools::kExitOk;
+    }
     tools::ProgressLine line(progress);
     double start_cost = 0.0;
     RunControl control;
@@ -111,11 +127,13 @@ int main(int argc, char** argv) {
     };
     std::fprintf(
         stderr,
-        "quadtune-tune: %s, %zu free gains, %zu scenario(s) x %zu plant(s), %s, %d thread(s)\n",
+        "quadtune-tune: %s, %zu free gains, %zu scenario(s) x %zu plant(s), %s, %d rank(s) x %d "
+        "thread(s)\n",
         std::string(law_name(m.controller.kind, ScenarioKind::kQuadrotor)).c_str(),
         tuning.free_names().size(), problem.scenarios.size(), tuning.plants().size(),
-        opt.name().c_str(), threads);
+        opt.name().c_str(), ranks.size(), threads);
     const TuneOutcome outcome = tools::run_tune(job, tuning, threads, control);
+    tuning.release();
     line.finish();
     const OptimizerResult& r = outcome.result;
     const NamedGains best = tuning.gains_at(r.best_x.data());

@@ -14,7 +14,11 @@ ojson num(double v) {
 }
 
 ojson stat(const Statistic& s) {
-  return {{"mean", num(s.mean)}, {"worst", num(s.worst)}};
+  return {{"mean", num(s.mean)},
+          {"worst", num(s.worst)},
+          {"p50", num(s.p50)},
+          {"p95", num(s.p95)},
+          {"p99", num(s.p99)}};
 }
 
 }  // namespace
@@ -33,8 +37,6 @@ ojson comparison_report(const ComparisonOptions& o, const ComparisonResult& r, i
   }
   ojson scenarios = ojson::array();
   for (const Scenario& s : o.scenarios) scenarios.push_back(s.name);
-  ojson plants = ojson::array();
-  for (const PlantSample& p : r.plants) plants.push_back(describe(p));
   ojson results = ojson::array();
   for (const ComparisonCell& c : r.cells)
     results.push_back({{"entry", o.entries[c.entry].label},
@@ -65,26 +67,33 @@ ojson comparison_report(const ComparisonOptions& o, const ComparisonResult& r, i
                     {"saturation_fraction", x.saturation_fraction},
                     {"final_position_error_m", x.final_position_error_m}});
   const RobustOptions& ro = o.robust;
-  return {{"schema", kComparisonSchema},
-          {"entries", entries},
-          {"scenarios", scenarios},
-          {"plants", plants},
-          {"robust",
-           {{"samples", ro.samples},
-            {"mass", ro.mass},
-            {"inertia", ro.inertia},
-            {"drag", ro.drag},
-            {"lift", ro.lift},
-            {"rotor", ro.rotor},
-            {"weak_motor", ro.weak_motor}}},
-          {"seed", ro.seed},
-          {"threads", threads},
-          {"elapsed_s", r.elapsed_s},
-          {"simulations", r.runs.size()},
-          {"simulations_per_s", r.elapsed_s > 0 ? r.runs.size() / r.elapsed_s : 0.0},
-          {"interrupted", r.interrupted},
-          {"results", results},
-          {"runs", runs}};
+  ojson report = {{"schema", kComparisonSchema},
+                  {"entries", entries},
+                  {"scenarios", scenarios},
+                  {"plants", r.plant_count},
+                  {"robust",
+                   {{"samples", ro.samples},
+                    {"mass", ro.mass},
+                    {"inertia", ro.inertia},
+                    {"drag", ro.drag},
+                    {"lift", ro.lift},
+                    {"rotor", ro.rotor},
+                    {"weak_motor", ro.weak_motor}}},
+                  {"seed", ro.seed},
+                  {"threads", threads},
+                  {"elapsed_s", r.elapsed_s},
+                  {"simulations", r.simulations},
+                  {"simulations_per_s", r.elapsed_s > 0 ? r.simulations / r.elapsed_s : 0.0},
+                  {"interrupted", r.interrupted},
+                  {"results", results}};
+  // Per-flight records only when they were kept (quadtune-bench --runs).
+  if (o.keep_runs) {
+    ojson plants = ojson::array();
+    for (const PlantSample& p : r.plants) plants.push_back(describe(p));
+    report["plant_samples"] = plants;
+    report["runs"] = runs;
+  }
+  return report;
 }
 
 }  // namespace quadtune

@@ -42,6 +42,12 @@ class Reader {
     if (!v.is_string()) fail(p, "expected a string");
     return v.get<std::string>();
   }
+  // A whole number in [0, 1e12] (a count).
+  size_t count(const std::string& p) const {
+    const json& v = at(p);
+    if (!v.is_number_unsigned() || v.get<double>() > 1e12) fail(p, "expected a count");
+    return v.get<size_t>();
+  }
   size_t array(const std::string& p) const {
     const json& v = at(p);
     if (!v.is_array()) fail(p, "expected an array");
@@ -252,16 +258,26 @@ ComparisonReportView read_comparison_report(const json& j, const std::string& fi
   const Reader r(j, file);
   ComparisonReportView v;
   v.simulations = r.number("/simulations");
-  v.plants = r.array("/plants");
+  v.plants = r.count("/plants");
   v.elapsed_s = r.number("/elapsed_s");
   v.threads = r.number("/threads");
   const size_t n = r.array("/results");
   for (size_t k = 0; k < n; ++k) {
     const std::string p = item("/results", k);
-    v.results.push_back({r.text(p + "/entry"), r.text(p + "/scenario"), r.number(p + "/itae/mean"),
-                         r.number(p + "/itae/worst"), r.number(p + "/position_rms_m/mean"),
-                         r.number(p + "/yaw_rms_rad/mean"), r.number(p + "/effort_voltage/mean"),
-                         r.number(p + "/failure_rate")});
+    ComparisonReportView::Cell c;
+    c.entry = r.text(p + "/entry");
+    c.scenario = r.text(p + "/scenario");
+    c.itae_mean = r.number(p + "/itae/mean");
+    c.itae_worst = r.number(p + "/itae/worst");
+    c.itae_p50 = r.number(p + "/itae/p50");
+    c.itae_p95 = r.number(p + "/itae/p95");
+    c.itae_p99 = r.number(p + "/itae/p99");
+    c.position_rms_mean = r.number(p + "/position_rms_m/mean");
+    c.position_rms_p95 = r.number(p + "/position_rms_m/p95");
+    c.yaw_rms_mean = r.number(p + "/yaw_rms_rad/mean");
+    c.effort_mean = r.number(p + "/effort_voltage/mean");
+    c.failure_rate = r.number(p + "/failure_rate");
+    v.results.push_back(c);
   }
   return v;
 }

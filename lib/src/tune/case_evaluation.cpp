@@ -1,5 +1,6 @@
 // One tuning case (scenario × plant) flown at a point — by Jet for a law with exact gradients,
-// in double otherwise — and every case of many points in parallel (OpenMP, fixed order).
+// in double otherwise — and a process's share of the cases of many points in parallel (OpenMP,
+// fixed order; case_distribution.cpp spreads them over processes).
 #include "quadtune/tune/gain_problem.hpp"
 
 #include <algorithm>
@@ -85,15 +86,17 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
   return out;
 }
 
-std::vector<GainProblem::CaseOutput> GainProblem::fly_all(
-    const std::vector<std::vector<double>>& zs, bool derivatives, bool residuals) const {
-  const size_t cases = cases_.size();
-  const long total = static_cast<long>(zs.size() * cases);
-  std::vector<CaseOutput> out(static_cast<size_t>(total));
+std::vector<GainProblem::CaseOutput> GainProblem::fly_share(
+    const std::vector<std::vector<double>>& zs, bool derivatives, bool residuals, size_t rank,
+    size_t size) const {
+  const size_t cases = cases_.size(), total = zs.size() * cases;
+  std::vector<CaseOutput> out(total);
+  const long mine = static_cast<long>(total > rank ? (total - rank + size - 1) / size : 0);
 #pragma omp parallel for schedule(dynamic, 1)
-  for (long k = 0; k < total; ++k)
-    out[k] = fly(static_cast<size_t>(k) % cases, zs[static_cast<size_t>(k) / cases].data(),
-                 derivatives, residuals);
+  for (long j = 0; j < mine; ++j) {
+    const size_t k = rank + static_cast<size_t>(j) * size;
+    out[k] = fly(k % cases, zs[k / cases].data(), derivatives, residuals);
+  }
   return out;
 }
 

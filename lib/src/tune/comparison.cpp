@@ -1,9 +1,12 @@
 #include "quadtune/tune/comparison.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
+
+#include "quadtune/tune/quantile_sketch.hpp"
 
 namespace quadtune {
 namespace {
@@ -23,16 +26,65 @@ ComparisonRun reduce(const QuadrotorRun& run) {
   return r;
 }
 
-}  // namespace
+// The figures of one cell as its runs are folded in (plant order): sums, worst values and the
+// sketches of the six statistics, in ComparisonCell's order.
+struct CellAccumulator {
+  static constexpr int kStatistics = 6;
+  static std::array<double, kStatistics> values(const ComparisonRun& r) {
+    return {r.itae,           r.position_rms_m, r.yaw_rms_rad,
+            r.effort_voltage, r.max_tilt_deg,   r.final_position_error_m};
+  }
 
-size_t comparison_flights(const ComparisonOptions& o, size_t plants) {
-  return o.entries.size() * o.scenarios.size() * plants;
-}
+  int runs = 0, failures = 0, flown = 0;
+  std::array<double, kStatistics> sum{}, worst{};
+  std::array<QuantileSketch, kStatistics> sketch;
+  double saturation_sum = 0.0;
 
-ComparisonRun fly_comparison_run(const ComparisonOptions& o, const std::vector<PlantSample>& plants,
-                                 size_t k) {
+  void add(const ComparisonRun& r) {
+    ++runs;
+    if (r.failed) {
+      ++failures;
+      return;
+    }
+    const auto v = values(r);
+    for (int q = 0; q < kStatistics; ++q) {
+      sum[q] += v[q];
+      worst[q] = flown == 0 ? v[q] : std::max(worst[q], v[q]);
+      if (!std::isnan(v[q])) sketch[q].add(v[q]);
+    }
+    saturation_sum += r.saturation_fraction;
+    ++flown;
+  }
+
+  ComparisonCell cell(size_t entry, size_t scenario) const {
+    ComparisonCell c;
+    c.entry = entry;
+    c.scenario = scenario;
+    c.runs = runs;
+    c.failures = failures;
+    Statistic* stats[kStatistics] = {&c.itae,         &c.position_rms_m,
+                                     &c.yaw_rms_rad,  &c.effort_voltage,
+                                     &c.max_tilt_deg, &c.final_position_error_m};
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    for (int q = 0; q < kStatistics; ++q) {
+      Statistic& s = *stats[q];
+      s.mean = flown > 0 ? sum[q] / flown : nan;
+      s.worst = flown > 0 ? worst[q] : nan;
+      s.p50 = flown > 0 ? sketch[q].quantile(0.50) : nan;
+      s.p95 = flown > 0 ? sketch[q].quantile(0.95) : nan;
+      s.p99 = flown > 0 ? sketch[q].quantile(0.99) : nan;
+    }
+    c.saturation_fraction_mean = flown > 0 ? saturation_sum / flown : 0.0;
+    c.failure_rate = runs > 0 ? static_cast<double>(failures) / runs : 0.0;
+    return c;
+  }
+};
+
+// Flight i of a block of `plants`: entry-major, then scenario, then plant.
+ComparisonRun fly_flight(const ComparisonOptions& o, const std::vector<PlantSample>& plants,
+                         size_t first_plant, size_t i) {
   const size_t S = o.scenarios.size(), P = plants.size();
-  const size_t e = k / (S * P), s = (k / P) % S, p = k % P;
+  const size_t e = i / (S * P), s = (i / P) % S, p = i % P;
   Mission m = o.base;
   m.controller.kind = o.entries[e].controller;
   m.gains = o.entries[e].gains;
@@ -41,95 +93,71 @@ ComparisonRun fly_comparison_run(const ComparisonOptions& o, const std::vector<P
   ComparisonRun r = reduce(run_mission(m));
   r.entry = e;
   r.scenario = s;
-  r.plant = p;
+  r.plant = first_plant + p;
   return r;
 }
 
-void fly_comparison(const ComparisonOptions& o, const std::vector<PlantSample>& plants,
-                    const std::vector<size_t>& flights, std::vector<ComparisonRun>& runs,
-                    std::vector<char>& done, const std::function<void(int, int)>& progress,
-                    const std::atomic<bool>* interrupt) {
-  const long n = static_cast<long>(flights.size());
-  int finished = 0;
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long i = 0; i < n; ++i) {
-    if (interrupt && interrupt->load()) continue;
-    const size_t k = flights[static_cast<size_t>(i)];
-    runs[k] = fly_comparison_run(o, plants, k);
-    done[k] = 1;
-#pragma omp critical(quadtune_comparison_progress)
-    {
-      ++finished;
-      if (progress) progress(finished, static_cast<int>(n));
-    }
-  }
-}
-
-ComparisonResult summarize_comparison(const ComparisonOptions& o, std::vector<PlantSample> plants,
-                                      const std::vector<ComparisonRun>& runs,
-                                      const std::vector<char>& done) {
-  ComparisonResult out;
-  out.plants = std::move(plants);
-  const size_t E = o.entries.size(), S = o.scenarios.size(), P = out.plants.size();
-  size_t flown_total = 0;
-  for (char d : done) flown_total += d ? 1 : 0;
-  out.interrupted = flown_total < done.size();
-  for (size_t e = 0; e < E; ++e) {
-    for (size_t s = 0; s < S; ++s) {
-      ComparisonCell c;
-      c.entry = e;
-      c.scenario = s;
-      int flown = 0;
-      Statistic* stats[] = {&c.itae,           &c.position_rms_m, &c.yaw_rms_rad,
-                            &c.effort_voltage, &c.max_tilt_deg,   &c.final_position_error_m};
-      for (size_t p = 0; p < P; ++p) {
-        const size_t k = (e * S + s) * P + p;
-        if (!done[k]) continue;
-        const ComparisonRun& r = runs[k];
-        ++c.runs;
-        if (r.failed) {
-          ++c.failures;
-          continue;
-        }
-        const double values[] = {r.itae,           r.position_rms_m, r.yaw_rms_rad,
-                                 r.effort_voltage, r.max_tilt_deg,   r.final_position_error_m};
-        for (int q = 0; q < 6; ++q) {
-          stats[q]->mean += values[q];
-          stats[q]->worst = flown == 0 ? values[q] : std::max(stats[q]->worst, values[q]);
-        }
-        c.saturation_fraction_mean += r.saturation_fraction;
-        ++flown;
-      }
-      for (Statistic* st : stats) {
-        if (flown > 0) {
-          st->mean /= flown;
-        } else {
-          st->mean = st->worst = std::numeric_limits<double>::quiet_NaN();
-        }
-      }
-      c.saturation_fraction_mean = flown > 0 ? c.saturation_fraction_mean / flown : 0.0;
-      c.failure_rate = c.runs > 0 ? static_cast<double>(c.failures) / c.runs : 0.0;
-      out.cells.push_back(c);
-    }
-  }
-  // Runs not flown (interrupted) are dropped from the list.
-  for (size_t k = 0; k < runs.size(); ++k)
-    if (done[k]) out.runs.push_back(runs[k]);
-  return out;
-}
+}  // namespace
 
 ComparisonResult run_comparison(const ComparisonOptions& o,
                                 const std::function<void(int, int)>& progress,
-                                const std::atomic<bool>* interrupt) {
+                                const std::atomic<bool>* interrupt,
+                                const BatchProcesses& processes) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<PlantSample> plants = sample_plants(o.robust);
-  const size_t total = comparison_flights(o, plants.size());
-  std::vector<ComparisonRun> runs(total);
-  std::vector<char> done(total, 0);
-  std::vector<size_t> all(total);
-  for (size_t k = 0; k < total; ++k) all[k] = k;
-  fly_comparison(o, plants, all, runs, done, progress, interrupt);
-  ComparisonResult out = summarize_comparison(o, std::move(plants), runs, done);
+  const size_t E = o.entries.size(), S = o.scenarios.size();
+  const size_t rank = static_cast<size_t>(processes.rank),
+               size = static_cast<size_t>(processes.size);
+  PlantSampler sampler(o.robust);
+  const size_t P = sampler.size();
+  // This process's share of every block: flights i ≡ rank (mod size).
+  auto share = [&](size_t n) { return n > rank ? (n - rank + size - 1) / size : 0; };
+  size_t mine_total = 0;
+  for (size_t first = 0; first < P; first += kComparisonBlock)
+    mine_total += share(E * S * std::min(kComparisonBlock, P - first));
+
+  ComparisonResult out;
+  out.plant_count = P;
+  std::vector<CellAccumulator> cells(E * S);
+  std::vector<PlantSample> block;
+  std::vector<ComparisonRun> runs;
+  std::vector<char> done;
+  int finished = 0;
+  bool stop = false;
+  for (size_t first = 0; first < P && !stop; first += kComparisonBlock) {
+    const size_t Pb = std::min(kComparisonBlock, P - first);
+    block.clear();
+    for (size_t p = 0; p < Pb; ++p) block.push_back(sampler.next());
+    const size_t n = E * S * Pb;
+    runs.assign(n, ComparisonRun{});
+    done.assign(n, 0);
+    const long mine = static_cast<long>(share(n));
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long j = 0; j < mine; ++j) {
+      if (interrupt && interrupt->load()) continue;
+      const size_t i = rank + static_cast<size_t>(j) * size;
+      runs[i] = fly_flight(o, block, first, i);
+      done[i] = 1;
+#pragma omp critical(quadtune_comparison_progress)
+      {
+        ++finished;
+        if (progress) progress(finished, static_cast<int>(mine_total));
+      }
+    }
+    stop = interrupt && interrupt->load();
+    if (processes.exchange) stop = processes.exchange(runs, done, stop);
+    if (rank != 0) continue;
+    // Fold the block in the fixed order, whoever flew it.
+    for (size_t i = 0; i < n; ++i) {
+      if (!done[i]) continue;
+      cells[i / Pb].add(runs[i]);
+      ++out.simulations;
+      if (o.keep_runs) out.runs.push_back(runs[i]);
+    }
+    if (o.keep_runs) out.plants.insert(out.plants.end(), block.begin(), block.end());
+  }
+  out.interrupted = out.simulations < E * S * P;
+  for (size_t e = 0; e < E; ++e)
+    for (size_t s = 0; s < S; ++s) out.cells.push_back(cells[e * S + s].cell(e, s));
   out.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

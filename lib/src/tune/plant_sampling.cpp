@@ -1,7 +1,6 @@
 #include "quadtune/tune/plant_sampling.hpp"
 
 #include <cstdio>
-#include <random>
 
 namespace quadtune {
 namespace {
@@ -17,26 +16,30 @@ double factor(std::mt19937_64& rng, double spread) {
 
 }  // namespace
 
-std::vector<PlantSample> sample_plants(const RobustOptions& r) {
-  std::vector<PlantSample> out(1);  // nominal
-  std::mt19937_64 rng(r.seed);
-  for (int k = 0; k < r.samples; ++k) {
-    PlantSample p;
-    // Every draw is taken whatever the spreads, so one spread set to 0 leaves the others alone.
-    p.mass_scale = factor(rng, r.mass);
-    for (const char* f : {"Ix", "Iy", "Iz"}) p.scale.emplace_back(f, factor(rng, r.inertia));
-    for (const char* f : {"Kfax", "Kfay", "Kfaz", "Kfdx", "Kfdy", "Kfdz"})
-      p.scale.emplace_back(f, factor(rng, r.drag));
-    p.scale.emplace_back("lift_coefficient", factor(rng, r.lift));
-    p.scale.emplace_back("drag_coefficient", factor(rng, r.rotor));
-    p.scale.emplace_back("motor.b", factor(rng, r.rotor));
-    const int motor = static_cast<int>(unit_uniform(rng) * 4.0);
-    if (r.weak_motor > 0.0) {
-      p.weak_motor = motor;
-      p.weak_motor_efficiency = 1.0 - r.weak_motor;
-    }
-    out.push_back(std::move(p));
+PlantSample PlantSampler::next() {
+  PlantSample p;
+  if (drawn_++ == 0) return p;  // nominal
+  // Every draw is taken whatever the spreads, so one spread set to 0 leaves the others alone.
+  p.mass_scale = factor(rng_, r_.mass);
+  for (const char* f : {"Ix", "Iy", "Iz"}) p.scale.emplace_back(f, factor(rng_, r_.inertia));
+  for (const char* f : {"Kfax", "Kfay", "Kfaz", "Kfdx", "Kfdy", "Kfdz"})
+    p.scale.emplace_back(f, factor(rng_, r_.drag));
+  p.scale.emplace_back("lift_coefficient", factor(rng_, r_.lift));
+  p.scale.emplace_back("drag_coefficient", factor(rng_, r_.rotor));
+  p.scale.emplace_back("motor.b", factor(rng_, r_.rotor));
+  const int motor = static_cast<int>(unit_uniform(rng_) * 4.0);
+  if (r_.weak_motor > 0.0) {
+    p.weak_motor = motor;
+    p.weak_motor_efficiency = 1.0 - r_.weak_motor;
   }
+  return p;
+}
+
+std::vector<PlantSample> sample_plants(const RobustOptions& r) {
+  PlantSampler sampler(r);
+  std::vector<PlantSample> out;
+  out.reserve(sampler.size());
+  for (size_t k = 0; k < sampler.size(); ++k) out.push_back(sampler.next());
   return out;
 }
 

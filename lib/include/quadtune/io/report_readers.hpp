@@ -106,7 +106,8 @@ struct ComparisonReportView {
   size_t plants = 0;
   struct Cell {
     std::string entry, scenario;
-    double itae_mean = 0.0, itae_worst = 0.0, position_rms_mean = 0.0, yaw_rms_mean = 0.0;
+    double itae_mean = 0.0, itae_worst = 0.0, itae_p50 = 0.0, itae_p95 = 0.0, itae_p99 = 0.0;
+    double position_rms_mean = 0.0, position_rms_p95 = 0.0, yaw_rms_mean = 0.0;
     double effort_mean = 0.0, failure_rate = 0.0;
   };
   std::vector<Cell> results;

@@ -1,7 +1,9 @@
 // Batch comparison of controllers (issue 6): every entry (a controller with its gains: the
 // thesis defaults or tuned ones) flies every scenario on every plant (the nominal one and
-// robust samples, as in tuning), in parallel with OpenMP; results are kept in a fixed order, so
-// they do not depend on the thread count.
+// robust samples, as in tuning), in parallel with OpenMP, optionally over MPI ranks (issue 13).
+// The plants stream in blocks of kComparisonBlock: a block's flights are flown, then folded into
+// the cells in a fixed order (entry, scenario, plant), so memory does not grow with the sample
+// count and the results do not depend on the thread or rank count.
 //
 //   ComparisonOptions o;
 //   o.entries = {{"pid", ControllerKind::kPid, {}, "Table 3.3"}};
@@ -32,7 +34,12 @@ struct ComparisonOptions {
   std::vector<ComparisonEntry> entries;
   std::vector<Scenario> scenarios;  // quadrotor scenarios
   RobustOptions robust;             // samples = 0: nominal plant only
+  // Keep every flight and plant in the result (ComparisonResult::runs, ::plants): storage that
+  // grows with the sample count, off unless asked for (quadtune-bench --runs).
+  bool keep_runs = false;
 };
+
+inline constexpr size_t kComparisonBlock = 256;  // plants per block
 
 // One flight, reduced to the figures the comparison reports.
 struct ComparisonRun {
@@ -48,8 +55,10 @@ struct ComparisonRun {
   double final_position_error_m = 0.0;
 };
 
+// Over the runs that flew: exact mean (summed in plant order) and worst; nearest-rank
+// percentiles within QuantileSketch::kRelativeAccuracy (0.5 %) of the exact ones.
 struct Statistic {
-  double mean = 0.0, worst = 0.0;
+  double mean = 0.0, worst = 0.0, p50 = 0.0, p95 = 0.0, p99 = 0.0;
 };
 
 // One entry on one scenario over every plant. Failed runs count in failure_rate and are left
@@ -63,32 +72,31 @@ struct ComparisonCell {
 };
 
 struct ComparisonResult {
-  std::vector<PlantSample> plants;
-  std::vector<ComparisonRun> runs;    // entry-major, then scenario, then plant
+  size_t plant_count = 0;             // plants per scenario (nominal + samples)
+  size_t simulations = 0;             // flights flown
+  std::vector<PlantSample> plants;    // with keep_runs only
+  std::vector<ComparisonRun> runs;    // with keep_runs only: block by block, entry-major inside
   std::vector<ComparisonCell> cells;  // entry-major, then scenario
   bool interrupted = false;
   double elapsed_s = 0.0;
 };
 
-// The batch in pieces, for distributing it (tools/common/mpi_batch.hpp): flight k (entry-major,
-// then scenario, then plant) of comparison_flights() flights; fly_comparison flies the listed
-// ones in parallel (OpenMP) into runs[k], done[k]; summarize_comparison turns every flown run
-// into the cells, in the fixed order, whoever flew them.
-size_t comparison_flights(const ComparisonOptions& o, size_t plants);
-ComparisonRun fly_comparison_run(const ComparisonOptions& o, const std::vector<PlantSample>& plants,
-                                 size_t k);
-void fly_comparison(const ComparisonOptions& o, const std::vector<PlantSample>& plants,
-                    const std::vector<size_t>& flights, std::vector<ComparisonRun>& runs,
-                    std::vector<char>& done, const std::function<void(int, int)>& progress,
-                    const std::atomic<bool>* interrupt);
-ComparisonResult summarize_comparison(const ComparisonOptions& o, std::vector<PlantSample> plants,
-                                      const std::vector<ComparisonRun>& runs,
-                                      const std::vector<char>& done);
+// The processes a batch is spread over: one by default. tools/common/mpi_batch.hpp gives MPI
+// ranks: each flies the flights i ≡ rank (mod size) of every block, and `exchange` brings every
+// process's flown runs of the block to rank 0 (runs[i], done[i]) and returns whether any process
+// was interrupted, so that all of them stop after the same block. Only rank 0's result is whole.
+struct BatchProcesses {
+  int rank = 0, size = 1;
+  std::function<bool(std::vector<ComparisonRun>& runs, std::vector<char>& done, bool interrupted)>
+      exchange;
+};
 
-// `progress(done, total)` after each flight (from any thread, serialised); `interrupt` stops
-// the batch early (the result then says interrupted and holds the flights finished).
+// `progress(done, total)` after each of this process's flights (from any thread, serialised);
+// `interrupt` stops the batch early (the result then says interrupted and holds the flights
+// finished).
 ComparisonResult run_comparison(const ComparisonOptions& o,
                                 const std::function<void(int, int)>& progress,
-                                const std::atomic<bool>* interrupt);
+                                const std::atomic<bool>* interrupt,
+                                const BatchProcesses& processes = {});
 
 }  // namespace quadtune

@@ -11,11 +11,12 @@
 //   normalised: r_s = A_s / A_s(start), J = Σ_s w_s r_s / Σ_s w_s (mean) or max_s w_s r_s (worst),
 // so that J = 1 at the start and no mission dominates because its errors are larger.
 //
-// Gradients are exact for the cascade PID: the whole simulation runs in ceres::Jet with one
-// derivative per free gain (DESIGN principle 1). The backstepping laws are written for double
-// only, so their gradients are central differences of the scaled variables — exact_gradient()
-// says which. Cases (scenario × plant) and finite-difference candidates run in parallel with
-// OpenMP; every sum is taken in a fixed order, so results do not depend on the thread count.
+// Gradients are exact for every quadrotor law: the whole simulation runs in ceres::Jet with one
+// derivative per free gain (DESIGN principle 1); a law without a Jet form would fall back to
+// central differences of the scaled variables — exact_gradient() says which. Cases (scenario ×
+// plant) and batch candidates run in parallel with OpenMP, and over MPI ranks when distributed
+// (tune/flight_exchange.hpp); every sum is taken in a fixed order, so results do not depend on
+// the thread or rank count.
 //
 //   GainTuningOptions o;                       // thesis vehicle, PID, aerodrome
 //   o.scenarios = {{builtin_scenario("aerodrome").value(), 1.0}};
@@ -31,6 +32,7 @@
 
 #include "quadtune/sim/mission.hpp"
 #include "quadtune/tune/cost_terms.hpp"
+#include "quadtune/tune/flight_exchange.hpp"
 #include "quadtune/tune/margin_constraints.hpp"
 #include "quadtune/tune/plant_sampling.hpp"
 #include "quadtune/tune/problem.hpp"
@@ -141,6 +143,15 @@ class GainProblem : public TuningProblem {
   // Scaled variables of a gain set.
   std::vector<double> variables_of(const NamedGains& g) const;
 
+  // Spreads every later evaluation's flights over the processes of `x` (not owned; nullptr:
+  // this process alone). Rank 0 then optimizes as usual; every other rank calls serve(), which
+  // flies its share of each evaluation rank 0 asks for, until rank 0 calls release() (also
+  // called by the destructor of rank 0's problem).
+  void distribute(FlightExchange* x) { exchange_ = x; }
+  void serve();
+  void release();
+  ~GainProblem() override;
+
  private:
   // One case at one point: its result, constraint quantities and residuals, with their
   // derivatives d/dz (n per value) when they were asked for.
@@ -151,8 +162,14 @@ class GainProblem : public TuningProblem {
   };
   CaseOutput fly(size_t i, const double* z, bool derivatives, bool residuals) const;
   // Every case at every point, in parallel (point-major); derivatives only on the Jet path.
+  // Distributed: rank 0 hands the job to every rank and gathers their parts.
   std::vector<CaseOutput> fly_all(const std::vector<std::vector<double>>& zs, bool derivatives,
                                   bool residuals) const;
+  // The flights k ≡ rank (mod size) of fly_all (the others left empty).
+  std::vector<CaseOutput> fly_share(const std::vector<std::vector<double>>& zs, bool derivatives,
+                                    bool residuals, size_t rank, size_t size) const;
+  FlightExchange* exchange_ = nullptr;
+  bool released_ = false;
   void aggregate(const CaseOutput* cases, size_t n_cases, GainEvaluation* e,
                  std::vector<double>* grad, std::vector<double>* constraint_jac) const;
   // Makes sure the values (and derivatives, residuals) at z are in the cache.

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,6 +38,20 @@ struct PlantSample {
   double mass_scale = 1.0;
   int weak_motor = -1;  // index 0..3, or −1
   double weak_motor_efficiency = 1.0;
+};
+
+// The plants one at a time, for batches too large to hold (quadtune-bench --samples 100000):
+// the nominal plant, then the samples, each next() the same as sample_plants()[k].
+class PlantSampler {
+ public:
+  explicit PlantSampler(const RobustOptions& r) : r_(r), rng_(r.seed) {}
+  size_t size() const { return static_cast<size_t>(r_.samples) + 1; }
+  PlantSample next();
+
+ private:
+  RobustOptions r_;
+  std::mt19937_64 rng_;
+  size_t drawn_ = 0;
 };
 
 // samples + 1 plants: the nominal plant first, then the samples.

@@ -17,7 +17,11 @@ option(QUADTUNE_BUILD_TOOLS "Build the command-line tools and quadtune-bench" ON
 option(QUADTUNE_FUZZ "Build the libFuzzer targets (clang; ASan + UBSan)" OFF)
 # MPI (Open MPI: Debian libopenmpi-dev, openmpi-bin): on when found, unless switched off.
 find_package(MPI COMPONENTS CXX QUIET)
-option(QUADTUNE_MPI "Spread quadtune-bench over MPI ranks (mpirun)" ${MPI_CXX_FOUND})
+option(QUADTUNE_MPI "Spread quadtune-bench and quadtune-tune over MPI ranks (mpirun, srun)"
+       ${MPI_CXX_FOUND})
+# -march=native (issue 15): for a build that runs where it was built (AVX2/AVX-512 on this
+# machine); the portable default runs on any x86-64 and is what CI tests.
+option(QUADTUNE_NATIVE "Optimise for this machine's processor (-march=native)" OFF)
 
 # Every dependency is a Debian package installed by scripts/install-deps; nothing is downloaded.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -33,6 +37,9 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # -fno-math-errno lets sin/cos pairs fuse into sincos and sqrt inline; unlike -ffast-math it
 # keeps IEEE semantics, NaN and infinity (failure detection needs them).
 add_compile_options(-fno-math-errno)
+if(QUADTUNE_NATIVE)
+  add_compile_options(-march=native)
+endif()
 if(QUADTUNE_FUZZ)
   # Coverage instrumentation for libFuzzer everywhere; the targets link -fsanitize=fuzzer.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer

@@ -1,8 +1,18 @@
 // The cases of an evaluation spread over processes (tune/flight_exchange.hpp): rank 0 sends the
-// job (the points and what to compute), every rank flies k ≡ rank (mod size) and sends back
-// its outputs packed as doubles, in k order; rank 0 unpacks them into their places. Every rank
-// runs the same binary on the same job, so a case's output does not depend on where it flew.
+// job (the points, what to compute and which rank flies which flight), every rank flies its
+// flights and sends back their outputs packed as doubles, in flight order; rank 0 unpacks them
+// into their places. Every rank runs the same binary on the same job, so a flight's output does
+// not depend on where it flew, and the assignment only decides how long the evaluation takes.
+//
+// The assignment balances the ranks by the longest-processing-time rule (Graham 1969: at most
+// 4/3 of the optimum) on each flight's predicted cost: the simulated time the same case flew at
+// the previous evaluation (a failed flight stops early and costs less); the full duration
+// before the first. The margin constraints' analyses at hover (one per plant) are spread the
+// same way, plant p to rank p mod N.
+#include <algorithm>
 #include <cstring>
+#include <limits>
+#include <numeric>
 #include <type_traits>
 
 #include "quadtune/tune/gain_problem.hpp"
@@ -11,6 +21,8 @@ namespace quadtune {
 namespace {
 
 static_assert(std::is_trivially_copyable_v<CaseResult>, "CaseResult travels as bytes");
+// What rank 0 asks of the others (the first value of a job; an empty job releases them).
+constexpr double kFlightsJob = 0.0, kMarginsJob = 1.0;
 constexpr size_t kResultDoubles = (sizeof(CaseResult) + sizeof(double) - 1) / sizeof(double);
 
 void append(std::vector<double>& buf, const std::vector<double>& v) {
@@ -28,21 +40,46 @@ const double* take(const double* p, const double* end, std::vector<double>& v) {
 
 }  // namespace
 
+std::vector<int> GainProblem::assign_flights(size_t points) const {
+  const size_t cases = cases_.size(), total = points * cases;
+  const int size = exchange_->size();
+  std::vector<double> cost(total);
+  for (size_t k = 0; k < total; ++k)
+    cost[k] =
+        case_cost_s_.empty() ? cases_[k % cases].scenario.duration_s : case_cost_s_[k % cases];
+  std::vector<size_t> order(total);
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return cost[a] > cost[b]; });
+  std::vector<double> load(static_cast<size_t>(size), 0.0);
+  std::vector<int> owner(total, 0);
+  for (size_t k : order) {
+    const size_t r = static_cast<size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    owner[k] = static_cast<int>(r);
+    load[r] += cost[k];
+  }
+  return owner;
+}
+
 std::vector<GainProblem::CaseOutput> GainProblem::fly_all(
     const std::vector<std::vector<double>>& zs, bool derivatives, bool residuals) const {
   if (!exchange_ || exchange_->size() == 1 || released_)
-    return fly_share(zs, derivatives, residuals, 0, 1);
-  const size_t n = free_.size(), size = static_cast<size_t>(exchange_->size());
-  // The job: derivatives, residuals, the number of points, then the points.
-  std::vector<double> job = {derivatives ? 1.0 : 0.0, residuals ? 1.0 : 0.0,
+    return fly_share(zs, derivatives, residuals, nullptr, 0);
+  const size_t n = free_.size();
+  const std::vector<int> owner = assign_flights(zs.size());
+  // The job: flights, derivatives, residuals, the number of points, the points, each flight's
+  // rank.
+  std::vector<double> job = {kFlightsJob, derivatives ? 1.0 : 0.0, residuals ? 1.0 : 0.0,
                              static_cast<double>(zs.size())};
   for (const std::vector<double>& z : zs) job.insert(job.end(), z.begin(), z.begin() + n);
+  job.insert(job.end(), owner.begin(), owner.end());
   exchange_->broadcast(job);
-  std::vector<CaseOutput> out = fly_share(zs, derivatives, residuals, 0, size);
+  std::vector<CaseOutput> out = fly_share(zs, derivatives, residuals, &owner, 0);
   const std::vector<std::vector<double>> parts = exchange_->gather({});
   for (size_t r = 1; r < parts.size(); ++r) {
     const double *p = parts[r].data(), *end = p + parts[r].size();
-    for (size_t k = r; k < out.size(); k += size) {
+    for (size_t k = 0; k < out.size(); ++k) {
+      if (owner[k] != static_cast<int>(r)) continue;
       CaseOutput& c = out[k];
       if (static_cast<size_t>(end - p) < kResultDoubles + c.q.size())
         throw std::runtime_error("flight exchange: short part");
@@ -56,25 +93,78 @@ std::vector<GainProblem::CaseOutput> GainProblem::fly_all(
       p = take(p, end, c.r_jac);
     }
   }
+  // What each case flew this time predicts its cost at the next evaluation.
+  const size_t cases = cases_.size();
+  case_cost_s_.resize(cases);
+  for (size_t k = 0; k < out.size(); ++k) {
+    const CaseResult& c = out[k].result;
+    case_cost_s_[k % cases] = c.failed ? c.failure_time_s : cases_[k % cases].scenario.duration_s;
+  }
+  return out;
+}
+
+std::vector<std::vector<double>> GainProblem::plant_margins(const double* z) const {
+  const size_t P = plants_.size(), m = options_.constraints.size();
+  const bool spread = exchange_ && exchange_->size() > 1 && !released_;
+  const size_t rank = spread ? static_cast<size_t>(exchange_->rank()) : 0,
+               size = spread ? static_cast<size_t>(exchange_->size()) : 1;
+  if (spread && rank == 0) {
+    std::vector<double> job = {kMarginsJob};
+    job.insert(job.end(), z, z + free_.size());
+    exchange_->broadcast(job);
+  }
+  // This process's plants p ≡ rank (mod size), each analysed at hover.
+  std::vector<std::vector<double>> out(P);
+  const long mine = static_cast<long>(P > rank ? (P - rank + size - 1) / size : 0);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long j = 0; j < mine; ++j) {
+    const size_t p = rank + static_cast<size_t>(j) * size;
+    const LoopAnalysis a = analyze(z, p);
+    std::vector<double>& v = out[p];
+    v.assign(m, std::numeric_limits<double>::quiet_NaN());
+    for (size_t k = 0; k < m; ++k)
+      if (margin_constraint_[k]) v[k] = margin_value(a, margin_quantity_[k]);
+  }
+  if (!spread) return out;
+  std::vector<double> part;
+  for (size_t p = rank; p < P; p += size) part.insert(part.end(), out[p].begin(), out[p].end());
+  const std::vector<std::vector<double>> parts = exchange_->gather(part);
+  for (size_t r = 1; r < parts.size(); ++r) {
+    if (parts[r].size() != m * ((P - r + size - 1) / size))
+      throw std::runtime_error("flight exchange: short margins part");
+    const double* q = parts[r].data();
+    for (size_t p = r; p < P; p += size, q += m) out[p].assign(q, q + m);
+  }
   return out;
 }
 
 void GainProblem::serve() {
   if (!exchange_ || exchange_->rank() == 0) return;
-  const size_t n = free_.size(), rank = static_cast<size_t>(exchange_->rank()),
-               size = static_cast<size_t>(exchange_->size());
+  const size_t n = free_.size(), cases = cases_.size();
+  const int rank = exchange_->rank();
   for (;;) {
     std::vector<double> job;
     exchange_->broadcast(job);
     if (job.empty()) return;  // released
-    const bool derivatives = job[0] != 0.0, residuals = job[1] != 0.0;
-    std::vector<std::vector<double>> zs(static_cast<size_t>(job[2]));
-    for (size_t i = 0; i < zs.size(); ++i)
-      zs[i].assign(job.begin() + 3 + static_cast<long>(i * n),
-                   job.begin() + 3 + static_cast<long>((i + 1) * n));
-    const std::vector<CaseOutput> out = fly_share(zs, derivatives, residuals, rank, size);
+    if (job[0] == kMarginsJob) {
+      if (job.size() != 1 + n) throw std::runtime_error("flight exchange: bad margins job");
+      plant_margins(job.data() + 1);
+      continue;
+    }
+    if (job.size() < 4) throw std::runtime_error("flight exchange: bad job");
+    const bool derivatives = job[1] != 0.0, residuals = job[2] != 0.0;
+    const size_t points = static_cast<size_t>(job[3]);
+    if (job.size() != 4 + points * (n + cases))
+      throw std::runtime_error("flight exchange: bad job");
+    std::vector<std::vector<double>> zs(points);
+    for (size_t i = 0; i < points; ++i)
+      zs[i].assign(job.begin() + 4 + static_cast<long>(i * n),
+                   job.begin() + 4 + static_cast<long>((i + 1) * n));
+    const std::vector<int> owner(job.begin() + 4 + static_cast<long>(points * n), job.end());
+    const std::vector<CaseOutput> out = fly_share(zs, derivatives, residuals, &owner, rank);
     std::vector<double> part;
-    for (size_t k = rank; k < out.size(); k += size) {
+    for (size_t k = 0; k < out.size(); ++k) {
+      if (owner[k] != rank) continue;
       const CaseOutput& c = out[k];
       const size_t at = part.size();
       part.resize(at + kResultDoubles, 0.0);

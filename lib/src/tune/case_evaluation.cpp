@@ -87,14 +87,16 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
 }
 
 std::vector<GainProblem::CaseOutput> GainProblem::fly_share(
-    const std::vector<std::vector<double>>& zs, bool derivatives, bool residuals, size_t rank,
-    size_t size) const {
+    const std::vector<std::vector<double>>& zs, bool derivatives, bool residuals,
+    const std::vector<int>* owner, int rank) const {
   const size_t cases = cases_.size(), total = zs.size() * cases;
   std::vector<CaseOutput> out(total);
-  const long mine = static_cast<long>(total > rank ? (total - rank + size - 1) / size : 0);
+  std::vector<size_t> mine;
+  for (size_t k = 0; k < total; ++k)
+    if (!owner || (*owner)[k] == rank) mine.push_back(k);
 #pragma omp parallel for schedule(dynamic, 1)
-  for (long j = 0; j < mine; ++j) {
-    const size_t k = rank + static_cast<size_t>(j) * size;
+  for (long j = 0; j < static_cast<long>(mine.size()); ++j) {
+    const size_t k = mine[static_cast<size_t>(j)];
     out[k] = fly(k % cases, zs[k / cases].data(), derivatives, residuals);
   }
   return out;

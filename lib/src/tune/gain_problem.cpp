@@ -239,15 +239,13 @@ LoopAnalysis GainProblem::analyze(const double* z, size_t plant) const {
 std::vector<double> GainProblem::margin_values(const double* z) {
   const size_t n = free_.size(), m = options_.constraints.size(), P = plants_.size();
   if (margin_cache_valid_ && std::equal(z, z + n, margin_at_.begin())) return margin_cache_;
-  std::vector<LoopAnalysis> analyses(P);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long p = 0; p < static_cast<long>(P); ++p) analyses[p] = analyze(z, static_cast<size_t>(p));
+  const std::vector<std::vector<double>> plant = plant_margins(z);
   std::vector<double> out(m, std::numeric_limits<double>::quiet_NaN());
   for (size_t k = 0; k < m; ++k) {
     if (!margin_constraint_[k]) continue;
     const ConstraintSpec& spec = options_.constraints[k];
     for (size_t p = 0; p < P; ++p) {  // the worst plant binds
-      const double v = margin_value(analyses[p], margin_quantity_[k]);
+      const double v = plant[p][k];
       if (p == 0 || (spec.at_most ? v > out[k] : v < out[k])) out[k] = v;
     }
   }

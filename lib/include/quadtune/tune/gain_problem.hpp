@@ -165,11 +165,17 @@ class GainProblem : public TuningProblem {
   // Distributed: rank 0 hands the job to every rank and gathers their parts.
   std::vector<CaseOutput> fly_all(const std::vector<std::vector<double>>& zs, bool derivatives,
                                   bool residuals) const;
-  // The flights k ≡ rank (mod size) of fly_all (the others left empty).
+  // The flights k of fly_all with owner[k] == rank (owner nullptr: all; the others left empty).
   std::vector<CaseOutput> fly_share(const std::vector<std::vector<double>>& zs, bool derivatives,
-                                    bool residuals, size_t rank, size_t size) const;
+                                    bool residuals, const std::vector<int>* owner, int rank) const;
+  // Each plant's margin-constraint values at z (NaN for the other constraints), spread over the
+  // ranks when distributed.
+  std::vector<std::vector<double>> plant_margins(const double* z) const;
+  // Which rank flies each flight of an evaluation at `points` points (case_distribution.cpp).
+  std::vector<int> assign_flights(size_t points) const;
   FlightExchange* exchange_ = nullptr;
   bool released_ = false;
+  mutable std::vector<double> case_cost_s_;  // simulated seconds each case flew last time
   void aggregate(const CaseOutput* cases, size_t n_cases, GainEvaluation* e,
                  std::vector<double>* grad, std::vector<double>* constraint_jac) const;
   // Makes sure the values (and derivatives, residuals) at z are in the cache.

@@ -41,6 +41,8 @@ double QuantileSketch::quantile(double q) const {
   if (count_ == 0) return std::numeric_limits<double>::quiet_NaN();
   const long rank = std::max<long>(
       1, static_cast<long>(std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(count_))));
+  if (rank == 1) return smallest_;  // the extremes are kept exactly
+  if (rank == count_) return largest_;
   long seen = 0;
   for (size_t b = 0; b < bins_.size(); ++b) {
     seen += bins_[b];

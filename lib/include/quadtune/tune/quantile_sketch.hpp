@@ -4,7 +4,8 @@
 // value in it (the construction of DDSketch: Masson, Rim & Lee, VLDB 2019). Counts are
 // integers, so the sketch of a batch does not depend on the order the values came in (threads,
 // MPI ranks). Values below kMinValue count as 0 (answered exactly as 0), above kMaxValue in the
-// top bin; every answer is clamped to [smallest, largest] value seen, which are exact.
+// top bin; every answer is clamped to [smallest, largest] value seen, which are kept exactly
+// and answer ranks 1 and n (with 5 plants, p95 and p99 are the worst plant's value).
 //
 //   QuantileSketch s;  for (double v : values) s.add(v);
 //   double p95 = s.quantile(0.95);   // nearest rank: within α of the ⌈0.95 n⌉-th smallest value

@@ -95,9 +95,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/quadtuneConfig.cmake
 if(QUADTUNE_BUILD_TESTS)
   add_subdirectory(tests)
   # MPI (issue 13): 2 ranks write what one process writes; an interrupted MPI run leaves a
-  # whole report.
+  # whole report; a lost rank ends the job and leaves nothing.
   if(QUADTUNE_MPI AND QUADTUNE_BUILD_TOOLS)
-    foreach(mode equal interrupt)
+    foreach(mode equal interrupt rank-lost)
       add_test(NAME mpi-${mode}
                COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test-mpi ${mode}
                        $<TARGET_FILE:quadtune-bench> $<TARGET_FILE:quadtune-tune>

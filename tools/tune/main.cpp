@@ -99,14 +99,14 @@ int main(int argc, char** argv) {
     const GainTuningOptions& problem = job.problem;
     const OptimizerOptions& opt = job.optimizer;
     std::string why;
+    tools::RankFlightExchange exchange(ranks);  // outlives `tuning`, whose destructor uses it
     GainProblem tuning(problem);
     if (!check_compatible(opt, tuning, &why)) throw InputError("--optimizer: " + why);
 
     omp_set_num_threads(threads);
     tools::install_signal_policy(&g_interrupted);
     // Under MPI rank 0 optimizes and the other ranks fly their share of every evaluation until
-    // it releases them (when `tuning` goes out of scope on rank 0).
-    tools::RankFlightExchange exchange(ranks);
+    // it releases them (after run_tune, or when `tuning` goes out of scope on rank 0).
     if (ranks.size() > 1) tuning.distribute(&exchange);
     if (!ranks.root()) {
       try {

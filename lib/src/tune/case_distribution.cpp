@@ -83,7 +83,7 @@ std::vector<GainProblem::CaseOutput> GainProblem::fly_all(
       CaseOutput& c = out[k];
       if (static_cast<size_t>(end - p) < kResultDoubles + c.q.size())
         throw std::runtime_error("flight exchange: short part");
-      std::memcpy(&c.result, p, sizeof(CaseResult));
+      std::memcpy(static_cast<void*>(&c.result), p, sizeof(CaseResult));
       p += kResultDoubles;
       std::memcpy(c.q.data(), p, sizeof(double) * c.q.size());
       p += c.q.size();

@@ -168,6 +168,7 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {bench, "--controller ''", "--controller: an empty controller name"},
       {bench, "--tuned nowhere.json", "nowhere.json: cannot open file"},
       {bench, "--scenario mrac-sine", "single-state example"},
+      {bench, "--runs=maybe", "--runs = maybe"},  // a flag takes no value
       {lin, "--hover 1,2", "--hover: \"1,2\": expected x,y,z,psi"},
       {lin, "--hover a,b,c,d", "expected four numbers"},
       {lin, "--hover nan,0,0,0", "expected four numbers"},

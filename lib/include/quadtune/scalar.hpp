@@ -33,7 +33,7 @@ double value_of(const T& x) {
 // |x| with a derivative of sign(x) (0 at x = 0).
 template <typename T>
 T abs_value(const T& x) {
-  return x < T(0.0) ? -x : x;
+  return value_of(x) < 0.0 ? -x : x;
 }
 
 // x|x|: the sign-correct quadratic friction of SPEC §2 (smooth, derivative 2|x|).
@@ -44,9 +44,26 @@ T signed_square(const T& x) {
 
 template <typename T>
 T clamp_value(const T& x, double lo, double hi) {
-  if (x < T(lo)) return T(lo);
-  if (x > T(hi)) return T(hi);
+  if (value_of(x) < lo) return T(lo);
+  if (value_of(x) > hi) return T(hi);
   return x;
+}
+
+// sin x and cos x together: for a double the compiler fuses them into one sincos; for a Jet
+// this evaluates the real part's sine and cosine once (ceres::sin and ceres::cos each take both).
+inline void sin_cos(double x, double& s, double& c) {
+  s = std::sin(x);
+  c = std::cos(x);
+}
+template <typename T, int N>
+void sin_cos(const ceres::Jet<T, N>& x, ceres::Jet<T, N>& s, ceres::Jet<T, N>& c) {
+  using std::cos;
+  using std::sin;
+  const T sa = sin(x.a), ca = cos(x.a);
+  s.a = sa;
+  s.v = ca * x.v;
+  c.a = ca;
+  c.v = -sa * x.v;
 }
 
 inline double sign_of(double x) {

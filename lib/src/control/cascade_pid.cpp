@@ -104,20 +104,20 @@ QuadInput<T> CascadePidT<T>::update(double t, const QuadState<T>& s, double dt) 
   } else {
     const SignalSample xr = ref_.x.at(t), yr = ref_.y.at(t);  // (3.11a-b)
     const T ux =
-        this->pass(LoopPoint::kUx, x_.update(T(xr.value) - s[idx::x], T(xr.rate) - s[idx::vx], dt));
+        this->pass(LoopPoint::kUx, x_.update(xr.value - s[idx::x], xr.rate - s[idx::vx], dt));
     const T uy =
-        this->pass(LoopPoint::kUy, y_.update(T(yr.value) - s[idx::y], T(yr.rate) - s[idx::vy], dt));
+        this->pass(LoopPoint::kUy, y_.update(yr.value - s[idx::y], yr.rate - s[idx::vy], dt));
     const TiltCommandT<T> tilt =
         attitude_from_thrust_direction(ux, uy, psi_ref.value, sin_max_tilt_);
     this->phi_d_ = tilt.phi_rad;
     this->theta_d_ = tilt.theta_rad;
   }
   const SignalSample zr = ref_.z.at(t);  // (3.11c)
-  const T u1_pid = z_.update(T(zr.value) - s[idx::z], T(zr.rate) - s[idx::vz], dt);
-  const T weight(v_.mass * kGravity);
+  const T u1_pid = z_.update(zr.value - s[idx::z], zr.rate - s[idx::vz], dt);
+  const double weight = v_.mass * kGravity;
   const EulerTrig<T> trig(s[idx::phi], s[idx::theta]);
   const T tilt_cos = trig.cphi * trig.cth;
-  const T cos_tilt = tilt_cos < T(0.1) ? T(0.1) : tilt_cos;  // floor: no thrust blow-up
+  const T cos_tilt = value_of(tilt_cos) < 0.1 ? T(0.1) : tilt_cos;  // floor: no thrust blow-up
   VirtualInputs<T>& u = this->u_;
   switch (opt_.feedforward) {
     case GravityFeedforward::kNone:
@@ -136,8 +136,8 @@ QuadInput<T> CascadePidT<T>::update(double t, const QuadState<T>& s, double dt) 
                     roll_.update(this->phi_d_ - s[idx::phi], -eta_dot[0], dt));  // (3.10a)
   u.U3 = this->pass(LoopPoint::kU3,
                     pitch_.update(this->theta_d_ - s[idx::theta], -eta_dot[1], dt));  // (3.10b)
-  u.U4 = this->pass(LoopPoint::kU4, yaw_.update(wrap_angle(T(T(psi_ref.value) - s[idx::psi])),
-                                                T(psi_ref.rate) - eta_dot[2], dt));  // (3.10c)
+  u.U4 = this->pass(LoopPoint::kU4, yaw_.update(wrap_angle(T(psi_ref.value - s[idx::psi])),
+                                                psi_ref.rate - eta_dot[2], dt));  // (3.10c)
   return this->drive_rotors(s);
 }
 

@@ -40,9 +40,10 @@ class PidAxisT {
     // derivative with respect to ki.
     if (isfinite(e)) {
       const T trial = integral_ + e * dt;
-      const T out = unsat + g_.ki * trial;
-      const bool pushes_out =
-          (out > T(upper_) && e * g_.ki > T(0.0)) || (out < T(lower_) && e * g_.ki < T(0.0));
+      // The anti-windup test needs only real parts (the same numbers for a double).
+      const double out = value_of(unsat) + value_of(g_.ki) * value_of(trial);
+      const double push = value_of(e) * value_of(g_.ki);
+      const bool pushes_out = (out > upper_ && push > 0.0) || (out < lower_ && push < 0.0);
       if (!pushes_out) integral_ = trial;
     }
     return clamp_value(T(unsat + g_.ki * integral_), lower_, upper_);

@@ -59,8 +59,8 @@ class MissionAccumulatorT {
   void add(double t, const QuadState<T>& x, const QuadInput<T>& u, bool allocation_limited,
            double dt) {
     using std::sqrt;
-    const T e3[3] = {x[idx::x] - T(ref_.x.value(t)), x[idx::y] - T(ref_.y.value(t)),
-                     x[idx::z] - T(ref_.z.value(t))};
+    const T e3[3] = {x[idx::x] - ref_.x.value(t), x[idx::y] - ref_.y.value(t),
+                     x[idx::z] - ref_.z.value(t)};
     T sq(0.0);
     if (!ref_.attitude_mode) sq += e3[0] * e3[0] + e3[1] * e3[1];
     sq += e3[2] * e3[2];
@@ -72,7 +72,7 @@ class MissionAccumulatorT {
     c_.position_ise += sq * dt;
     c_.position_iae += e * dt;
     c_.position_itae += e * (t * dt);
-    const T ey = wrap_angle(x[idx::psi] - T(ref_.psi.value(t)));
+    const T ey = wrap_angle(x[idx::psi] - ref_.psi.value(t));
     const T ay = abs_value(ey);
     max_yaw_error_ = std::max(max_yaw_error_, value_of(ay));
     c_.yaw_ise += ey * ey * dt;
@@ -80,7 +80,7 @@ class MissionAccumulatorT {
     c_.yaw_itae += ay * (t * dt);
     bool saturated = false;
     for (int i = 0; i < 4; ++i) {
-      const T dv = u[i] - T(hover_);
+      const T dv = u[i] - hover_;
       c_.effort += dv * dv * dt;
       saturated = saturated || value_of(u[i]) <= 0.0 || value_of(u[i]) >= max_;
     }

@@ -38,7 +38,7 @@ struct AllocationResult {
 template <typename T>
 VirtualInputs<T> virtual_inputs(const VehicleParams& v, const RotorVector<T>& omega) {
   const RotorVector<T> s = omega.cwiseProduct(omega);
-  const T kp(v.lift_coefficient), cd(v.drag_coefficient);
+  const double kp = v.lift_coefficient, cd = v.drag_coefficient;
   return {kp * (s[0] + s[1] + s[2] + s[3]), kp * (s[2] - s[0]), kp * (s[3] - s[1]),
           cd * (s[0] - s[1] + s[2] - s[3])};
 }
@@ -49,32 +49,33 @@ AllocationResult<T> allocate(const VehicleParams& v, const VirtualInputs<T>& u, 
                              AllocationMode mode) {
   using std::max;
   using std::min;
-  const T kp(v.lift_coefficient), cd(v.drag_coefficient);
-  const T smax(max_omega_sq);
+  // Constants stay double (a Jet op with a double costs less; a double run is unchanged).
+  const double kp = v.lift_coefficient, cd = v.drag_coefficient;
+  const double smax = max_omega_sq;
   // Per-rotor parts of the demand, in ω² units: collective c, roll r, pitch p, yaw y.
-  T c = u.U1 / (T(4.0) * kp);
-  T r = u.U2 / (T(2.0) * kp);
-  T p = u.U3 / (T(2.0) * kp);
-  T y = u.U4 / (T(4.0) * cd);
+  T c = u.U1 / (4.0 * kp);
+  T r = u.U2 / (2.0 * kp);
+  T p = u.U3 / (2.0 * kp);
+  T y = u.U4 / (4.0 * cd);
   AllocationResult<T> out;
   if (mode == AllocationMode::kNaiveClamp) {
     RotorVector<T> s(c - r + y, c - p - y, c + r + y, c + p - y);
     for (int i = 0; i < 4; ++i) {
       if (s[i] < T(0.0) || s[i] > smax) out.limited = true;
-      s[i] = min(max(s[i], T(0.0)), smax);
+      s[i] = min(max(s[i], T(0.0)), T(smax));
     }
     out.omega_squared = s;
     return out;
   }
   // 1. Roll and pitch: at most half the rotor range each way.
-  const T half = smax / T(2.0);
-  auto clamp_abs = [&](T& a, const T& lim) {
+  const double half = smax / 2.0;
+  auto clamp_abs = [&](T& a, double lim) {
     if (a > lim) {
-      a = lim;
+      a = T(lim);
       out.limited = true;
     }
     if (a < -lim) {
-      a = -lim;
+      a = T(-lim);
       out.limited = true;
     }
   };

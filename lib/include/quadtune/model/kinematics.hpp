@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "quadtune/scalar.hpp"
+
 namespace quadtune {
 
 // Sines and cosines of the Euler angles, computed once per evaluation.
@@ -13,20 +15,13 @@ struct EulerTrig {
   T sphi, cphi, sth, cth, spsi, cpsi;
   // Roll and pitch only (ψ terms as for ψ = 0), for code that needs no yaw rotation.
   EulerTrig(const T& phi, const T& theta) {
-    using std::cos;
-    using std::sin;
-    sphi = sin(phi);
-    cphi = cos(phi);
-    sth = sin(theta);
-    cth = cos(theta);
+    sin_cos(phi, sphi, cphi);
+    sin_cos(theta, sth, cth);
     spsi = T(0.0);
     cpsi = T(1.0);
   }
   EulerTrig(const T& phi, const T& theta, const T& psi) : EulerTrig(phi, theta) {
-    using std::cos;
-    using std::sin;
-    spsi = sin(psi);
-    cpsi = cos(psi);
+    sin_cos(psi, spsi, cpsi);
   }
   // Third column of R = Rz(ψ) Ry(θ) Rx(φ): the thrust direction (2.24 / 2.39).
   Eigen::Matrix<T, 3, 1> thrust_direction() const {

@@ -25,7 +25,9 @@ QuadState<T> rigid_body_derivative(const VehicleParams& v, double mass, const Qu
                                    const RotorVector<T>& omega) {
   const T phi = s[idx::phi], theta = s[idx::theta], psi = s[idx::psi];
   const T p = s[idx::p], q = s[idx::q], r = s[idx::r];
-  const T kp(v.lift_coefficient), cd(v.drag_coefficient);
+  // Parameters stay double: a Jet times a double costs half a Jet times a Jet, and a double
+  // run computes exactly the same expressions.
+  const double kp = v.lift_coefficient, cd = v.drag_coefficient;
   const RotorVector<T> w2 = omega.cwiseProduct(omega);
   const T U1 = kp * (w2[0] + w2[1] + w2[2] + w2[3]);  // (2.41)
   const T U2 = kp * (w2[2] - w2[0]);
@@ -33,29 +35,27 @@ QuadState<T> rigid_body_derivative(const VehicleParams& v, double mass, const Qu
   const T U4 = cd * (w2[0] - w2[1] + w2[2] - w2[3]);
   const T omega_bar = omega[0] - omega[1] + omega[2] - omega[3];  // (2.35)
 
-  QuadState<T> ds = QuadState<T>::Zero();
+  QuadState<T> ds;
   ds[idx::x] = s[idx::vx];
   ds[idx::y] = s[idx::vy];
   ds[idx::z] = s[idx::vz];
   const EulerTrig<T> trig(phi, theta, psi);
   const Eigen::Matrix<T, 3, 1> n = trig.thrust_direction();
-  const T m(mass);
-  ds[idx::vx] = (-T(v.Kfdx) * s[idx::vx] + n[0] * U1) / m;                // (2.39a)
-  ds[idx::vy] = (-T(v.Kfdy) * s[idx::vy] + n[1] * U1) / m;                // (2.39b)
-  ds[idx::vz] = (-T(v.Kfdz) * s[idx::vz] + n[2] * U1) / m - T(kGravity);  // (2.39c)
-  const Eigen::Matrix<T, 3, 1> eta_dot = trig.euler_rates(p, q, r);       // (2.11)
+  ds[idx::vx] = (-v.Kfdx * s[idx::vx] + n[0] * U1) / mass;             // (2.39a)
+  ds[idx::vy] = (-v.Kfdy * s[idx::vy] + n[1] * U1) / mass;             // (2.39b)
+  ds[idx::vz] = (-v.Kfdz * s[idx::vz] + n[2] * U1) / mass - kGravity;  // (2.39c)
+  const Eigen::Matrix<T, 3, 1> eta_dot = trig.euler_rates(p, q, r);    // (2.11)
   ds[idx::phi] = eta_dot[0];
   ds[idx::theta] = eta_dot[1];
   ds[idx::psi] = eta_dot[2];
-  const T d(v.arm_length), jr(v.rotor_inertia);
+  const double d = v.arm_length, jr = v.rotor_inertia;
   // (2.40) with the arm length d and sign-correct friction p|p| (SPEC §2).
   ds[idx::p] =
-      ((T(v.Iy) - T(v.Iz)) * q * r - T(v.Kfax) * signed_square(p) - jr * omega_bar * q + d * U2) /
-      T(v.Ix);
+      ((v.Iy - v.Iz) * q * r - v.Kfax * signed_square(p) - jr * omega_bar * q + d * U2) / v.Ix;
   ds[idx::q] =
-      ((T(v.Iz) - T(v.Ix)) * p * r - T(v.Kfay) * signed_square(q) + jr * omega_bar * p + d * U3) /
-      T(v.Iy);
-  ds[idx::r] = ((T(v.Ix) - T(v.Iy)) * p * q - T(v.Kfaz) * signed_square(r) + U4) / T(v.Iz);
+      ((v.Iz - v.Ix) * p * r - v.Kfay * signed_square(q) + jr * omega_bar * p + d * U3) / v.Iy;
+  ds[idx::r] = ((v.Ix - v.Iy) * p * q - v.Kfaz * signed_square(r) + U4) / v.Iz;
+  for (int i = idx::w1; i < kStateSize; ++i) ds[i] = T(0.0);
   return ds;
 }
 

@@ -12,7 +12,7 @@ namespace quadtune {
 // given (the caller clamps it to [0, Vmax]).
 template <typename T>
 T rotor_acceleration(const MotorParams& m, const T& omega, const T& voltage) {
-  T acc = T(m.b) * voltage - T(m.beta0) - T(m.beta1) * omega - T(m.beta2) * omega * omega;
+  T acc = m.b * voltage - m.beta0 - m.beta1 * omega - m.beta2 * omega * omega;
   if (omega <= T(0.0) && acc < T(0.0)) return T(0.0);  // cannot spin backwards
   return acc;
 }

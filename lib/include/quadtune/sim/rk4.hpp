@@ -5,7 +5,8 @@ namespace quadtune {
 
 // One RK4 step of dx/dt = plant.derivative(t, x, u) from t to t + dt with u constant.
 template <typename Plant, typename State, typename Input>
-State rk4_step(const Plant& plant, double t, const State& x, const Input& u, double dt) {
+[[gnu::flatten]] State rk4_step(const Plant& plant, double t, const State& x, const Input& u,
+                                double dt) {
   const State k1 = plant.derivative(t, x, u);
   const State k2 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k1), u);
   const State k3 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k2), u);

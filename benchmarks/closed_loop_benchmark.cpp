@@ -5,10 +5,13 @@
 //   PlantOnly      open-loop RK4 of the 16-state model at hover voltage: the floor
 //   mission/<Controller>_<scenario>   a whole mission with metrics on (and one with a
 //                  trajectory logged every 10 steps)
-//   gradient/<Controller>_<scenario>  the same mission in ceres::Jet over all the law's gains
+//   cost/<Controller>_<scenario>      the tuner's flight: cost terms only (the Handwritten work)
+//   gradient/<Controller>_<scenario>  the same flight in ceres::Jet over all the law's gains
 //
 // Counters: steps_per_s (integration steps per second of wall time) and mission_ms.
 #include <benchmark/benchmark.h>
+
+#include <type_traits>
 
 #include "handwritten_baseline.hpp"
 #include "quadtune/autodiff.hpp"
@@ -91,35 +94,54 @@ BENCHMARK_CAPTURE(mission, Mrac_mrac_sine, ControllerKind::kAdaptive, "mrac-sine
 BENCHMARK_CAPTURE(mission, RotorAsmc_rotor_asmc, ControllerKind::kAdaptive, "rotor-asmc", 0)
     ->Unit(benchmark::kMillisecond);
 
-// The gradient of a mission's cost terms with respect to all of a law's gains (PID 18,
-// backstepping 12, adaptive backstepping 16) by forward-mode ceres::Jet through the one kernel
-// (sim/flight.hpp) and accumulator the tuner uses: one mission, no finite differences. Compare
-// with mission/<Law>_<scenario> (double) of the same run for the multiple.
-static void gradient(benchmark::State& state, ControllerKind kind, const char* scenario) {
+// The tuner's flight of a mission: the cost terms alone (ISE, IAE, ITAE of position and yaw,
+// effort, peak tilt; no SPEC §6 extras), through the one kernel (sim/flight.hpp) and the
+// accumulator the tuner uses. In double (cost/<Law>_<scenario>: the same work as Handwritten)
+// and in ceres::Jet over all of a law's gains (gradient/<Law>_<scenario>: PID 18, backstepping
+// 12, adaptive backstepping 16; the exact gradient in one mission, no finite differences).
+// gradient / cost of the same law is the multiple a gradient costs.
+template <typename T>
+static void cost_flight(benchmark::State& state, ControllerKind kind, const char* scenario) {
   Mission m;
   m.controller.kind = kind;
   m.scenario = *builtin_scenario(scenario);
   const QuadrotorPlant plant = mission_plant(m);
   const NamedGains g = mission_gains(m);
-  std::vector<GainJet> gj(g.size());
-  for (size_t k = 0; k < g.size(); ++k) gj[k] = GainJet(g.specs()[k].value, static_cast<int>(k));
+  std::vector<T> gains(g.size());
+  for (size_t k = 0; k < g.size(); ++k) {
+    if constexpr (std::is_same_v<T, double>)
+      gains[k] = g.specs()[k].value;
+    else
+      gains[k] = T(g.specs()[k].value, static_cast<int>(k));
+  }
   long steps = 0;
   for (auto _ : state) {
-    MissionAccumulatorT<GainJet> acc = mission_accumulator<GainJet>(plant, m.scenario, false);
-    QuadState<GainJet> x;
-    const RunStatus st =
-        with_quadrotor_law<GainJet>(m.controller, m.vehicle, m.scenario.reference,
-                                    std::span<const GainJet>(gj), [&](auto& law) {
-                                      return fly(plant, law, m.scenario, m.simulation, acc, x,
-                                                 [](double, const auto&, const auto&, double) {});
-                                    });
-    benchmark::DoNotOptimize(acc.terms().position_itae.v);
+    MissionAccumulatorT<T> acc = mission_accumulator<T>(plant, m.scenario, false);
+    QuadState<T> x;
+    const RunStatus st = with_quadrotor_law<T>(
+        m.controller, m.vehicle, m.scenario.reference, std::span<const T>(gains), [&](auto& law) {
+          return fly(plant, law, m.scenario, m.simulation, acc, x,
+                     [](double, const auto&, const auto&, double) {});
+        });
+    benchmark::DoNotOptimize(value_of(acc.terms().position_itae));
     steps += st.steps;
   }
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["gains"] = static_cast<double>(g.size());
 }
+static void cost(benchmark::State& state, ControllerKind kind, const char* scenario) {
+  cost_flight<double>(state, kind, scenario);
+}
+static void gradient(benchmark::State& state, ControllerKind kind, const char* scenario) {
+  cost_flight<GainJet>(state, kind, scenario);
+}
+BENCHMARK_CAPTURE(cost, Pid_aerodrome, ControllerKind::kPid, "aerodrome")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cost, Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cost, Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(gradient, Pid_aerodrome, ControllerKind::kPid, "aerodrome")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(gradient, Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome")

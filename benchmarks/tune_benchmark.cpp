@@ -1,7 +1,7 @@
 // Tuning throughput and back-end convergence (issue 4), printed, never asserted.
 //
 //   1. Evaluations per second of J on 1 and 2 threads: one case (aerodrome, nominal), a batch of
-//      candidates, and a robust objective over 1 + 7 plants.
+//      candidates, and a robust objective over 1 + 7 and 1 + 63 plants.
 //   2. For each back end on the default problem (thesis PID, aerodrome, 18 free gains): wall
 //      time and evaluations until J is within 1 % of the best J of a long reference run, and
 //      where it ends.
@@ -59,7 +59,8 @@ int main(int argc, char** argv) {
   };
   for (const Row& row : {Row{"one case, one candidate at a time", 0, 1, 24},
                          Row{"one case, batch of 8 candidates", 0, 8, 3},
-                         Row{"robust 1 + 7 plants, one candidate", 7, 1, 3}}) {
+                         Row{"robust 1 + 7 plants, one candidate", 7, 1, 3},
+                         Row{"robust 1 + 63 plants, one candidate", 63, 1, 1}}) {
     GainProblem p(default_problem(row.samples));
     const int cases = row.samples + 1;
     omp_set_num_threads(1);

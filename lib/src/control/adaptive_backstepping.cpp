@@ -139,7 +139,13 @@ void AdaptiveBacksteppingT<T>::apply(Channel& ch, const Channel& step, int off) 
 }
 
 template <typename T>
-QuadInput<T> AdaptiveBacksteppingT<T>::update(double t, const QuadState<T>& s, double dt) {
+QuadInput<T> AdaptiveBacksteppingT<T>::control_law_flattened(double t, const QuadState<T>& s,
+                                                             double dt) {
+  return control_law(t, s, dt);
+}
+
+template <typename T>
+QuadInput<T> AdaptiveBacksteppingT<T>::control_law(double t, const QuadState<T>& s, double dt) {
   using std::cos;
   const SmoothReference& r = shaper_.update(t, dt);
   const SynthesisStateT<T> X = synthesis_state(s);

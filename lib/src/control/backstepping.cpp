@@ -157,7 +157,12 @@ T BacksteppingT<T>::lyapunov_rate(const SynthesisStateT<T>& X, const SignalSampl
 }
 
 template <typename T>
-QuadInput<T> BacksteppingT<T>::update(double t, const QuadState<T>& s, double dt) {
+QuadInput<T> BacksteppingT<T>::control_law_flattened(double t, const QuadState<T>& s, double dt) {
+  return control_law(t, s, dt);
+}
+
+template <typename T>
+QuadInput<T> BacksteppingT<T>::control_law(double t, const QuadState<T>& s, double dt) {
   const SmoothReference& r = shaper_.update(t, dt);
   const SynthesisStateT<T> X = synthesis_state(s);
   const T omega_bar = rotor_speed_sum(s);

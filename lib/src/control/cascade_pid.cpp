@@ -96,7 +96,12 @@ std::array<T, 6> CascadePidT<T>::integrated_errors() const {
 }
 
 template <typename T>
-QuadInput<T> CascadePidT<T>::update(double t, const QuadState<T>& s, double dt) {
+QuadInput<T> CascadePidT<T>::control_law_flattened(double t, const QuadState<T>& s, double dt) {
+  return control_law(t, s, dt);
+}
+
+template <typename T>
+QuadInput<T> CascadePidT<T>::control_law(double t, const QuadState<T>& s, double dt) {
   const SignalSample psi_ref = ref_.psi.at(t);
   if (ref_.attitude_mode) {
     this->phi_d_ = T(ref_.phi.at(t).value);

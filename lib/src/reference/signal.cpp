@@ -49,39 +49,6 @@ Signal Signal::pulse(double amplitude, double period_s, double width_fraction, d
   return s;
 }
 
-SignalSample Signal::at(double t) const {
-  switch (kind) {
-    case Kind::kConstant:
-      return {offset, 0.0, 0.0};
-    case Kind::kRamp:
-      return {offset + slope * t, slope, 0.0};
-    case Kind::kSine: {
-      const double w = frequency_rad_s, arg = w * t + phase_rad;
-      return {offset + amplitude * std::sin(arg), amplitude * w * std::cos(arg),
-              -amplitude * w * w * std::sin(arg)};
-    }
-    case Kind::kPiecewise: {
-      // Count the switching times <= t: values hold on left-closed intervals [t_k, t_k+1).
-      // A linear scan: scenarios have a handful of steps and this runs twice per RK4 step.
-      size_t k = 0;
-      while (k < times_s.size() && times_s[k] <= t) ++k;
-      return {values[k], 0.0, 0.0};
-    }
-    case Kind::kPulse: {
-      if (t < delay_s) return {0.0, 0.0, 0.0};
-      const double since = t - delay_s;
-      const double phase = since - period_s * std::floor(since / period_s);
-      return {phase < width_fraction * period_s ? amplitude : 0.0, 0.0, 0.0};
-    }
-  }
-  return {};
-}
-
-double Signal::value(double t) const {
-  if (kind == Kind::kSine) return offset + amplitude * std::sin(frequency_rad_s * t + phase_rad);
-  return at(t).value;
-}
-
 std::vector<StepEvent> Signal::steps(double duration_s) const {
   std::vector<StepEvent> out;
   if (kind == Kind::kPiecewise) {

@@ -24,6 +24,7 @@
 
 #include <array>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "quadtune/control/backstepping.hpp"
@@ -46,7 +47,14 @@ class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
                         const std::array<T, kGains>& gains, BacksteppingOptions options = {});
 
   void reset(double t0, const QuadState<T>& x0);
-  QuadInput<T> update(double t, const QuadState<T>& x, double dt);
+  QuadInput<T> update(double t, const QuadState<T>& x, double dt) {
+    // A Jet law runs flattened (no out-of-line Eigen kernels for its derivative parts); a
+    // double law is left to the compiler, which inlines well on its own.
+    if constexpr (std::is_same_v<T, double>)
+      return control_law(t, x, dt);
+    else
+      return control_law_flattened(t, x, dt);
+  }
 
   // The states of the loop for linearization: the φd, θd command filters, the compensators ξ
   // and the law's previous output (the estimates are parameters there, frozen with γ = 0).
@@ -71,6 +79,9 @@ class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
   std::array<double, kEstimates> true_estimates(const QuadrotorPlant& plant, double t_end) const;
 
  private:
+  QuadInput<T> control_law(double t, const QuadState<T>& x, double dt);
+  [[gnu::flatten]] QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt);
+
   // Parameter vector θ of one attitude channel: h and λ1..λ3 (yaw uses λ1, λ2).
   struct Channel {
     T h = T(0.0);

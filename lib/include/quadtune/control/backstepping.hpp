@@ -18,6 +18,7 @@
 
 #include <array>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "quadtune/control/named_gains.hpp"
@@ -68,7 +69,14 @@ class BacksteppingT : public QuadrotorControllerBaseT<T> {
   void reset(double t0, const QuadState<T>& x0);
   // Plant input for state x at time t; dt is the controller period [s]. With dt = 0 the
   // filters hold and the output is that of their current state (continuous linearization).
-  QuadInput<T> update(double t, const QuadState<T>& x, double dt);
+  QuadInput<T> update(double t, const QuadState<T>& x, double dt) {
+    // A Jet law runs flattened (no out-of-line Eigen kernels for its derivative parts); a
+    // double law is left to the compiler, which inlines well on its own.
+    if constexpr (std::is_same_v<T, double>)
+      return control_law(t, x, dt);
+    else
+      return control_law_flattened(t, x, dt);
+  }
 
   // The states of the loop for linearization: the command filters of φd and θd (the reference
   // pre-filters are driven by the reference alone), and their continuous-time derivative at
@@ -100,6 +108,9 @@ class BacksteppingT : public QuadrotorControllerBaseT<T> {
   const SynthesisModel& model() const { return model_; }
 
  private:
+  QuadInput<T> control_law(double t, const QuadState<T>& x, double dt);
+  [[gnu::flatten]] QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt);
+
   // Roll, pitch and yaw laws (U2, U3, U4; U1 left 0).
   VirtualInputs<T> attitude_law(const SynthesisStateT<T>& X, const T& omega_bar,
                                 const SignalSampleT<T>& phi, const SignalSampleT<T>& theta,

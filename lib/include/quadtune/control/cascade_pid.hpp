@@ -13,6 +13,7 @@
 
 #include <array>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "quadtune/control/named_gains.hpp"
@@ -52,7 +53,14 @@ class CascadePidT : public QuadrotorControllerBaseT<T> {
   // Resets integrators (call before a run).
   void reset(double t0, const QuadState<T>& x0);
   // Plant input (voltages) for state x at time t; dt is the controller period [s].
-  QuadInput<T> update(double t, const QuadState<T>& x, double dt);
+  QuadInput<T> update(double t, const QuadState<T>& x, double dt) {
+    // A Jet law runs flattened (no out-of-line Eigen kernels for its derivative parts); a
+    // double law is left to the compiler, which inlines well on its own.
+    if constexpr (std::is_same_v<T, double>)
+      return control_law(t, x, dt);
+    else
+      return control_law_flattened(t, x, dt);
+  }
 
   // Linearization (linear/closed_loop_model.hpp): the six integrators x, y, U1 … U4 as states,
   // and the errors they integrate at the last update (their time derivatives). update() with
@@ -82,6 +90,9 @@ class CascadePidT : public QuadrotorControllerBaseT<T> {
   }
 
  private:
+  QuadInput<T> control_law(double t, const QuadState<T>& x, double dt);
+  [[gnu::flatten]] QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt);
+
   VehicleParams v_;
   const QuadReference& ref_;
   CascadePidOptions opt_;

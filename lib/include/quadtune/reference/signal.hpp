@@ -10,6 +10,7 @@
 // that needs smooth derivatives passes them through a ReferencePrefilter (prefilter.hpp).
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 namespace quadtune {
@@ -68,5 +69,39 @@ struct Signal {
   // The jumps of a piecewise or pulse signal up to duration_s (t > 0 only).
   std::vector<StepEvent> steps(double duration_s) const;
 };
+
+// Inline: a mission samples its references twice a step (controller and metrics).
+inline SignalSample Signal::at(double t) const {
+  switch (kind) {
+    case Kind::kConstant:
+      return {offset, 0.0, 0.0};
+    case Kind::kRamp:
+      return {offset + slope * t, slope, 0.0};
+    case Kind::kSine: {
+      const double w = frequency_rad_s, arg = w * t + phase_rad;
+      return {offset + amplitude * std::sin(arg), amplitude * w * std::cos(arg),
+              -amplitude * w * w * std::sin(arg)};
+    }
+    case Kind::kPiecewise: {
+      // Count the switching times <= t: values hold on left-closed intervals [t_k, t_k+1).
+      // A linear scan: scenarios have a handful of steps.
+      size_t k = 0;
+      while (k < times_s.size() && times_s[k] <= t) ++k;
+      return {values[k], 0.0, 0.0};
+    }
+    case Kind::kPulse: {
+      if (t < delay_s) return {0.0, 0.0, 0.0};
+      const double since = t - delay_s;
+      const double phase = since - period_s * std::floor(since / period_s);
+      return {phase < width_fraction * period_s ? amplitude : 0.0, 0.0, 0.0};
+    }
+  }
+  return {};
+}
+
+inline double Signal::value(double t) const {
+  if (kind == Kind::kSine) return offset + amplitude * std::sin(frequency_rad_s * t + phase_rad);
+  return at(t).value;
+}
 
 }  // namespace quadtune

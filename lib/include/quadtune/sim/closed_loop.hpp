@@ -33,12 +33,15 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
   oracle.absolute_tolerance = opt.oracle_relative_tolerance * 1e-1;
   Input u = controller.update(0.0, x, control_dt);
   plant.apply_input(x, u);
+  int since_update = 0;  // steps since the last controller update (a counter: no division)
   for (long k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * opt.dt_s;
-    if (k > 0 && k % period == 0) {
+    if (since_update == period) {
       u = controller.update(t, x, control_dt);
       plant.apply_input(x, u);
+      since_update = 0;
     }
+    ++since_update;
     const FailureKind f = observe(t, x, u, opt.dt_s);
     if (f != FailureKind::kNone) {
       status = {true, f, t, k};

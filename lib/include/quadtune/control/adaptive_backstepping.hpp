@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "quadtune/control/backstepping.hpp"
+#include "quadtune/flatten.hpp"
 #include "quadtune/model/quadrotor.hpp"
 
 namespace quadtune {
@@ -80,7 +81,7 @@ class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
 
  private:
   QuadInput<T> control_law(double t, const QuadState<T>& x, double dt);
-  [[gnu::flatten]] QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt);
+  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt);
 
   // Parameter vector θ of one attitude channel: h and λ1..λ3 (yaw uses λ1, λ2).
   struct Channel {

@@ -26,6 +26,7 @@
 #include "quadtune/control/quadrotor_controller.hpp"
 #include "quadtune/control/reference_shaper.hpp"
 #include "quadtune/control/synthesis_model.hpp"
+#include "quadtune/flatten.hpp"
 
 namespace quadtune {
 
@@ -109,7 +110,7 @@ class BacksteppingT : public QuadrotorControllerBaseT<T> {
 
  private:
   QuadInput<T> control_law(double t, const QuadState<T>& x, double dt);
-  [[gnu::flatten]] QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt);
+  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt);
 
   // Roll, pitch and yaw laws (U2, U3, U4; U1 left 0).
   VirtualInputs<T> attitude_law(const SynthesisStateT<T>& X, const T& omega_bar,

@@ -19,6 +19,7 @@
 #include "quadtune/control/named_gains.hpp"
 #include "quadtune/control/pid_axis.hpp"
 #include "quadtune/control/quadrotor_controller.hpp"
+#include "quadtune/flatten.hpp"
 #include "quadtune/reference/scenario.hpp"
 
 namespace quadtune {
@@ -91,7 +92,7 @@ class CascadePidT : public QuadrotorControllerBaseT<T> {
 
  private:
   QuadInput<T> control_law(double t, const QuadState<T>& x, double dt);
-  [[gnu::flatten]] QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt);
+  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt);
 
   VehicleParams v_;
   const QuadReference& ref_;

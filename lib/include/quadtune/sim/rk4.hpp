@@ -1,11 +1,13 @@
 // Classical fourth-order Runge–Kutta step for a plant with a held input (zero-order hold).
 #pragma once
 
+#include "quadtune/flatten.hpp"
+
 namespace quadtune {
 
 // One RK4 step of dx/dt = plant.derivative(t, x, u) from t to t + dt with u constant.
 template <typename Plant, typename State, typename Input>
-[[gnu::flatten]] State rk4_step(const Plant& plant, double t, const State& x, const Input& u,
+QUADTUNE_FLATTEN State rk4_step(const Plant& plant, double t, const State& x, const Input& u,
                                 double dt) {
   const State k1 = plant.derivative(t, x, u);
   const State k2 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k1), u);

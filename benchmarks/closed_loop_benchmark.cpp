@@ -17,6 +17,7 @@
 #include "quadtune/autodiff.hpp"
 #include "quadtune/control/registry.hpp"
 #include "quadtune/model/trim.hpp"
+#include "quadtune/sim/ensemble_flight.hpp"
 #include "quadtune/sim/flight.hpp"
 #include "quadtune/sim/mission.hpp"
 
@@ -128,6 +129,8 @@ static void cost_flight(benchmark::State& state, ControllerKind kind, const char
   }
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["missions_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["gains"] = static_cast<double>(g.size());
 }
 static void cost(benchmark::State& state, ControllerKind kind, const char* scenario) {
@@ -147,6 +150,36 @@ BENCHMARK_CAPTURE(gradient, Pid_aerodrome, ControllerKind::kPid, "aerodrome")
 BENCHMARK_CAPTURE(gradient, Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(gradient, Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw")
+    ->Unit(benchmark::kMillisecond);
+
+// The same flight for kLaneWidth plants at once in SIMD lanes (sim/ensemble_flight.hpp): one
+// iteration flies kLaneWidth missions (masses 0.486 kg + 2 % per lane), so missions_per_s
+// against cost/<Law>_<scenario>'s is the ensemble's throughput gain on one core.
+static void ensemble(benchmark::State& state, ControllerKind kind, const char* scenario) {
+  Mission m;
+  m.controller.kind = kind;
+  m.scenario = *builtin_scenario(scenario);
+  std::vector<QuadrotorPlant> plants;
+  for (int i = 0; i < kLaneWidth; ++i) {
+    plants.push_back(mission_plant(m));
+    plants.back().mass = MassProfile::constant(0.486 * (1.0 + 0.02 * i));
+  }
+  const NamedGains g = mission_gains(m);
+  long missions = 0;
+  for (auto _ : state) {
+    const EnsembleFlight f = with_ensemble_law(
+        m.controller, m.vehicle, m.scenario.reference, g,
+        [&](auto& law) { return fly_ensemble(plants, law, m.scenario, m.simulation); });
+    benchmark::DoNotOptimize(lane_value(f.acc.terms().position_itae, 0));
+    missions += kLaneWidth;
+  }
+  state.counters["missions_per_s"] =
+      benchmark::Counter(static_cast<double>(missions), benchmark::Counter::kIsRate);
+  state.counters["lanes"] = kLaneWidth;
+}
+BENCHMARK_CAPTURE(ensemble, Pid_aerodrome, ControllerKind::kPid, "aerodrome")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ensemble, Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome")
     ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

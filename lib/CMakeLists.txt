@@ -6,3 +6,10 @@ target_include_directories(quadtune PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOU
                                            $<INSTALL_INTERFACE:include>)
 target_link_libraries(quadtune PUBLIC Eigen3::Eigen Ceres::ceres NLopt::nlopt PkgConfig::IPOPT nlohmann_json::nlohmann_json
                                       OpenMP::OpenMP_CXX)
+# glibc's libmvec (part of libc6-dev): vector sin, cos and asin for the ensemble lanes
+# (lanes.hpp); without it the lanes call the scalar libm one by one.
+find_library(QUADTUNE_MVEC_LIBRARY mvec)
+if(QUADTUNE_MVEC_LIBRARY AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_compile_definitions(quadtune PUBLIC QUADTUNE_LIBMVEC)
+  target_link_libraries(quadtune PUBLIC mvec)
+endif()

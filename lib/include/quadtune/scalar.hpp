@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <type_traits>
+#include <utility>
 
 namespace ceres {
 template <typename T, int N>
@@ -28,6 +29,59 @@ struct ScalarTraits<ceres::Jet<T, N>> {
 template <typename T>
 double value_of(const T& x) {
   return ScalarTraits<T>::value(x);
+}
+
+// The number comparisons act on: x for a double, the real part x.a for a Jet (its derivative
+// parts never decide a branch), and every lane for an ensemble (lanes.hpp), where a comparison
+// gives a lane mask instead of a bool.
+inline double primal(double x) {
+  return x;
+}
+template <typename T, int N>
+T primal(const ceres::Jet<T, N>& x) {
+  return x.a;
+}
+
+// What a comparison of T's primal values gives: bool, or a lane mask for an ensemble.
+template <typename T>
+using MaskOf = decltype(primal(std::declval<T>()) < 0.0);
+// The primal type itself: double, or the ensemble's lanes.
+template <typename T>
+using PrimalOf = decltype(primal(std::declval<T>()));
+
+// `when ? a : b`, lane by lane for an ensemble (both sides are evaluated).
+template <typename T>
+T select(bool when, const T& a, const T& b) {
+  return when ? a : b;
+}
+inline bool any_lane(bool b) {
+  return b;
+}
+inline bool all_lanes(bool b) {
+  return b;
+}
+
+// a = hi where a > hi (a = lo where a < lo), and `cut` notes that it happened. The ensemble's
+// overloads (lanes.hpp) do it lane by lane.
+template <typename T, typename L>
+void cut_above(T& a, const L& hi, bool& cut) {
+  if (a > hi) {
+    a = T(hi);
+    cut = true;
+  }
+}
+template <typename T, typename L>
+void cut_below(T& a, const L& lo, bool& cut) {
+  if (a < lo) {
+    a = T(lo);
+    cut = true;
+  }
+}
+
+// The real part of lane `lane`: of a double or Jet, its only lane (lanes.hpp has the ensemble's).
+template <typename T>
+double lane_value(const T& x, int /*lane*/) {
+  return value_of(x);
 }
 
 // |x| with a derivative of sign(x) (0 at x = 0).

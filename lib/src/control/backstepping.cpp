@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "quadtune/autodiff.hpp"
+#include "quadtune/lanes.hpp"
 #include "quadtune/model/kinematics.hpp"
 
 namespace quadtune {
@@ -115,7 +116,7 @@ T BacksteppingT<T>::altitude_thrust(const SynthesisStateT<T>& X, const SignalSam
   const BackstepResult<T> h =
       backstep(X[10] - z.value, X[11] - z.rate, z.accel, k_.ka[5], k_.kb[5]);
   const T c = cos(X[0]) * cos(X[2]);
-  const T tilt = c < T(0.1) ? T(0.1) : c;  // floor: no blow-up
+  const T tilt = select(c < T(0.1), T(0.1), c);  // floor: no blow-up
   return model_.mass / tilt * (h.acceleration - model_.a11 * X[11] + kGravity);
 }
 
@@ -208,5 +209,6 @@ template struct BacksteppingGainsT<double>;
 template class BacksteppingT<double>;
 template class BacksteppingT<GainJet>;
 template class BacksteppingT<ClosedLoopJet>;
+template class BacksteppingT<EnsembleScalar>;
 
 }  // namespace quadtune

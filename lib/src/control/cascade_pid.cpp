@@ -5,6 +5,7 @@
 
 #include "quadtune/autodiff.hpp"
 #include "quadtune/control/attitude_command.hpp"
+#include "quadtune/lanes.hpp"
 #include "quadtune/model/kinematics.hpp"
 
 namespace quadtune {
@@ -122,7 +123,7 @@ QuadInput<T> CascadePidT<T>::control_law(double t, const QuadState<T>& s, double
   const double weight = v_.mass * kGravity;
   const EulerTrig<T> trig(s[idx::phi], s[idx::theta]);
   const T tilt_cos = trig.cphi * trig.cth;
-  const T cos_tilt = value_of(tilt_cos) < 0.1 ? T(0.1) : tilt_cos;  // floor: no thrust blow-up
+  const T cos_tilt = select(primal(tilt_cos) < 0.1, T(0.1), tilt_cos);  // floor: no blow-up
   VirtualInputs<T>& u = this->u_;
   switch (opt_.feedforward) {
     case GravityFeedforward::kNone:
@@ -149,5 +150,6 @@ QuadInput<T> CascadePidT<T>::control_law(double t, const QuadState<T>& s, double
 template class CascadePidT<double>;
 template class CascadePidT<GainJet>;
 template class CascadePidT<ClosedLoopJet>;
+template class CascadePidT<EnsembleScalar>;
 
 }  // namespace quadtune

@@ -47,17 +47,24 @@ std::vector<int> GainProblem::assign_flights(size_t points) const {
   for (size_t k = 0; k < total; ++k)
     cost[k] =
         case_cost_s_.empty() ? cases_[k % cases].scenario.duration_s : case_cost_s_[k % cases];
-  std::vector<size_t> order(total);
+  // Whole ensemble groups go to one rank (their flights share one ensemble flight), the most
+  // expensive first to the least loaded rank.
+  const size_t groups = total == 0 ? 0 : ensemble_group_of(total - 1) + 1;
+  std::vector<double> group_cost(groups, 0.0);
+  for (size_t k = 0; k < total; ++k) group_cost[ensemble_group_of(k)] += cost[k];
+  std::vector<size_t> order(groups);
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return cost[a] > cost[b]; });
+                   [&](size_t a, size_t b) { return group_cost[a] > group_cost[b]; });
   std::vector<double> load(static_cast<size_t>(size), 0.0);
-  std::vector<int> owner(total, 0);
-  for (size_t k : order) {
+  std::vector<int> group_owner(groups, 0);
+  for (size_t g : order) {
     const size_t r = static_cast<size_t>(std::min_element(load.begin(), load.end()) - load.begin());
-    owner[k] = static_cast<int>(r);
-    load[r] += cost[k];
+    group_owner[g] = static_cast<int>(r);
+    load[r] += group_cost[g];
   }
+  std::vector<int> owner(total, 0);
+  for (size_t k = 0; k < total; ++k) owner[k] = group_owner[ensemble_group_of(k)];
   return owner;
 }
 

@@ -12,8 +12,30 @@
 
 #include "case_flight.hpp"
 #include "quadtune/autodiff.hpp"
+#include "quadtune/sim/ensemble_flight.hpp"
 
 namespace quadtune {
+
+namespace {
+
+// A case's result from its flight's status and cost terms.
+CaseResult case_result(size_t scenario, size_t plant, const RunStatus& st,
+                       const CostTerms<double>& terms, double final_err, const CostWeights& w,
+                       double duration_s) {
+  CaseResult c;
+  c.scenario = scenario;
+  c.plant = plant;
+  c.failed = st.failed;
+  c.failure_time_s = st.failure_time_s;
+  c.terms = terms;
+  c.final_position_error_m = final_err;
+  c.position_rms_m = std::sqrt(terms.position_ise);
+  c.yaw_rms_rad = std::sqrt(terms.yaw_ise);
+  c.cost = st.failed ? failure_cost(w, st.failure_time_s, duration_s) : weighted_cost(terms, w);
+  return c;
+}
+
+}  // namespace
 
 GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivatives,
                                          bool residuals) const {
@@ -22,18 +44,9 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
   const NamedGains g = gains_at(z);
   const size_t n = free_.size();
   CaseOutput out;
-  out.result.scenario = i / plants_.size();
-  out.result.plant = i % plants_.size();
   auto take_values = [&](const RunStatus& st, const CostTerms<double>& terms, double final_err) {
-    CaseResult& c = out.result;
-    c.failed = st.failed;
-    c.failure_time_s = st.failure_time_s;
-    c.terms = terms;
-    c.final_position_error_m = final_err;
-    c.position_rms_m = std::sqrt(terms.position_ise);
-    c.yaw_rms_rad = std::sqrt(terms.yaw_ise);
-    c.cost = st.failed ? failure_cost(options_.weights, st.failure_time_s, m.scenario.duration_s)
-                       : weighted_cost(terms, options_.weights);
+    out.result = case_result(i / plants_.size(), i % plants_.size(), st, terms, final_err,
+                             options_.weights, m.scenario.duration_s);
   };
   const bool jet = law_of(m.controller.kind, ScenarioKind::kQuadrotor).jet_gradient;
   if (jet && derivatives) {
@@ -86,6 +99,36 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
   return out;
 }
 
+bool GainProblem::flies_ensembles(bool derivatives, bool residuals) const {
+  const Mission& m = cases_.front();
+  const bool jet = law_of(m.controller.kind, ScenarioKind::kQuadrotor).jet_gradient;
+  return !(jet && derivatives) && !residuals && plants_.size() > 1 &&
+         has_ensemble_law(m.controller.kind) && m.simulation.integrator == Integrator::kRk4;
+}
+
+void GainProblem::fly_ensemble_group(size_t i, size_t count, const double* z,
+                                     CaseOutput* out) const {
+  const Mission& m0 = cases_[i];
+  std::vector<QuadrotorPlant> plants;
+  for (size_t p = 0; p < count; ++p) plants.push_back(mission_plant(cases_[i + p]));
+  const EnsembleFlight f = with_ensemble_law(
+      m0.controller, m0.vehicle, m0.scenario.reference, gains_at(z),
+      [&](auto& law) { return fly_ensemble(plants, law, m0.scenario, m0.simulation); });
+  const CostTerms<EnsembleScalar> terms = f.acc.terms();
+  for (size_t p = 0; p < count; ++p) {
+    const int lane = static_cast<int>(p);
+    CaseFlight<double> one;
+    one.status = f.status[p];
+    one.terms = lane_terms(terms, lane);
+    one.final_position_error_m = lane_value(f.acc.last_position_error(), lane);
+    const size_t c = i + p;
+    out[p].result =
+        case_result(c / plants_.size(), c % plants_.size(), one.status, one.terms,
+                    one.final_position_error_m, options_.weights, cases_[c].scenario.duration_s);
+    out[p].q = flight_quantities(one);
+  }
+}
+
 std::vector<GainProblem::CaseOutput> GainProblem::fly_share(
     const std::vector<std::vector<double>>& zs, bool derivatives, bool residuals,
     const std::vector<int>* owner, int rank) const {
@@ -94,6 +137,27 @@ std::vector<GainProblem::CaseOutput> GainProblem::fly_share(
   std::vector<size_t> mine;
   for (size_t k = 0; k < total; ++k)
     if (!owner || (*owner)[k] == rank) mine.push_back(k);
+  if (flies_ensembles(derivatives, residuals)) {
+    // Groups of up to kLaneWidth plants of one point and scenario (ensemble_group_of: a rank
+    // owns whole groups), so that results depend on neither threads nor ranks.
+    std::vector<std::pair<size_t, size_t>> groups;  // first flight, count
+    for (size_t k : mine) {
+      if (!groups.empty() && ensemble_group_of(groups.back().first) == ensemble_group_of(k) &&
+          groups.back().first + groups.back().second == k)
+        ++groups.back().second;
+      else
+        groups.push_back({k, 1});
+    }
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long j = 0; j < static_cast<long>(groups.size()); ++j) {
+      const auto [k, count] = groups[static_cast<size_t>(j)];
+      if (count == 1)
+        out[k] = fly(k % cases, zs[k / cases].data(), derivatives, residuals);
+      else
+        fly_ensemble_group(k % cases, count, zs[k / cases].data(), &out[k]);
+    }
+    return out;
+  }
 #pragma omp parallel for schedule(dynamic, 1)
   for (long j = 0; j < static_cast<long>(mine.size()); ++j) {
     const size_t k = mine[static_cast<size_t>(j)];

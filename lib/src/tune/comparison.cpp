@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "quadtune/sim/ensemble_flight.hpp"
 #include "quadtune/tune/quantile_sketch.hpp"
 
 namespace quadtune {
@@ -80,21 +81,63 @@ struct CellAccumulator {
   }
 };
 
-// Flight i of a block of `plants`: entry-major, then scenario, then plant.
-ComparisonRun fly_flight(const ComparisonOptions& o, const std::vector<PlantSample>& plants,
-                         size_t first_plant, size_t i) {
-  const size_t S = o.scenarios.size(), P = plants.size();
-  const size_t e = i / (S * P), s = (i / P) % S, p = i % P;
+// The flights of a block are flown in groups: up to kLaneWidth consecutive plants of one entry
+// and scenario share an ensemble flight (sim/ensemble_flight.hpp) when the law has an ensemble
+// instance and the integrator is RK4; otherwise, and for a group of one plant, each flies alone.
+// Groups are fixed by the plant order, so results depend neither on threads nor on ranks.
+struct FlightGroup {
+  size_t entry, scenario, first, count;  // plants first … first + count − 1 of the block
+};
+
+FlightGroup group_of(size_t g, size_t S, size_t Pb) {
+  const size_t per_cell = (Pb + kLaneWidth - 1) / kLaneWidth;
+  const size_t cell = g / per_cell, k = g % per_cell;
+  const size_t first = k * kLaneWidth;
+  return {cell / S, cell % S, first, std::min<size_t>(kLaneWidth, Pb - first)};
+}
+
+// The mission of entry e on scenario s perturbed by `plant`.
+Mission flight_mission(const ComparisonOptions& o, size_t e, size_t s, const PlantSample& plant) {
   Mission m = o.base;
   m.controller.kind = o.entries[e].controller;
   m.gains = o.entries[e].gains;
-  m.scenario = perturbed(o.scenarios[s], plants[p]);
+  m.scenario = perturbed(o.scenarios[s], plant);
   m.simulation.log_every_steps = 0;
-  ComparisonRun r = reduce(run_mission(m));
-  r.entry = e;
-  r.scenario = s;
-  r.plant = first_plant + p;
-  return r;
+  return m;
+}
+
+// Flies group g of a block into runs[(entry · S + scenario) · Pb + plant].
+void fly_group(const ComparisonOptions& o, const std::vector<PlantSample>& plants,
+               size_t first_plant, const FlightGroup& g, std::vector<ComparisonRun>& runs) {
+  const size_t S = o.scenarios.size(), Pb = plants.size();
+  const size_t base = (g.entry * S + g.scenario) * Pb + g.first;
+  auto label = [&](ComparisonRun r, size_t p) {
+    r.entry = g.entry;
+    r.scenario = g.scenario;
+    r.plant = first_plant + g.first + p;
+    return r;
+  };
+  const Mission m0 = flight_mission(o, g.entry, g.scenario, plants[g.first]);
+  if (g.count == 1 || !has_ensemble_law(m0.controller.kind) ||
+      m0.simulation.integrator != Integrator::kRk4) {
+    for (size_t p = 0; p < g.count; ++p)
+      runs[base + p] = label(
+          reduce(run_mission(flight_mission(o, g.entry, g.scenario, plants[g.first + p]))), p);
+    return;
+  }
+  std::vector<QuadrotorPlant> lane_plants;
+  for (size_t p = 0; p < g.count; ++p)
+    lane_plants.push_back(
+        mission_plant(flight_mission(o, g.entry, g.scenario, plants[g.first + p])));
+  const EnsembleFlight f = with_ensemble_law(
+      m0.controller, m0.vehicle, m0.scenario.reference, mission_gains(m0),
+      [&](auto& law) { return fly_ensemble(lane_plants, law, m0.scenario, m0.simulation); });
+  for (size_t p = 0; p < g.count; ++p) {
+    QuadrotorRun run;
+    run.status = f.status[p];
+    run.metrics = f.acc.metrics(static_cast<int>(p));
+    runs[base + p] = label(reduce(run), p);
+  }
 }
 
 }  // namespace
@@ -109,11 +152,15 @@ ComparisonResult run_comparison(const ComparisonOptions& o,
                size = static_cast<size_t>(processes.size);
   PlantSampler sampler(o.robust);
   const size_t P = sampler.size();
-  // This process's share of every block: flights i ≡ rank (mod size).
+  // This process's share of every block: flight groups g ≡ rank (mod size).
   auto share = [&](size_t n) { return n > rank ? (n - rank + size - 1) / size : 0; };
-  size_t mine_total = 0;
-  for (size_t first = 0; first < P; first += kComparisonBlock)
-    mine_total += share(E * S * std::min(kComparisonBlock, P - first));
+  auto groups = [&](size_t Pb) { return E * S * ((Pb + kLaneWidth - 1) / kLaneWidth); };
+  size_t mine_total = 0;  // flights
+  for (size_t first = 0; first < P; first += kComparisonBlock) {
+    const size_t Pb = std::min(kComparisonBlock, P - first);
+    for (size_t j = 0; j < share(groups(Pb)); ++j)
+      mine_total += group_of(rank + j * size, S, Pb).count;
+  }
 
   ComparisonResult out;
   out.plant_count = P;
@@ -130,16 +177,17 @@ ComparisonResult run_comparison(const ComparisonOptions& o,
     const size_t n = E * S * Pb;
     runs.assign(n, ComparisonRun{});
     done.assign(n, 0);
-    const long mine = static_cast<long>(share(n));
+    const long mine = static_cast<long>(share(groups(Pb)));
 #pragma omp parallel for schedule(dynamic, 1)
     for (long j = 0; j < mine; ++j) {
       if (interrupt && interrupt->load()) continue;
-      const size_t i = rank + static_cast<size_t>(j) * size;
-      runs[i] = fly_flight(o, block, first, i);
-      done[i] = 1;
+      const FlightGroup g = group_of(rank + static_cast<size_t>(j) * size, S, Pb);
+      fly_group(o, block, first, g, runs);
+      const size_t at = (g.entry * S + g.scenario) * Pb + g.first;
+      for (size_t p = 0; p < g.count; ++p) done[at + p] = 1;
 #pragma omp critical(quadtune_comparison_progress)
       {
-        ++finished;
+        finished += static_cast<int>(g.count);
         if (progress) progress(finished, static_cast<int>(mine_total));
       }
     }

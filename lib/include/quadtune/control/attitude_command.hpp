@@ -16,7 +16,7 @@ template <typename T>
 struct TiltCommandT {
   T phi_rad{0.0};
   T theta_rad{0.0};
-  bool limited = false;
+  MaskOf<T> limited{};
 };
 using TiltCommand = TiltCommandT<double>;
 
@@ -27,11 +27,11 @@ TiltCommandT<T> attitude_from_thrust_direction(T ux, T uy, double psi_d, double 
   using std::sqrt;
   TiltCommandT<T> c;
   const T n2 = ux * ux + uy * uy;
-  if (n2 > T(sin_max_tilt * sin_max_tilt)) {
-    const T scale = T(sin_max_tilt) / sqrt(n2);
+  c.limited = n2 > T(sin_max_tilt * sin_max_tilt);
+  if (any_lane(c.limited)) {
+    const T scale = select(c.limited, T(T(sin_max_tilt) / sqrt(n2)), T(1.0));
     ux *= scale;
     uy *= scale;
-    c.limited = true;
   }
   const double s = std::sin(psi_d), co = std::cos(psi_d);
   const T sin_phi = clamp_value(T(ux * s - uy * co), -1.0, 1.0);

@@ -38,14 +38,13 @@ class PidAxisT {
     const T unsat = g_.kp * e + g_.kd * e_rate;
     // The integral runs even at ki = 0: its output share is then 0, and a Jet still gets the
     // derivative with respect to ki.
-    if (isfinite(e)) {
-      const T trial = integral_ + e * dt;
-      // The anti-windup test needs only real parts (the same numbers for a double).
-      const double out = value_of(unsat) + value_of(g_.ki) * value_of(trial);
-      const double push = value_of(e) * value_of(g_.ki);
-      const bool pushes_out = (out > upper_ && push > 0.0) || (out < lower_ && push < 0.0);
-      if (!pushes_out) integral_ = trial;
-    }
+    // The anti-windup test needs only primal values (the same numbers for a double); an
+    // ensemble decides it lane by lane.
+    const T trial = integral_ + e * dt;
+    const auto out = primal(unsat) + primal(g_.ki) * primal(trial);
+    const auto push = primal(e) * primal(g_.ki);
+    const auto pushes_out = (out > upper_ && push > 0.0) || (out < lower_ && push < 0.0);
+    integral_ = select(isfinite(e) && !pushes_out, trial, integral_);
     return clamp_value(T(unsat + g_.ki * integral_), lower_, upper_);
   }
 

@@ -47,7 +47,7 @@ class PositionLoopT {
                               const T& U1, double dt, Tap&& tap) {
     driven_ = !attitude_mode;
     if (attitude_mode) return {sample_as<T>(r.phi), sample_as<T>(r.theta)};
-    const T thrust = U1 < T(1e-3) ? T(1e-3) : U1;
+    const T thrust = select(U1 < T(1e-3), T(1e-3), U1);
     const BackstepResult<T> bx =
         backstep(X[6] - r.x.value, X[7] - r.x.rate, T(r.x.accel), ka_x_, kb_x_);
     const BackstepResult<T> by =

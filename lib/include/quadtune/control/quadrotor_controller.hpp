@@ -27,7 +27,7 @@ class QuadrotorControllerBaseT {
   void close_loops() { open_ = 0; }
   const T& loop_signal(LoopPoint p) const { return signal_[static_cast<int>(p)]; }
 
-  bool allocation_limited() const { return drive_.allocation_limited(); }
+  MaskOf<T> allocation_limited() const { return drive_.allocation_limited(); }
   const VirtualInputs<T>& virtual_inputs() const { return u_; }
   const T& desired_roll() const { return phi_d_; }     // [rad]
   const T& desired_pitch() const { return theta_d_; }  // [rad]

@@ -29,6 +29,7 @@
 #include "quadtune/control/mrac.hpp"
 #include "quadtune/control/named_gains.hpp"
 #include "quadtune/control/rotor_asmc.hpp"
+#include "quadtune/lanes.hpp"
 #include "quadtune/model/scalar_plants.hpp"
 #include "quadtune/reference/scenario.hpp"
 
@@ -138,6 +139,28 @@ decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams
   AdaptiveBacksteppingT<T> law(
       nominal, reference, first(std::integral_constant<size_t, AdaptiveBacksteppingT<T>::kGains>{}),
       backstepping_options(c));
+  return f(law);
+}
+
+// Laws that fly ensembles (issue 15: plants in SIMD lanes, sim/ensemble_flight.hpp): the
+// cascade PID and backstepping. Adaptive backstepping gates its adaptation on the state (a
+// branch per lane still to be written as a select), so it flies plant by plant.
+inline bool has_ensemble_law(ControllerKind kind) {
+  return kind == ControllerKind::kPid || kind == ControllerKind::kBackstepping;
+}
+
+// Builds the ensemble instance of c's law (has_ensemble_law(c.kind) must hold) with `gains` in
+// every lane and returns f(law).
+template <typename F>
+decltype(auto) with_ensemble_law(const ControllerConfig& c, const VehicleParams& nominal,
+                                 const QuadReference& reference, const NamedGains& gains, F&& f) {
+  if (c.kind == ControllerKind::kPid) {
+    CascadePidT<EnsembleScalar> law(nominal, reference, gains, pid_options(c));
+    return f(law);
+  }
+  if (c.kind != ControllerKind::kBackstepping)
+    throw std::invalid_argument("with_ensemble_law: this law flies plant by plant");
+  BacksteppingT<EnsembleScalar> law(nominal, reference, gains, backstepping_options(c));
   return f(law);
 }
 

@@ -33,18 +33,18 @@ class RotorDriveT {
     using std::sqrt;
     const AllocationResult<T> a = allocate(v_, u, max_speed_ * max_speed_, opt_.allocation);
     limited_ = a.limited;
-    voltage_saturated_ = false;
+    voltage_saturated_ = MaskOf<T>{};
     QuadInput<T> out;
     const MotorParams& m = v_.motor;
     for (int i = 0; i < 4; ++i) {
       // sqrt has an infinite slope at 0: a rotor commanded to rest gets exactly 0.
-      const T wd = a.omega_squared[i] > T(0.0) ? sqrt(a.omega_squared[i]) : T(0.0);
+      const T wd = select(a.omega_squared[i] > T(0.0), T(sqrt(a.omega_squared[i])), T(0.0));
       commanded_[i] = wd;
       if (opt_.ideal_rotors) {
         out[i] = wd;
         continue;
       }
-      const T w = x[idx::w1 + i] > T(0.0) ? x[idx::w1 + i] : T(0.0);
+      const T w = select(x[idx::w1 + i] > T(0.0), T(x[idx::w1 + i]), T(0.0));
       const T v =
           (opt_.speed_gain_per_s * (wd - w) + m.beta0 + m.beta1 * w + m.beta2 * w * w) / m.b;
       out[i] = clamp_value(v, 0.0, m.max_voltage);
@@ -56,12 +56,12 @@ class RotorDriveT {
   // Virtual inputs the rotors deliver at state x (2.41 on the measured speeds, nominal model).
   VirtualInputs<T> delivered(const QuadState<T>& x) const {
     RotorVector<T> w;
-    for (int i = 0; i < 4; ++i) w[i] = x[idx::w1 + i] > T(0.0) ? x[idx::w1 + i] : T(0.0);
+    for (int i = 0; i < 4; ++i) w[i] = select(x[idx::w1 + i] > T(0.0), T(x[idx::w1 + i]), T(0.0));
     return virtual_inputs(v_, w);
   }
-  bool allocation_limited() const { return limited_; }
+  MaskOf<T> allocation_limited() const { return limited_; }
   // True when a rotor voltage was clamped to [0, Vmax] at the last command.
-  bool voltage_saturated() const { return voltage_saturated_; }
+  MaskOf<T> voltage_saturated() const { return voltage_saturated_; }
   const RotorVector<T>& commanded_speeds() const { return commanded_; }
   double max_speed() const { return max_speed_; }
   const RotorDriveOptions& options() const { return opt_; }
@@ -70,8 +70,8 @@ class RotorDriveT {
   VehicleParams v_;
   RotorDriveOptions opt_;
   double max_speed_;
-  bool limited_ = false;
-  bool voltage_saturated_ = false;
+  MaskOf<T> limited_{};
+  MaskOf<T> voltage_saturated_{};
   RotorVector<T> commanded_ = RotorVector<T>::Zero();
 };
 using RotorDrive = RotorDriveT<double>;

@@ -5,6 +5,9 @@
 // Always: Euclidean position and wrapped yaw error integrals (ISE, IAE, ITAE), input effort,
 // saturated time, peak tilt. With `spec_metrics` (double only): per-axis integrals, the step
 // metrics of every step of a piecewise reference, rotor-speed effort, allocation-limited time.
+//
+// For an ensemble T (lanes.hpp) every sum, record and duration is per lane, and stop_lanes()
+// freezes the lanes whose flight failed (a failed lane stops counting; the others go on).
 #pragma once
 
 #include <algorithm>
@@ -35,16 +38,36 @@ struct CostTerms {
   T position_itae = T(0.0), position_ise = T(0.0), position_iae = T(0.0);
   T yaw_itae = T(0.0), yaw_ise = T(0.0), yaw_iae = T(0.0);
   T effort = T(0.0);
-  double saturation = 0.0;  // a time fraction: piecewise constant in the gains (zero gradient)
+  PrimalOf<T> saturation = 0.0;  // a time fraction: piecewise constant in the gains (no gradient)
   T max_tilt_deg = T(0.0);
 };
 
+// The cost terms of lane `lane` of an ensemble's terms (of a double or Jet run: the real parts).
+template <typename T>
+CostTerms<double> lane_terms(const CostTerms<T>& c, int lane) {
+  CostTerms<double> out;
+  out.position_itae = lane_value(c.position_itae, lane);
+  out.position_ise = lane_value(c.position_ise, lane);
+  out.position_iae = lane_value(c.position_iae, lane);
+  out.yaw_itae = lane_value(c.yaw_itae, lane);
+  out.yaw_ise = lane_value(c.yaw_ise, lane);
+  out.yaw_iae = lane_value(c.yaw_iae, lane);
+  out.effort = lane_value(c.effort, lane);
+  out.saturation = lane_value(c.saturation, lane);
+  out.max_tilt_deg = lane_value(c.max_tilt_deg, lane);
+  return out;
+}
+
 template <typename T>
 class MissionAccumulatorT {
+  using R = PrimalOf<T>;  // double, or the ensemble's lanes
+  using M = MaskOf<T>;    // bool, or a lane mask
+
  public:
-  // hover_input and max_input are Vh and Vmax, or ωh and ωmax when the inputs are rotor speeds.
-  MissionAccumulatorT(const Scenario& scenario, double hover_input, double hover_speed_rad_s,
-                      double max_input, bool inputs_are_voltages, bool spec_metrics)
+  // hover_input and max_input are Vh and Vmax, or ωh and ωmax when the inputs are rotor speeds
+  // (an ensemble: each lane's plant's).
+  MissionAccumulatorT(const Scenario& scenario, R hover_input, R hover_speed_rad_s, R max_input,
+                      bool inputs_are_voltages, bool spec_metrics)
       : ref_(scenario.reference),
         hover_(hover_input),
         hover_speed_(hover_speed_rad_s),
@@ -56,8 +79,11 @@ class MissionAccumulatorT {
   }
 
   // One sample at time t over the step dt. `allocation_limited`: the mixer had to cut a demand.
-  void add(double t, const QuadState<T>& x, const QuadInput<T>& u, bool allocation_limited,
+  void add(double t, const QuadState<T>& x, const QuadInput<T>& u, M allocation_limited,
            double dt) {
+    using std::acos;
+    using std::cos;
+    using std::max;
     using std::sqrt;
     const T e3[3] = {x[idx::x] - ref_.x.value(t), x[idx::y] - ref_.y.value(t),
                      x[idx::z] - ref_.z.value(t)};
@@ -65,76 +91,89 @@ class MissionAccumulatorT {
     if (!ref_.attitude_mode) sq += e3[0] * e3[0] + e3[1] * e3[1];
     sq += e3[2] * e3[2];
     // |e| with a zero-safe derivative (sqrt'(0) is infinite).
-    const T e = value_of(sq) > 0.0 ? sqrt(sq) : T(0.0);
-    last_error_ = e;
-    last_error_m_ = value_of(e);
-    max_error_m_ = std::max(max_error_m_, last_error_m_);
-    c_.position_ise += sq * dt;
-    c_.position_iae += e * dt;
-    c_.position_itae += e * (t * dt);
-    const T ey = wrap_angle(x[idx::psi] - ref_.psi.value(t));
+    const T e = select(primal(sq) > 0.0, T(sqrt(sq)), T(0.0));
+    keep(last_error_, e);
+    keep(last_error_m_, primal(e));
+    max_error_m_ = max(max_error_m_, last_error_m_);
+    add_to(c_.position_ise, T(sq * dt));
+    add_to(c_.position_iae, T(e * dt));
+    add_to(c_.position_itae, T(e * (t * dt)));
+    const T ey = wrap_angle(T(x[idx::psi] - ref_.psi.value(t)));
     const T ay = abs_value(ey);
-    max_yaw_error_ = std::max(max_yaw_error_, value_of(ay));
-    c_.yaw_ise += ey * ey * dt;
-    c_.yaw_iae += ay * dt;
-    c_.yaw_itae += ay * (t * dt);
-    bool saturated = false;
+    R ay_record = max_yaw_error_;  // a failed lane keeps its record
+    keep(ay_record, primal(ay));
+    max_yaw_error_ = max(max_yaw_error_, ay_record);
+    add_to(c_.yaw_ise, T(ey * ey * dt));
+    add_to(c_.yaw_iae, T(ay * dt));
+    add_to(c_.yaw_itae, T(ay * (t * dt)));
+    M saturated{};
     for (int i = 0; i < 4; ++i) {
       const T dv = u[i] - hover_;
-      c_.effort += dv * dv * dt;
-      saturated = saturated || value_of(u[i]) <= 0.0 || value_of(u[i]) >= max_;
+      add_to(c_.effort, T(dv * dv * dt));
+      saturated = saturated || primal(u[i]) <= 0.0 || primal(u[i]) >= max_;
     }
-    if (saturated) saturated_s_ += dt;
+    add_time_when(saturated_s_, saturated, dt);
     // Tilt of the thrust axis from vertical is acos(cφ cθ): track the smallest cosine, take acos
     // when read. tilt <= |φ| + |θ|, so the cosines are only needed when that bound beats the
     // record.
-    const double bound = std::abs(value_of(x[idx::phi])) + std::abs(value_of(x[idx::theta]));
-    if (bound > max_tilt_bound_) {
-      using std::cos;
+    const R bound = abs_value(primal(x[idx::phi])) + abs_value(primal(x[idx::theta]));
+    const M record = active_ && bound > max_tilt_bound_;
+    if (any_lane(record)) {
       const T cos_tilt = cos(x[idx::phi]) * cos(x[idx::theta]);
-      const double c = value_of(cos_tilt);
-      if (c < min_cos_) {
-        min_cos_ = c;
-        min_cos_tilt_ = cos_tilt;
-        max_tilt_bound_ = std::acos(std::clamp(c, -1.0, 1.0));
+      const R c = primal(cos_tilt);
+      const M lower = record && c < min_cos_;
+      if (any_lane(lower)) {
+        min_cos_ = select(lower, c, min_cos_);
+        min_cos_tilt_ = select(lower, cos_tilt, min_cos_tilt_);
+        max_tilt_bound_ = select(lower, R(acos(clamp_value(c, -1.0, 1.0))), max_tilt_bound_);
       }
     }
-    duration_s_ += dt;
+    add_to(duration_s_, R(dt));
     if constexpr (std::is_same_v<T, double>)
       if (spec_) add_spec(t, x, e3, allocation_limited, dt);
   }
 
   // Position error [m] of the last sample (for the failure bound), and as T.
-  double last_position_error_m() const { return last_error_m_; }
+  const R& last_position_error_m() const { return last_error_m_; }
   const T& last_position_error() const { return last_error_; }
+
+  // An ensemble's lanes in `failed` stop counting from now on (their sums, records and duration
+  // keep the values of their last sample). A scalar run simply ends at its failure.
+  void stop_lanes(const M& failed) { active_ = active_ && !failed; }
 
   // The cost terms so far (time averages).
   CostTerms<T> terms() const {
     using std::acos;
     CostTerms<T> c = c_;
-    const double D = duration_s_ > 0.0 ? duration_s_ : 1.0;
+    const R D = select(duration_s_ > 0.0, duration_s_, R(1.0));
     const T half_sq(0.5 * D * D);
     c.position_itae /= half_sq;
     c.yaw_itae /= half_sq;
     for (T* v : {&c.position_ise, &c.position_iae, &c.yaw_ise, &c.yaw_iae, &c.effort}) *v /= T(D);
     c.saturation = saturated_s_ / D;
     // acos' is infinite at 1: a run that never tilts has tilt 0 and no gradient.
-    c.max_tilt_deg = min_cos_ < 1.0 ? acos(min_cos_tilt_) * T(180.0 / std::numbers::pi) : T(0.0);
+    const M tilted = min_cos_ < 1.0;
+    if (any_lane(tilted))
+      c.max_tilt_deg = select(tilted, T(acos(min_cos_tilt_) * T(180.0 / std::numbers::pi)), T(0.0));
+    else
+      c.max_tilt_deg = T(0.0);
     return c;
   }
 
-  // The SPEC §6 metrics so far (real parts); axes and steps only with spec_metrics.
-  QuadrotorMetrics metrics() const {
+  // The SPEC §6 metrics so far (real parts; of lane `lane` for an ensemble); axes and steps
+  // only with spec_metrics.
+  QuadrotorMetrics metrics(int lane = 0) const {
     QuadrotorMetrics m = m_;
-    m.position = {value_of(c_.position_ise), value_of(c_.position_iae), value_of(c_.position_itae),
-                  max_error_m_, duration_s_};
-    m.yaw = {value_of(c_.yaw_ise), value_of(c_.yaw_iae), value_of(c_.yaw_itae), max_yaw_error_,
-             duration_s_};
-    m.final_position_error_m = last_error_m_;
-    m.effort_voltage = value_of(c_.effort);
-    m.saturated_time_s = saturated_s_;
-    m.max_tilt_rad = std::acos(std::clamp(min_cos_, -1.0, 1.0));
-    m.duration_s = duration_s_;
+    const double duration = lane_value(duration_s_, lane);
+    m.position = {lane_value(c_.position_ise, lane), lane_value(c_.position_iae, lane),
+                  lane_value(c_.position_itae, lane), lane_value(max_error_m_, lane), duration};
+    m.yaw = {lane_value(c_.yaw_ise, lane), lane_value(c_.yaw_iae, lane),
+             lane_value(c_.yaw_itae, lane), lane_value(max_yaw_error_, lane), duration};
+    m.final_position_error_m = lane_value(last_error_m_, lane);
+    m.effort_voltage = lane_value(c_.effort, lane);
+    m.saturated_time_s = lane_value(saturated_s_, lane);
+    m.max_tilt_rad = std::acos(std::clamp(lane_value(min_cos_, lane), -1.0, 1.0));
+    m.duration_s = duration;
     return m;
   }
 
@@ -176,13 +215,39 @@ class MissionAccumulatorT {
     if (allocation_limited) m_.allocation_limited_time_s += dt;
   }
 
+  // sum += inc (an ensemble: in its active lanes only).
+  template <typename S>
+  void add_to(S& sum, const S& inc) const {
+    if constexpr (std::is_same_v<M, bool>)
+      sum += inc;
+    else
+      sum += select(active_, inc, S(0.0));
+  }
+  // sum += dt where `when` holds (and the lane is active).
+  void add_time_when(R& sum, const M& when, double dt) const {
+    if constexpr (std::is_same_v<M, bool>) {
+      if (when) sum += dt;
+    } else {
+      sum += select(when && active_, R(dt), R(0.0));
+    }
+  }
+  // v = latest (an ensemble: in its active lanes only).
+  template <typename S>
+  void keep(S& v, const S& latest) const {
+    if constexpr (std::is_same_v<M, bool>)
+      v = latest;
+    else
+      v = select(active_, latest, v);
+  }
+
   const QuadReference& ref_;
-  double hover_, hover_speed_, max_;
+  R hover_, hover_speed_, max_;
   bool spec_;
-  CostTerms<T> c_;  // raw integrals until terms() averages them
-  double saturated_s_ = 0.0, duration_s_ = 0.0;
-  double last_error_m_ = 0.0, max_error_m_ = 0.0, max_yaw_error_ = 0.0;
-  double min_cos_ = 1.0, max_tilt_bound_ = 0.0;
+  M active_ = M(true);  // the lanes still flying (a scalar run: always)
+  CostTerms<T> c_;      // raw integrals until terms() averages them
+  R saturated_s_ = 0.0, duration_s_ = 0.0;
+  R last_error_m_ = 0.0, max_error_m_ = 0.0, max_yaw_error_ = 0.0;
+  R min_cos_ = 1.0, max_tilt_bound_ = 0.0;
   T min_cos_tilt_ = T(1.0);
   T last_error_ = T(0.0);
   QuadrotorMetrics m_;                             // the spec-only parts

@@ -32,7 +32,7 @@ enum class AllocationMode { kPrioritized, kNaiveClamp };
 template <typename T>
 struct AllocationResult {
   RotorVector<T> omega_squared;  // [rad^2/s^2], each in [0, ωmax²]
-  bool limited = false;          // true when the rotors could not deliver the demand
+  MaskOf<T> limited{};           // true when the rotors could not deliver the demand
 };
 
 template <typename T>
@@ -61,7 +61,7 @@ AllocationResult<T> allocate(const VehicleParams& v, const VirtualInputs<T>& u, 
   if (mode == AllocationMode::kNaiveClamp) {
     RotorVector<T> s(c - r + y, c - p - y, c + r + y, c + p - y);
     for (int i = 0; i < 4; ++i) {
-      if (s[i] < T(0.0) || s[i] > smax) out.limited = true;
+      out.limited = out.limited || s[i] < T(0.0) || s[i] > T(smax);
       s[i] = min(max(s[i], T(0.0)), T(smax));
     }
     out.omega_squared = s;
@@ -69,40 +69,20 @@ AllocationResult<T> allocate(const VehicleParams& v, const VirtualInputs<T>& u, 
   }
   // 1. Roll and pitch: at most half the rotor range each way.
   const double half = smax / 2.0;
-  auto clamp_abs = [&](T& a, double lim) {
-    if (a > lim) {
-      a = T(lim);
-      out.limited = true;
-    }
-    if (a < -lim) {
-      a = T(-lim);
-      out.limited = true;
-    }
-  };
-  clamp_abs(r, half);
-  clamp_abs(p, half);
+  cut_above(r, half, out.limited);
+  cut_below(r, -half, out.limited);
+  cut_above(p, half, out.limited);
+  cut_below(p, -half, out.limited);
   // 2. Collective: move it so that every rotor stays in range with the roll/pitch demand.
   const T rp = max(abs_value(r), abs_value(p));
-  if (c < rp) {
-    c = rp;
-    out.limited = true;
-  }
-  if (c > smax - rp) {
-    c = smax - rp;
-    out.limited = true;
-  }
+  cut_below(c, rp, out.limited);
+  cut_above(c, T(smax - rp), out.limited);
   // 3. Yaw: whatever headroom is left. y adds to rotors 1, 3 and subtracts from 2, 4.
   const T s1 = c - r, s3 = c + r, s2 = c - p, s4 = c + p;
   const T up = min(smax - max(s1, s3), min(s2, s4));    // largest positive y
   const T down = min(min(s1, s3), smax - max(s2, s4));  // largest negative |y|
-  if (y > up) {
-    y = up;
-    out.limited = true;
-  }
-  if (y < -down) {
-    y = -down;
-    out.limited = true;
-  }
+  cut_above(y, up, out.limited);
+  cut_below(y, T(-down), out.limited);
   out.omega_squared = RotorVector<T>(s1 + y, s2 - y, s3 + y, s4 - y);
   return out;
 }

@@ -20,14 +20,15 @@ namespace quadtune {
 
 // State derivative of the rigid body plus rotors for rotor speeds `omega` [rad/s] and mass [kg].
 // The rotor-speed rows are left zero: the caller fills them (rotor model or ideal rotors).
-template <typename T>
-QuadState<T> rigid_body_derivative(const VehicleParams& v, double mass, const QuadState<T>& s,
+// P is the parameters' scalar: double (for a double or Jet state), or an ensemble's lanes.
+template <typename T, typename P>
+QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const P& mass, const QuadState<T>& s,
                                    const RotorVector<T>& omega) {
   const T phi = s[idx::phi], theta = s[idx::theta], psi = s[idx::psi];
   const T p = s[idx::p], q = s[idx::q], r = s[idx::r];
   // Parameters stay double: a Jet times a double costs half a Jet times a Jet, and a double
   // run computes exactly the same expressions.
-  const double kp = v.lift_coefficient, cd = v.drag_coefficient;
+  const P kp = v.lift_coefficient, cd = v.drag_coefficient;
   const RotorVector<T> w2 = omega.cwiseProduct(omega);
   const T U1 = kp * (w2[0] + w2[1] + w2[2] + w2[3]);  // (2.41)
   const T U2 = kp * (w2[2] - w2[0]);
@@ -48,7 +49,7 @@ QuadState<T> rigid_body_derivative(const VehicleParams& v, double mass, const Qu
   ds[idx::phi] = eta_dot[0];
   ds[idx::theta] = eta_dot[1];
   ds[idx::psi] = eta_dot[2];
-  const double d = v.arm_length, jr = v.rotor_inertia;
+  const P d = v.arm_length, jr = v.rotor_inertia;
   // (2.40) with the arm length d and sign-correct friction p|p| (SPEC §2).
   ds[idx::p] =
       ((v.Iy - v.Iz) * q * r - v.Kfax * signed_square(p) - jr * omega_bar * q + d * U2) / v.Ix;
@@ -59,21 +60,30 @@ QuadState<T> rigid_body_derivative(const VehicleParams& v, double mass, const Qu
   return ds;
 }
 
-struct QuadrotorPlant {
-  VehicleParams params;  // the plant's true parameters (params.mass is ignored: see mass)
-  MassProfile mass = MassProfile::constant(0.486);
+// The mass profile a plant of parameter scalar P carries: one, or one per lane (plant_lanes.hpp).
+template <typename P>
+struct MassProfileOf {
+  using type = MassProfile;
+};
+
+// P = double is the plant (QuadrotorPlant); P = Lanes<K> is K plants flown in lockstep
+// (plant_lanes.hpp packs them).
+template <typename P>
+struct QuadrotorPlantT {
+  VehicleParamsT<P> params;  // the plant's true parameters (params.mass is ignored: see mass)
+  typename MassProfileOf<P>::type mass{};  // a constant 0.486 kg unless set
   // Ideal rotors: the input is the commanded rotor speed [rad/s] and ω follows it at once
   // (12-state rigid body); for analysis only, never the default.
   bool ideal_rotors = false;
   // Fraction of the commanded voltage each motor turns into torque (1 = healthy); a weakened
   // motor of robust tuning has less (e.g. 0.8). Not applied with ideal rotors.
-  std::array<double, 4> motor_efficiency{1.0, 1.0, 1.0, 1.0};
+  std::array<P, 4> motor_efficiency{1.0, 1.0, 1.0, 1.0};
 
   static constexpr int kStates = kStateSize;
   static constexpr int kInputs = kInputSize;
 
-  static QuadrotorPlant nominal(const VehicleParams& v) {
-    QuadrotorPlant p;
+  static QuadrotorPlantT nominal(const VehicleParams& v) {
+    QuadrotorPlantT p;
     p.params = v;
     p.mass = MassProfile::constant(v.mass);
     return p;
@@ -82,10 +92,11 @@ struct QuadrotorPlant {
   // dx/dt at time t [s] for input u (voltages [V], or rotor speeds [rad/s] with ideal rotors).
   template <typename T>
   QuadState<T> derivative(double t, const QuadState<T>& s, const QuadInput<T>& u) const {
-    if (ideal_rotors) return rigid_body_derivative<T>(params, mass.at(t), s, u);
+    if (ideal_rotors) return rigid_body_derivative<T>(params, P(mass.at(t)), s, u);
     RotorVector<T> omega;
-    for (int i = 0; i < 4; ++i) omega[i] = s[idx::w1 + i] < T(0.0) ? T(0.0) : s[idx::w1 + i];
-    QuadState<T> ds = rigid_body_derivative<T>(params, mass.at(t), s, omega);
+    for (int i = 0; i < 4; ++i)
+      omega[i] = select(s[idx::w1 + i] < T(0.0), T(0.0), T(s[idx::w1 + i]));
+    QuadState<T> ds = rigid_body_derivative<T>(params, P(mass.at(t)), s, omega);
     // The motor driver cannot apply more than [0, Vmax] whatever it is asked (SPEC §2).
     for (int i = 0; i < 4; ++i)
       ds[idx::w1 + i] = rotor_acceleration(
@@ -100,5 +111,6 @@ struct QuadrotorPlant {
     if (ideal_rotors) s.template tail<4>() = u;
   }
 };
+using QuadrotorPlant = QuadrotorPlantT<double>;
 
 }  // namespace quadtune

@@ -10,11 +10,10 @@ namespace quadtune {
 
 // Rotor acceleration [rad/s^2] at speed omega [rad/s] and voltage [V]. The voltage is taken as
 // given (the caller clamps it to [0, Vmax]).
-template <typename T>
-T rotor_acceleration(const MotorParams& m, const T& omega, const T& voltage) {
-  T acc = m.b * voltage - m.beta0 - m.beta1 * omega - m.beta2 * omega * omega;
-  if (omega <= T(0.0) && acc < T(0.0)) return T(0.0);  // cannot spin backwards
-  return acc;
+template <typename T, typename P>
+T rotor_acceleration(const MotorParamsT<P>& m, const T& omega, const T& voltage) {
+  const T acc = m.b * voltage - m.beta0 - m.beta1 * omega - m.beta2 * omega * omega;
+  return select(omega <= T(0.0) && acc < T(0.0), T(0.0), acc);  // cannot spin backwards
 }
 
 // Voltage [V] that holds the rotor at speed omega (steady state of 2.37), unclamped.

@@ -12,6 +12,10 @@
 
 #include <cassert>
 #include <cmath>
+#include <stdexcept>
+#include <type_traits>
+
+#include "quadtune/scalar.hpp"
 
 #include "quadtune/sim/dormand_prince.hpp"
 #include "quadtune/sim/options.hpp"
@@ -49,12 +53,17 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
     }
     if (opt.integrator == Integrator::kRk4) {
       x = rk4_step(plant, t, x, u, opt.dt_s);
-    } else {
+    } else if constexpr (std::is_same_v<MaskOf<typename State::Scalar>, bool>) {
       dormand_prince(plant, t, t + opt.dt_s, x, u, oracle);
+    } else {
+      throw std::invalid_argument("run_closed_loop: an ensemble flies RK4 only");
     }
-    if (!x.allFinite()) {
-      status = {true, FailureKind::kNonFinite, t + opt.dt_s, k + 1};
-      return status;
+    // An ensemble's observer judges each lane's state itself (a diverged lane fails alone).
+    if constexpr (std::is_same_v<MaskOf<typename State::Scalar>, bool>) {
+      if (!x.allFinite()) {
+        status = {true, FailureKind::kNonFinite, t + opt.dt_s, k + 1};
+        return status;
+      }
     }
   }
   status.steps = n;

@@ -1,0 +1,276 @@
+// An ensemble scalar (issue 15): K doubles that fly K sampled plants in lockstep through one
+// instruction stream. The plant, the controllers and the accumulator take it as they take double
+// or a Jet; arithmetic is lane by lane in SIMD registers, a comparison gives a LaneMask, and
+// branches become selects (select, cut_above, ...). Arithmetic, division and sqrt are IEEE
+// operations, so every lane computes what the scalar run of its plant computes; sin, cos, asin
+// and acos call the scalar libm lane by lane.
+//
+//   Lanes<4> x(1.0);             // broadcast
+//   Lanes<4> y = x * 2.0 + 1.0;  // lane by lane
+//   LaneMask<4> big = y > 2.5;
+//   y = select(big, y, Lanes<4>(0.0));
+//
+// kLaneWidth is the SIMD width of the build's target: 2 (SSE2, portable), 4 (AVX), 8 (AVX-512).
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "quadtune/scalar.hpp"
+
+namespace quadtune {
+
+#if defined(__AVX512F__)
+inline constexpr int kLaneWidth = 8;
+#elif defined(__AVX__)
+inline constexpr int kLaneWidth = 4;
+#else
+inline constexpr int kLaneWidth = 2;
+#endif
+
+namespace lanes_detail {
+// GCC vector types of K doubles and K 64-bit masks (the size must be a constant per type).
+template <int K>
+struct Vectors;
+template <>
+struct Vectors<2> {
+  typedef double D __attribute__((vector_size(16)));
+  typedef std::int64_t M __attribute__((vector_size(16)));
+};
+template <>
+struct Vectors<4> {
+  typedef double D __attribute__((vector_size(32)));
+  typedef std::int64_t M __attribute__((vector_size(32)));
+};
+template <>
+struct Vectors<8> {
+  typedef double D __attribute__((vector_size(64)));
+  typedef std::int64_t M __attribute__((vector_size(64)));
+};
+}  // namespace lanes_detail
+
+// Per-lane truth values: all bits set (true) or clear (false) in each 64-bit lane.
+template <int K>
+struct LaneMask {
+  using V = typename lanes_detail::Vectors<K>::M;
+  V m{};
+
+  LaneMask() = default;
+  explicit LaneMask(V x) : m(x) {}
+  explicit LaneMask(bool b) : m(V{} - static_cast<std::int64_t>(b)) {}
+  bool operator[](int i) const { return m[i] != 0; }
+
+  friend LaneMask operator&&(const LaneMask& a, const LaneMask& b) { return LaneMask(a.m & b.m); }
+  friend LaneMask operator||(const LaneMask& a, const LaneMask& b) { return LaneMask(a.m | b.m); }
+  friend LaneMask operator!(const LaneMask& a) { return LaneMask(~a.m); }
+};
+
+template <int K>
+struct Lanes {
+  using V = typename lanes_detail::Vectors<K>::D;
+  V v{};
+
+  Lanes() = default;
+  Lanes(double x) : v(V{} + x) {}  // NOLINT: broadcast, as T(0.0) and mixed arithmetic need
+  explicit Lanes(V x) : v(x) {}
+  double operator[](int i) const { return v[i]; }
+  void set(int i, double x) { v[i] = x; }
+
+  Lanes operator-() const { return Lanes(-v); }
+  Lanes& operator+=(const Lanes& b) { return v += b.v, *this; }
+  Lanes& operator-=(const Lanes& b) { return v -= b.v, *this; }
+  Lanes& operator*=(const Lanes& b) { return v *= b.v, *this; }
+  Lanes& operator/=(const Lanes& b) { return v /= b.v, *this; }
+  // Hidden friends: a double operand converts (broadcasts), as in x * 2.0.
+  friend Lanes operator+(const Lanes& a, const Lanes& b) { return Lanes(a.v + b.v); }
+  friend Lanes operator-(const Lanes& a, const Lanes& b) { return Lanes(a.v - b.v); }
+  friend Lanes operator*(const Lanes& a, const Lanes& b) { return Lanes(a.v * b.v); }
+  friend Lanes operator/(const Lanes& a, const Lanes& b) { return Lanes(a.v / b.v); }
+  friend LaneMask<K> operator<(const Lanes& a, const Lanes& b) { return LaneMask<K>(a.v < b.v); }
+  friend LaneMask<K> operator>(const Lanes& a, const Lanes& b) { return LaneMask<K>(a.v > b.v); }
+  friend LaneMask<K> operator<=(const Lanes& a, const Lanes& b) { return LaneMask<K>(a.v <= b.v); }
+  friend LaneMask<K> operator>=(const Lanes& a, const Lanes& b) { return LaneMask<K>(a.v >= b.v); }
+};
+
+using EnsembleScalar = Lanes<kLaneWidth>;
+
+template <int K>
+Lanes<K> primal(const Lanes<K>& x) {
+  return x;
+}
+template <int K>
+double lane_value(const Lanes<K>& x, int lane) {
+  return x[lane];
+}
+template <int K>
+Lanes<K> select(const LaneMask<K>& when, const Lanes<K>& a, const Lanes<K>& b) {
+  return Lanes<K>(when.m ? a.v : b.v);
+}
+template <int K>
+bool any_lane(const LaneMask<K>& m) {
+  for (int i = 0; i < K; ++i)
+    if (m.m[i]) return true;
+  return false;
+}
+template <int K>
+bool all_lanes(const LaneMask<K>& m) {
+  for (int i = 0; i < K; ++i)
+    if (!m.m[i]) return false;
+  return true;
+}
+template <int K, typename L>
+void cut_above(Lanes<K>& a, const L& hi, LaneMask<K>& cut) {
+  const LaneMask<K> over = a > Lanes<K>(hi);
+  a = select(over, Lanes<K>(hi), a);
+  cut = cut || over;
+}
+template <int K, typename L>
+void cut_below(Lanes<K>& a, const L& lo, LaneMask<K>& cut) {
+  const LaneMask<K> under = a < Lanes<K>(lo);
+  a = select(under, Lanes<K>(lo), a);
+  cut = cut || under;
+}
+
+// The scalar helpers of scalar.hpp, lane by lane (same results as std::min/max for each lane).
+template <int K>
+Lanes<K> max(const Lanes<K>& a, const Lanes<K>& b) {
+  return select(a < b, b, a);
+}
+template <int K>
+Lanes<K> min(const Lanes<K>& a, const Lanes<K>& b) {
+  return select(b < a, b, a);
+}
+template <int K>
+Lanes<K> abs_value(const Lanes<K>& x) {
+  return select(x < Lanes<K>(0.0), -x, x);
+}
+template <int K>
+Lanes<K> clamp_value(const Lanes<K>& x, const Lanes<K>& lo, const Lanes<K>& hi) {
+  return select(x < lo, lo, select(x > hi, hi, x));
+}
+template <int K>
+Lanes<K> clamp_value(const Lanes<K>& x, double lo, double hi) {
+  return clamp_value(x, Lanes<K>(lo), Lanes<K>(hi));
+}
+template <int K>
+Lanes<K> clamp_value(const Lanes<K>& x, double lo, const Lanes<K>& hi) {
+  return clamp_value(x, Lanes<K>(lo), hi);
+}
+template <int K>
+LaneMask<K> isfinite(const Lanes<K>& x) {
+  const typename Lanes<K>::V d = x.v - x.v;  // 0 when finite, NaN for NaN and ±inf
+  return LaneMask<K>(d == d);
+}
+template <int K>
+Lanes<K> sqrt(const Lanes<K>& x) {
+  Lanes<K> r;
+  for (int i = 0; i < K; ++i) r.v[i] = __builtin_sqrt(x.v[i]);  // one vector sqrt at -O2
+  return r;
+}
+
+// Transcendentals. With glibc's libmvec (QUADTUNE_LIBMVEC, set by CMake when it is found) sin,
+// cos and asin take one vector call of the x86-64 vector function ABI; its results are within
+// 4 ulp of libm's (glibc manual), so a lane may differ from the scalar run in the last bits.
+// Without it, and for acos (rare: the tilt record), the scalar libm lane by lane.
+#define QUADTUNE_LANEWISE(fn)                             \
+  template <int K>                                        \
+  Lanes<K> fn##_lanewise(const Lanes<K>& x) {             \
+    Lanes<K> r;                                           \
+    for (int i = 0; i < K; ++i) r.v[i] = std::fn(x.v[i]); \
+    return r;                                             \
+  }
+QUADTUNE_LANEWISE(sin)
+QUADTUNE_LANEWISE(cos)
+QUADTUNE_LANEWISE(asin)
+QUADTUNE_LANEWISE(acos)
+#undef QUADTUNE_LANEWISE
+
+#if defined(QUADTUNE_LIBMVEC) && defined(__x86_64__)
+// libmvec's entry points for the build's vector width: b = SSE2 (2 lanes), c = AVX and d = AVX2
+// (4), e = AVX-512 (8).
+#if defined(__AVX512F__)
+#define QUADTUNE_MVEC(fn) _ZGVeN8v_##fn
+#elif defined(__AVX2__)
+#define QUADTUNE_MVEC(fn) _ZGVdN4v_##fn
+#elif defined(__AVX__)
+#define QUADTUNE_MVEC(fn) _ZGVcN4v_##fn
+#else
+#define QUADTUNE_MVEC(fn) _ZGVbN2v_##fn
+#endif
+extern "C" {
+EnsembleScalar::V QUADTUNE_MVEC(sin)(EnsembleScalar::V);
+EnsembleScalar::V QUADTUNE_MVEC(cos)(EnsembleScalar::V);
+EnsembleScalar::V QUADTUNE_MVEC(asin)(EnsembleScalar::V);
+}
+inline EnsembleScalar sin(const EnsembleScalar& x) {
+  return EnsembleScalar(QUADTUNE_MVEC(sin)(x.v));
+}
+inline EnsembleScalar cos(const EnsembleScalar& x) {
+  return EnsembleScalar(QUADTUNE_MVEC(cos)(x.v));
+}
+inline EnsembleScalar asin(const EnsembleScalar& x) {
+  return EnsembleScalar(QUADTUNE_MVEC(asin)(x.v));
+}
+#undef QUADTUNE_MVEC
+#else
+inline EnsembleScalar sin(const EnsembleScalar& x) {
+  return sin_lanewise(x);
+}
+inline EnsembleScalar cos(const EnsembleScalar& x) {
+  return cos_lanewise(x);
+}
+inline EnsembleScalar asin(const EnsembleScalar& x) {
+  return asin_lanewise(x);
+}
+#endif
+inline EnsembleScalar acos(const EnsembleScalar& x) {
+  return acos_lanewise(x);
+}
+
+inline void sin_cos(const EnsembleScalar& x, EnsembleScalar& s, EnsembleScalar& c) {
+  s = sin(x);
+  c = cos(x);
+}
+
+// An angle wrapped to (−π, π], each lane as wrap_angle(double) does it.
+template <int K>
+Lanes<K> wrap_angle(const Lanes<K>& a) {
+  constexpr double kPi = 3.14159265358979323846;
+  const LaneMask<K> inside = a > Lanes<K>(-kPi) && a <= Lanes<K>(kPi);
+  if (all_lanes(inside)) return a;  // the common case
+  Lanes<K> r = a;
+  for (int i = 0; i < K; ++i) {
+    if (inside[i]) continue;
+    double w = std::fmod(a.v[i] + kPi, 2.0 * kPi);
+    if (w <= 0.0) w += 2.0 * kPi;
+    r.v[i] = w - kPi;
+  }
+  return r;
+}
+
+}  // namespace quadtune
+
+namespace Eigen {
+template <int K>
+struct NumTraits<quadtune::Lanes<K>> : NumTraits<double> {
+  using Real = quadtune::Lanes<K>;
+  using NonInteger = quadtune::Lanes<K>;
+  using Nested = quadtune::Lanes<K>;
+  using Literal = quadtune::Lanes<K>;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 1,
+    AddCost = K,
+    MulCost = K,
+  };
+  static Real epsilon() { return Real(std::numeric_limits<double>::epsilon()); }
+  static Real dummy_precision() { return Real(1e-12); }
+  static Real highest() { return Real(std::numeric_limits<double>::max()); }
+  static Real lowest() { return Real(std::numeric_limits<double>::lowest()); }
+};
+}  // namespace Eigen

@@ -1,0 +1,159 @@
+// Ensembles in SIMD lanes (issue 15): every lane of an ensemble flight equals the scalar flight
+// of its plant. The oracle is the scalar kernel itself (sim/flight.hpp), flown plant by plant;
+// the lanes do the same IEEE operations, so the issue's 1e-9 relative bound has a wide margin.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "quadtune/control/registry.hpp"
+#include "quadtune/lanes.hpp"
+#include "quadtune/sim/ensemble_flight.hpp"
+#include "quadtune/sim/flight.hpp"
+#include "quadtune/sim/mission.hpp"
+#include "quadtune/tune/comparison.hpp"
+
+using namespace quadtune;
+
+namespace {
+
+// |a − b| <= 1e-9 max(|a|, |b|) (or both below 1e-300).
+bool close(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max({std::abs(a), std::abs(b), 1e-300});
+}
+
+// kLaneWidth plants around the thesis vehicle: heavier, asymmetric inertia, more drag, a weak
+// motor; the last lane's rotor 1 is at 40 %, so it rolls over and fails (attitude limit).
+std::vector<QuadrotorPlant> sampled_plants(const Scenario& s) {
+  std::vector<QuadrotorPlant> plants;
+  for (int i = 0; i < kLaneWidth; ++i) {
+    QuadrotorPlant p = make_plant(thesis_vehicle(), s);
+    p.mass = MassProfile::constant(0.486 * (1.0 + 0.05 * i));
+    p.params.Ix *= 1.0 + 0.1 * (i % 3);
+    p.params.Kfdx *= 1.0 + 2.0 * (i % 2);
+    p.motor_efficiency[i % 4] = 1.0 - 0.03 * i;
+    if (i == kLaneWidth - 1) p.motor_efficiency[0] = 0.4;
+    plants.push_back(p);
+  }
+  return plants;
+}
+
+// Flies the sampled plants in one ensemble and each alone with the law of `kind`, and checks
+// every lane against its scalar flight.
+void check_lanes(ControllerKind kind) {
+  Scenario s = *builtin_scenario("aerodrome");
+  s.duration_s = 12.0;  // the first x and y steps and a yaw pulse
+  const std::vector<QuadrotorPlant> plants = sampled_plants(s);
+  const SimulationOptions opt;
+  ControllerConfig c;
+  c.kind = kind;
+  const NamedGains gains = default_gains(kind);
+  const EnsembleFlight f =
+      with_ensemble_law(c, thesis_vehicle(), s.reference, gains,
+                        [&](auto& law) { return fly_ensemble(plants, law, s, opt); });
+  const CostTerms<EnsembleScalar> lane_sums = f.acc.terms();
+  int failures = 0;
+  for (int i = 0; i < kLaneWidth; ++i) {
+    INFO("lane " << i);
+    MissionAccumulatorT<double> acc = mission_accumulator<double>(plants[i], s, false);
+    QuadState<double> x;
+    const RunStatus st =
+        with_quadrotor_law(c, thesis_vehicle(), s.reference, gains, [&](auto& law) {
+          return fly(plants[i], law, s, opt, acc, x,
+                     [](double, const auto&, const auto&, double) {});
+        });
+    failures += st.failed;
+    CHECK(f.status[i].failed == st.failed);
+    CHECK(f.status[i].failure == st.failure);
+    CHECK(f.status[i].steps == st.steps);
+    CHECK(close(f.status[i].failure_time_s, st.failure_time_s));
+    const QuadrotorMetrics a = f.acc.metrics(i), b = acc.metrics();
+    CHECK(close(a.position.ise, b.position.ise));
+    CHECK(close(a.position.iae, b.position.iae));
+    CHECK(close(a.position.itae, b.position.itae));
+    CHECK(close(a.position.max_abs, b.position.max_abs));
+    CHECK(close(a.yaw.ise, b.yaw.ise));
+    CHECK(close(a.yaw.itae, b.yaw.itae));
+    CHECK(close(a.yaw.max_abs, b.yaw.max_abs));
+    CHECK(close(a.effort_voltage, b.effort_voltage));
+    CHECK(close(a.saturated_time_s, b.saturated_time_s));
+    CHECK(close(a.max_tilt_rad, b.max_tilt_rad));
+    CHECK(close(a.final_position_error_m, b.final_position_error_m));
+    CHECK(close(a.duration_s, b.duration_s));
+    const CostTerms<double> ta = lane_terms(lane_sums, i), tb = acc.terms();
+    CHECK(close(ta.position_itae, tb.position_itae));
+    CHECK(close(ta.yaw_iae, tb.yaw_iae));
+    CHECK(close(ta.effort, tb.effort));
+    CHECK(close(ta.saturation, tb.saturation));
+    CHECK(close(ta.max_tilt_deg, tb.max_tilt_deg));
+    if (!st.failed) {
+      for (int j = 0; j < kStateSize; ++j) CHECK(close(f.final_state[j][i], x[j]));
+    }
+  }
+  // The weak-rotor lane fails and the others fly on: both cases are exercised.
+  CHECK(failures == 1);
+  CHECK(f.status[kLaneWidth - 1].failed);
+}
+
+}  // namespace
+
+TEST_CASE("Every lane of an ensemble PID flight equals the scalar flight of its plant",
+          "[ensemble]") {
+  check_lanes(ControllerKind::kPid);
+}
+
+TEST_CASE("Every lane of an ensemble backstepping flight equals the scalar flight of its plant",
+          "[ensemble]") {
+  check_lanes(ControllerKind::kBackstepping);
+}
+
+TEST_CASE("A batch comparison flown in lanes reports what each plant's own mission gives",
+          "[ensemble]") {
+  // 1 + 4 sampled plants in groups of kLaneWidth (a group of one flies alone); the oracle is
+  // run_mission, the path quadtune-sim takes, on the same perturbed scenario.
+  ComparisonOptions o;
+  o.scenarios = {*builtin_scenario("aerodrome")};
+  o.scenarios[0].duration_s = 10.0;
+  o.entries = {{"pid", ControllerKind::kPid, {}, "defaults"}};
+  o.robust.samples = 4;
+  o.robust.seed = 7;
+  o.keep_runs = true;
+  const ComparisonResult r = run_comparison(o, nullptr, nullptr);
+  REQUIRE(r.runs.size() == 5);
+  for (size_t p = 0; p < r.runs.size(); ++p) {
+    INFO("plant " << p);
+    Mission m = o.base;
+    m.controller.kind = ControllerKind::kPid;
+    m.scenario = perturbed(o.scenarios[0], r.plants[p]);
+    const QuadrotorRun one = run_mission(m);
+    const ComparisonRun& c = r.runs[p];
+    CHECK(c.plant == p);
+    CHECK(c.failed == one.status.failed);
+    CHECK(close(c.itae, one.metrics.position.itae));
+    CHECK(close(c.position_rms_m, one.metrics.position.rms()));
+    CHECK(close(c.yaw_rms_rad, one.metrics.yaw.rms()));
+    CHECK(close(c.effort_voltage, one.metrics.effort_voltage));
+    CHECK(close(c.max_tilt_deg, one.metrics.max_tilt_rad * 180.0 / M_PI));
+    CHECK(close(c.final_position_error_m, one.metrics.final_position_error_m));
+  }
+}
+
+TEST_CASE("Lane arithmetic is IEEE double arithmetic lane by lane", "[ensemble]") {
+  // The same expressions in double, one lane at a time (including a NaN lane for isfinite and
+  // the select that keeps it out).
+  EnsembleScalar a, b;
+  for (int i = 0; i < kLaneWidth; ++i) {
+    a.set(i, 0.3 + 1.7 * i);
+    b.set(i, i == 1 ? std::nan("") : -2.1 + 0.9 * i);
+  }
+  const EnsembleScalar r = sqrt(a) * b / (a + 1.0) - abs_value(b);
+  const EnsembleScalar w = wrap_angle(EnsembleScalar(a * 7.0));
+  const MaskOf<EnsembleScalar> finite = isfinite(r);
+  const EnsembleScalar kept = select(finite, r, EnsembleScalar(0.0));
+  for (int i = 0; i < kLaneWidth; ++i) {
+    const double ai = 0.3 + 1.7 * i, bi = i == 1 ? std::nan("") : -2.1 + 0.9 * i;
+    const double ri = std::sqrt(ai) * bi / (ai + 1.0) - std::abs(bi);
+    CHECK(finite[i] == std::isfinite(ri));
+    CHECK(kept[i] == (std::isfinite(ri) ? ri : 0.0));
+    CHECK(w[i] == wrap_angle(ai * 7.0));
+  }
+}

@@ -11,6 +11,7 @@
 #include "quadtune/sim/flight.hpp"
 #include "quadtune/sim/mission.hpp"
 #include "quadtune/tune/comparison.hpp"
+#include "quadtune/tune/gain_problem.hpp"
 
 using namespace quadtune;
 
@@ -156,4 +157,26 @@ TEST_CASE("Lane arithmetic is IEEE double arithmetic lane by lane", "[ensemble]"
     CHECK(kept[i] == (std::isfinite(ri) ? ri : 0.0));
     CHECK(w[i] == wrap_angle(ai * 7.0));
   }
+}
+
+TEST_CASE("A robust evaluation flown in lanes gives the J of the plant-by-plant Jet flights",
+          "[ensemble]") {
+  // 1 + 5 plants: the double evaluation flies them in groups of kLaneWidth, the gradient
+  // evaluation flies each alone in Jet (whose real parts are the scalar double flight).
+  GainTuningOptions o;
+  o.scenarios = {{*builtin_scenario("aerodrome"), 1.0}};
+  o.scenarios[0].scenario.duration_s = 10.0;
+  o.robust.samples = 5;
+  o.robust.seed = 3;
+  GainProblem p(o);
+  REQUIRE(p.exact_gradient());
+  const std::vector<double> z = p.start();
+  std::vector<double> g(static_cast<size_t>(p.dimension()));
+  const double plant_by_plant = p.cost(z.data(), g.data());
+  const GainEvaluation lanes = p.evaluate(z.data());
+  REQUIRE(lanes.cases.size() == 6);
+  CHECK(close(lanes.cost, plant_by_plant));
+  std::vector<double> batch;
+  p.cost_batch({z}, &batch);
+  CHECK(close(batch.at(0), plant_by_plant));
 }

@@ -3,8 +3,10 @@
 // the lanes do the same IEEE operations, so the issue's 1e-9 relative bound has a wide margin.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <iomanip>
 #include <vector>
 
+#include "gentle_scenario.hpp"
 #include "quadtune/control/registry.hpp"
 #include "quadtune/lanes.hpp"
 #include "quadtune/sim/ensemble_flight.hpp"
@@ -138,9 +140,10 @@ TEST_CASE("A batch comparison flown in lanes reports what each plant's own missi
   }
 }
 
-TEST_CASE("Lane arithmetic is IEEE double arithmetic lane by lane", "[ensemble]") {
+TEST_CASE("Lane arithmetic is double arithmetic lane by lane", "[ensemble]") {
   // The same expressions in double, one lane at a time (including a NaN lane for isfinite and
-  // the select that keeps it out).
+  // the select that keeps it out). Equal to 1e-14 relative, not bit for bit: with FMA
+  // (-march=native) the compiler may contract a scalar a*b+c and the lane one differently.
   EnsembleScalar a, b;
   for (int i = 0; i < kLaneWidth; ++i) {
     a.set(i, 0.3 + 1.7 * i);
@@ -154,29 +157,38 @@ TEST_CASE("Lane arithmetic is IEEE double arithmetic lane by lane", "[ensemble]"
     const double ai = 0.3 + 1.7 * i, bi = i == 1 ? std::nan("") : -2.1 + 0.9 * i;
     const double ri = std::sqrt(ai) * bi / (ai + 1.0) - std::abs(bi);
     CHECK(finite[i] == std::isfinite(ri));
-    CHECK(kept[i] == (std::isfinite(ri) ? ri : 0.0));
-    CHECK(w[i] == wrap_angle(ai * 7.0));
+    CHECK(kept[i] == Approx(std::isfinite(ri) ? ri : 0.0).epsilon(1e-14));
+    CHECK(w[i] == Approx(wrap_angle(ai * 7.0)).margin(1e-13));  // fmod of an angle near 15 rad
   }
 }
 
-TEST_CASE("A robust evaluation flown in lanes gives the J of the plant-by-plant Jet flights",
-          "[ensemble]") {
-  // 1 + 5 plants: the double evaluation flies them in groups of kLaneWidth, the gradient
-  // evaluation flies each alone in Jet (whose real parts are the scalar double flight).
+TEST_CASE("A robust evaluation flown in lanes gives each plant's own cost terms", "[ensemble]") {
+  // 1 + 5 plants: the double evaluation flies them in groups of kLaneWidth; the oracle is each
+  // plant's own scalar mission (run_mission) on the same perturbed scenario. The scenario does
+  // not saturate the rotors: in saturation the voltage clamps and the allocation switch, and a
+  // last-bit difference (libmvec, FMA contraction) can move a switching instant by a step
+  // (README, Known limitations).
   GainTuningOptions o;
-  o.scenarios = {{*builtin_scenario("aerodrome"), 1.0}};
-  o.scenarios[0].scenario.duration_s = 10.0;
+  o.scenarios = {{testing::gentle(), 1.0}};
   o.robust.samples = 5;
   o.robust.seed = 3;
   GainProblem p(o);
-  REQUIRE(p.exact_gradient());
-  const std::vector<double> z = p.start();
-  std::vector<double> g(static_cast<size_t>(p.dimension()));
-  const double plant_by_plant = p.cost(z.data(), g.data());
-  const GainEvaluation lanes = p.evaluate(z.data());
-  REQUIRE(lanes.cases.size() == 6);
-  CHECK(close(lanes.cost, plant_by_plant));
-  std::vector<double> batch;
-  p.cost_batch({z}, &batch);
-  CHECK(close(batch.at(0), plant_by_plant));
+  const GainEvaluation e = p.evaluate(p.start().data());
+  REQUIRE(e.cases.size() == 6);
+  for (size_t c = 0; c < e.cases.size(); ++c) {
+    INFO("plant " << c);
+    Mission m = o.base;
+    m.scenario = perturbed(o.scenarios[0].scenario, p.plants()[c]);
+    const QuadrotorRun one = run_mission(m);
+    const CostTerms<double> t = cost_terms(one.metrics);
+    const CaseResult& r = e.cases[c];
+    CHECK(r.failed == one.status.failed);
+    CHECK(close(r.terms.position_itae, t.position_itae));
+    CHECK(close(r.terms.position_ise, t.position_ise));
+    CHECK(close(r.terms.yaw_iae, t.yaw_iae));
+    CHECK(close(r.terms.effort, t.effort));
+    CHECK(close(r.terms.max_tilt_deg, t.max_tilt_deg));
+    CHECK(r.terms.saturation == t.saturation);
+    CHECK(close(r.final_position_error_m, one.metrics.final_position_error_m));
+  }
 }

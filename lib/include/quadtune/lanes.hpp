@@ -1,9 +1,9 @@
 // An ensemble scalar (issue 15): K doubles that fly K sampled plants in lockstep through one
 // instruction stream. The plant, the controllers and the accumulator take it as they take double
 // or a Jet; arithmetic is lane by lane in SIMD registers, a comparison gives a LaneMask, and
-// branches become selects (select, cut_above, ...). Arithmetic, division and sqrt are IEEE
-// operations, so every lane computes what the scalar run of its plant computes; sin, cos, asin
-// and acos call the scalar libm lane by lane.
+// branches become selects (select, cut_above, ...). Arithmetic, division and sqrt are the IEEE
+// operations of a scalar run; sin, cos and asin come from glibc's libmvec (within 4 ulp of
+// libm), so a lane equals the scalar run of its plant to about 1e-14, not bit for bit.
 //
 //   Lanes<4> x(1.0);             // broadcast
 //   Lanes<4> y = x * 2.0 + 1.0;  // lane by lane

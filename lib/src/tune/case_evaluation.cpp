@@ -12,7 +12,7 @@
 
 #include "case_flight.hpp"
 #include "quadtune/autodiff.hpp"
-#include "quadtune/sim/ensemble_flight.hpp"
+#include "quadtune/sim/ensemble_mission.hpp"
 
 namespace quadtune {
 
@@ -102,18 +102,12 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
 bool GainProblem::flies_ensembles(bool derivatives, bool residuals) const {
   const Mission& m = cases_.front();
   const bool jet = law_of(m.controller.kind, ScenarioKind::kQuadrotor).jet_gradient;
-  return !(jet && derivatives) && !residuals && plants_.size() > 1 &&
-         has_ensemble_law(m.controller.kind) && m.simulation.integrator == Integrator::kRk4;
+  return !(jet && derivatives) && !residuals && flies_in_lanes(m, plants_.size());
 }
 
 void GainProblem::fly_ensemble_group(size_t i, size_t count, const double* z,
                                      CaseOutput* out) const {
-  const Mission& m0 = cases_[i];
-  std::vector<QuadrotorPlant> plants;
-  for (size_t p = 0; p < count; ++p) plants.push_back(mission_plant(cases_[i + p]));
-  const EnsembleFlight f = with_ensemble_law(
-      m0.controller, m0.vehicle, m0.scenario.reference, gains_at(z),
-      [&](auto& law) { return fly_ensemble(plants, law, m0.scenario, m0.simulation); });
+  const EnsembleFlight f = fly_in_lanes(std::span<const Mission>(&cases_[i], count), gains_at(z));
   const CostTerms<EnsembleScalar> terms = f.acc.terms();
   for (size_t p = 0; p < count; ++p) {
     const int lane = static_cast<int>(p);

@@ -6,7 +6,7 @@
 #include <limits>
 #include <numbers>
 
-#include "quadtune/sim/ensemble_flight.hpp"
+#include "quadtune/sim/ensemble_mission.hpp"
 #include "quadtune/tune/quantile_sketch.hpp"
 
 namespace quadtune {
@@ -117,21 +117,15 @@ void fly_group(const ComparisonOptions& o, const std::vector<PlantSample>& plant
     r.plant = first_plant + g.first + p;
     return r;
   };
-  const Mission m0 = flight_mission(o, g.entry, g.scenario, plants[g.first]);
-  if (g.count == 1 || !has_ensemble_law(m0.controller.kind) ||
-      m0.simulation.integrator != Integrator::kRk4) {
+  std::vector<Mission> missions;
+  for (size_t p = 0; p < g.count; ++p)
+    missions.push_back(flight_mission(o, g.entry, g.scenario, plants[g.first + p]));
+  if (!flies_in_lanes(missions[0], g.count)) {
     for (size_t p = 0; p < g.count; ++p)
-      runs[base + p] = label(
-          reduce(run_mission(flight_mission(o, g.entry, g.scenario, plants[g.first + p]))), p);
+      runs[base + p] = label(reduce(run_mission(missions[p])), p);
     return;
   }
-  std::vector<QuadrotorPlant> lane_plants;
-  for (size_t p = 0; p < g.count; ++p)
-    lane_plants.push_back(
-        mission_plant(flight_mission(o, g.entry, g.scenario, plants[g.first + p])));
-  const EnsembleFlight f = with_ensemble_law(
-      m0.controller, m0.vehicle, m0.scenario.reference, mission_gains(m0),
-      [&](auto& law) { return fly_ensemble(lane_plants, law, m0.scenario, m0.simulation); });
+  const EnsembleFlight f = fly_in_lanes(missions, mission_gains(missions[0]));
   for (size_t p = 0; p < g.count; ++p) {
     QuadrotorRun run;
     run.status = f.status[p];

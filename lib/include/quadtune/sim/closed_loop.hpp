@@ -27,6 +27,9 @@ template <typename Plant, typename Controller, typename State, typename Observer
 RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, double duration_s,
                           const SimulationOptions& opt, Observer&& observe) {
   using Input = decltype(controller.update(0.0, x, 0.0));
+  // A scalar state (double, Jet) stops the run when it turns non-finite; an ensemble's observer
+  // judges each lane itself (a diverged lane fails alone), and flies RK4 only.
+  constexpr bool kScalarState = std::is_same_v<MaskOf<typename State::Scalar>, bool>;
   assert(opt.dt_s > 0.0 && opt.controller_period_steps >= 1 && duration_s >= 0.0);
   RunStatus status;
   const long n = std::lround(duration_s / opt.dt_s);
@@ -53,13 +56,12 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
     }
     if (opt.integrator == Integrator::kRk4) {
       x = rk4_step(plant, t, x, u, opt.dt_s);
-    } else if constexpr (std::is_same_v<MaskOf<typename State::Scalar>, bool>) {
+    } else if constexpr (kScalarState) {
       dormand_prince(plant, t, t + opt.dt_s, x, u, oracle);
     } else {
       throw std::invalid_argument("run_closed_loop: an ensemble flies RK4 only");
     }
-    // An ensemble's observer judges each lane's state itself (a diverged lane fails alone).
-    if constexpr (std::is_same_v<MaskOf<typename State::Scalar>, bool>) {
+    if constexpr (kScalarState) {
       if (!x.allFinite()) {
         status = {true, FailureKind::kNonFinite, t + opt.dt_s, k + 1};
         return status;

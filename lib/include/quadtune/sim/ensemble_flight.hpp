@@ -26,7 +26,6 @@
 namespace quadtune {
 
 struct EnsembleFlight {
-  int lanes = 0;  // plants flown (lanes beyond repeat the last plant)
   std::array<RunStatus, kLaneWidth> status{};
   MissionAccumulatorT<EnsembleScalar> acc;
   QuadState<EnsembleScalar> final_state;
@@ -60,7 +59,7 @@ EnsembleFlight fly_ensemble(std::span<const QuadrotorPlant> plants, Law& law,
   if (opt.integrator != Integrator::kRk4)
     throw std::invalid_argument("fly_ensemble: an ensemble flies RK4 only");
   const QuadrotorPlantT<L> plant = pack_plants<kLaneWidth>(plants);
-  EnsembleFlight f{static_cast<int>(plants.size()), {}, ensemble_accumulator(plants, scenario), {}};
+  EnsembleFlight f{{}, ensemble_accumulator(plants, scenario), {}};
   QuadState<L>& x = f.final_state;
   for (int i = 0; i < kLaneWidth; ++i) {
     const QuadState<double> x0 =

@@ -9,6 +9,8 @@ if(QUADTUNE_BUILD_BENCHMARKS)
   add_executable(quadtune-benchmarks closed_loop_benchmark.cpp handwritten_baseline.cpp
                                      linear_benchmark.cpp)
   target_link_libraries(quadtune-benchmarks PRIVATE quadtune benchmark::benchmark)
+  # The hand-written loop as a whole process: the yardstick for quadtune-sim's whole run.
+  add_executable(quadtune-handwritten handwritten_main.cpp handwritten_baseline.cpp)
   add_executable(quadtune-tune-benchmark tune_benchmark.cpp)
   target_link_libraries(quadtune-tune-benchmark PRIVATE quadtune)
 endif()

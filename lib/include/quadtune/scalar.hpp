@@ -5,6 +5,7 @@
 // argument-dependent lookup: `using std::sin; sin(x)` picks ceres::sin for a Jet.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 #include <utility>
@@ -89,6 +90,11 @@ template <typename T>
 T abs_value(const T& x) {
   return value_of(x) < 0.0 ? -x : x;
 }
+// For a double, one instruction (andpd; -0 gives +0). Declared before the templates below so
+// that they call it.
+inline double abs_value(double x) {
+  return std::abs(x);
+}
 
 // x|x|: the sign-correct quadratic friction of SPEC §2 (smooth, derivative 2|x|).
 template <typename T>
@@ -101,6 +107,11 @@ T clamp_value(const T& x, double lo, double hi) {
   if (value_of(x) < lo) return T(lo);
   if (value_of(x) > hi) return T(hi);
   return x;
+}
+// For a double the same values without branches: maxsd then minsd, in an operand order that
+// passes a NaN through as above (lo <= hi).
+inline double clamp_value(double x, double lo, double hi) {
+  return std::min(std::max(x, lo), hi);
 }
 
 // sin x and cos x together: for a double the compiler fuses them into one sincos; for a Jet

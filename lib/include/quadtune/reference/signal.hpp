@@ -99,9 +99,29 @@ inline SignalSample Signal::at(double t) const {
   return {};
 }
 
+// The same values as at(t).value, without the derivatives' sample (the metrics read four
+// references a step).
 inline double Signal::value(double t) const {
-  if (kind == Kind::kSine) return offset + amplitude * std::sin(frequency_rad_s * t + phase_rad);
-  return at(t).value;
+  switch (kind) {
+    case Kind::kConstant:
+      return offset;
+    case Kind::kRamp:
+      return offset + slope * t;
+    case Kind::kSine:
+      return offset + amplitude * std::sin(frequency_rad_s * t + phase_rad);
+    case Kind::kPiecewise: {
+      size_t k = 0;
+      while (k < times_s.size() && times_s[k] <= t) ++k;
+      return values[k];
+    }
+    case Kind::kPulse: {
+      if (t < delay_s) return 0.0;
+      const double since = t - delay_s;
+      const double phase = since - period_s * std::floor(since / period_s);
+      return phase < width_fraction * period_s ? amplitude : 0.0;
+    }
+  }
+  return 0.0;
 }
 
 }  // namespace quadtune

@@ -14,6 +14,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#if defined(__SSE2__)
+#include <immintrin.h>  // MAXPD, MINPD
+#endif
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -133,22 +136,46 @@ void cut_below(Lanes<K>& a, const L& lo, LaneMask<K>& cut) {
   cut = cut || under;
 }
 
-// The scalar helpers of scalar.hpp, lane by lane (same results as std::min/max for each lane).
+// The scalar helpers of scalar.hpp, lane by lane (same results as std::min/max for each lane,
+// NaN and signed zeros included): one MAXPD/MINPD where the build has it. MAXPD(b, a) is
+// (b > a ? b : a), which is std::max(a, b) = (a < b ? b : a); MINPD(b, a) is std::min(a, b).
 template <int K>
 Lanes<K> max(const Lanes<K>& a, const Lanes<K>& b) {
+#if defined(__SSE2__)
+  if constexpr (K == 2) return Lanes<K>(_mm_max_pd(b.v, a.v));
+#endif
+#if defined(__AVX__)
+  if constexpr (K == 4) return Lanes<K>(_mm256_max_pd(b.v, a.v));
+#endif
+#if defined(__AVX512F__)
+  if constexpr (K == 8) return Lanes<K>(_mm512_max_pd(b.v, a.v));
+#endif
   return select(a < b, b, a);
 }
 template <int K>
 Lanes<K> min(const Lanes<K>& a, const Lanes<K>& b) {
+#if defined(__SSE2__)
+  if constexpr (K == 2) return Lanes<K>(_mm_min_pd(b.v, a.v));
+#endif
+#if defined(__AVX__)
+  if constexpr (K == 4) return Lanes<K>(_mm256_min_pd(b.v, a.v));
+#endif
+#if defined(__AVX512F__)
+  if constexpr (K == 8) return Lanes<K>(_mm512_min_pd(b.v, a.v));
+#endif
   return select(b < a, b, a);
 }
+// |x| lane by lane: the sign bit cleared (as std::abs: −0 gives +0).
 template <int K>
 Lanes<K> abs_value(const Lanes<K>& x) {
-  return select(x < Lanes<K>(0.0), -x, x);
+  using M = typename lanes_detail::Vectors<K>::M;
+  using V = typename Lanes<K>::V;
+  return Lanes<K>((V)((M)x.v & std::numeric_limits<std::int64_t>::max()));
 }
+// max then min, as clamp_value of a double (a NaN passes through; lo <= hi).
 template <int K>
 Lanes<K> clamp_value(const Lanes<K>& x, const Lanes<K>& lo, const Lanes<K>& hi) {
-  return select(x < lo, lo, select(x > hi, hi, x));
+  return min(max(x, lo), hi);
 }
 template <int K>
 Lanes<K> clamp_value(const Lanes<K>& x, double lo, double hi) {

@@ -24,7 +24,9 @@ namespace quadtune {
 template <typename T, typename P>
 QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const P& mass, const QuadState<T>& s,
                                    const RotorVector<T>& omega) {
-  const T phi = s[idx::phi], theta = s[idx::theta], psi = s[idx::psi];
+  // The trigonometry first: few values are live across its calls (a vector call of an
+  // ensemble, or sincos, clobbers every SIMD register).
+  const EulerTrig<T> trig(s[idx::phi], s[idx::theta], s[idx::psi]);
   const T p = s[idx::p], q = s[idx::q], r = s[idx::r];
   // Parameters stay double: a Jet times a double costs half a Jet times a Jet, and a double
   // run computes exactly the same expressions.
@@ -40,7 +42,6 @@ QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const P& mass, co
   ds[idx::x] = s[idx::vx];
   ds[idx::y] = s[idx::vy];
   ds[idx::z] = s[idx::vz];
-  const EulerTrig<T> trig(phi, theta, psi);
   const Eigen::Matrix<T, 3, 1> n = trig.thrust_direction();
   ds[idx::vx] = (-v.Kfdx * s[idx::vx] + n[0] * U1) / mass;             // (2.39a)
   ds[idx::vy] = (-v.Kfdy * s[idx::vy] + n[1] * U1) / mass;             // (2.39b)

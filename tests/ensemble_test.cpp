@@ -1,9 +1,11 @@
 // Ensembles in SIMD lanes (issue 15): every lane of an ensemble flight equals the scalar flight
 // of its plant. The oracle is the scalar kernel itself (sim/flight.hpp), flown plant by plant;
 // the lanes do the same IEEE operations, so the issue's 1e-9 relative bound has a wide margin.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <vector>
 
 #include "gentle_scenario.hpp"
@@ -159,6 +161,40 @@ TEST_CASE("Lane arithmetic is double arithmetic lane by lane", "[ensemble]") {
     CHECK(finite[i] == std::isfinite(ri));
     CHECK(kept[i] == Approx(std::isfinite(ri) ? ri : 0.0).epsilon(1e-14));
     CHECK(w[i] == Approx(wrap_angle(ai * 7.0)).margin(1e-13));  // fmod of an angle near 15 rad
+  }
+}
+
+TEST_CASE("The helpers of a double and of lanes keep the branches' values at NaN, ±0 and ±inf",
+          "[ensemble]") {
+  // abs_value, clamp_value, max and min are single instructions for a double and for lanes
+  // (ANDPD, MAXPD/MINPD); the oracle is their definitions as branches (std::max, std::min, and
+  // "x < lo ? lo : x > hi ? hi : x"), value for value, a NaN staying NaN. The one difference
+  // allowed is the sign of a zero from abs_value (−0 gives +0, which == compares equal).
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> v = {nan, -inf, -2.0, -0.0, 0.0, 0.5, 2.0, inf};
+  auto same = [](double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; };
+  for (double x : v) {
+    INFO("x = " << x);
+    CHECK(same(abs_value(x), x < 0.0 ? -x : x));
+    CHECK_FALSE(std::signbit(abs_value(x)));
+    const double branch_clamp = x < -1.0 ? -1.0 : (x > 1.0 ? 1.0 : x);
+    CHECK(same(clamp_value(x, -1.0, 1.0), branch_clamp));
+    const EnsembleScalar lx(x);
+    for (int i = 0; i < kLaneWidth; ++i) {
+      CHECK(same(abs_value(lx)[i], abs_value(x)));
+      CHECK(std::signbit(abs_value(lx)[i]) == std::signbit(abs_value(x)));
+      CHECK(same(clamp_value(lx, -1.0, 1.0)[i], branch_clamp));
+    }
+    for (double y : v) {
+      INFO("y = " << y);
+      const EnsembleScalar ly(y);
+      for (int i = 0; i < kLaneWidth; ++i) {
+        CHECK(same(max(lx, ly)[i], std::max(x, y)));
+        CHECK(same(min(lx, ly)[i], std::min(x, y)));
+        CHECK(std::signbit(max(lx, ly)[i]) == std::signbit(std::max(x, y)));
+        CHECK(std::signbit(min(lx, ly)[i]) == std::signbit(std::min(x, y)));
+      }
+    }
   }
 }
 

@@ -76,7 +76,9 @@ struct Lanes {
   V v{};
 
   Lanes() = default;
-  Lanes(double x) : v(V{} + x) {}  // NOLINT: broadcast, as T(0.0) and mixed arithmetic need
+  // Broadcast, as T(0.0) and mixed arithmetic need. x − (+0) is x for every x (−0 too, where
+  // +0 + x would give +0), so the compiler emits the broadcast alone.
+  Lanes(double x) : v(x - V{}) {}  // NOLINT
   explicit Lanes(V x) : v(x) {}
   double operator[](int i) const { return v[i]; }
   void set(int i, double x) { v[i] = x; }

@@ -68,6 +68,10 @@ struct Signal {
   bool has_steps() const { return kind == Kind::kPiecewise || kind == Kind::kPulse; }
   // The jumps of a piecewise or pulse signal up to duration_s (t > 0 only).
   std::vector<StepEvent> steps(double duration_s) const;
+
+ private:
+  double piecewise_value(double t) const;
+  double pulse_value(double t) const;
 };
 
 // Inline: a mission samples its references twice a step (controller and metrics).
@@ -82,19 +86,10 @@ inline SignalSample Signal::at(double t) const {
       return {offset + amplitude * std::sin(arg), amplitude * w * std::cos(arg),
               -amplitude * w * w * std::sin(arg)};
     }
-    case Kind::kPiecewise: {
-      // Count the switching times <= t: values hold on left-closed intervals [t_k, t_k+1).
-      // A linear scan: scenarios have a handful of steps.
-      size_t k = 0;
-      while (k < times_s.size() && times_s[k] <= t) ++k;
-      return {values[k], 0.0, 0.0};
-    }
-    case Kind::kPulse: {
-      if (t < delay_s) return {0.0, 0.0, 0.0};
-      const double since = t - delay_s;
-      const double phase = since - period_s * std::floor(since / period_s);
-      return {phase < width_fraction * period_s ? amplitude : 0.0, 0.0, 0.0};
-    }
+    case Kind::kPiecewise:
+      return {piecewise_value(t), 0.0, 0.0};
+    case Kind::kPulse:
+      return {pulse_value(t), 0.0, 0.0};
   }
   return {};
 }
@@ -109,19 +104,27 @@ inline double Signal::value(double t) const {
       return offset + slope * t;
     case Kind::kSine:
       return offset + amplitude * std::sin(frequency_rad_s * t + phase_rad);
-    case Kind::kPiecewise: {
-      size_t k = 0;
-      while (k < times_s.size() && times_s[k] <= t) ++k;
-      return values[k];
-    }
-    case Kind::kPulse: {
-      if (t < delay_s) return 0.0;
-      const double since = t - delay_s;
-      const double phase = since - period_s * std::floor(since / period_s);
-      return phase < width_fraction * period_s ? amplitude : 0.0;
-    }
+    case Kind::kPiecewise:
+      return piecewise_value(t);
+    case Kind::kPulse:
+      return pulse_value(t);
   }
   return 0.0;
+}
+
+inline double Signal::piecewise_value(double t) const {
+  // Count the switching times <= t: values hold on left-closed intervals [t_k, t_k+1).
+  // A linear scan: scenarios have a handful of steps.
+  size_t k = 0;
+  while (k < times_s.size() && times_s[k] <= t) ++k;
+  return values[k];
+}
+
+inline double Signal::pulse_value(double t) const {
+  if (t < delay_s) return 0.0;
+  const double since = t - delay_s;
+  const double phase = since - period_s * std::floor(since / period_s);
+  return phase < width_fraction * period_s ? amplitude : 0.0;
 }
 
 }  // namespace quadtune

@@ -181,5 +181,7 @@ BENCHMARK_CAPTURE(ensemble, Pid_aerodrome, ControllerKind::kPid, "aerodrome")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(ensemble, Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome")
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ensemble, Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw")
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -21,18 +21,24 @@ using namespace quadtune;
 
 namespace {
 
-// |a − b| <= 1e-9 max(|a|, |b|) (or both below 1e-300).
-bool close(double a, double b) {
-  return std::abs(a - b) <= 1e-9 * std::max({std::abs(a), std::abs(b), 1e-300});
+// |a − b| <= rel max(|a|, |b|) (or both below 1e-300).
+bool close(double a, double b, double rel = 1e-9) {
+  return std::abs(a - b) <= rel * std::max({std::abs(a), std::abs(b), 1e-300});
 }
 
-// kLaneWidth plants around the thesis vehicle: heavier, asymmetric inertia, more drag, a weak
+// kLaneWidth plants around the scenario's plant: heavier, asymmetric inertia, more drag, a weak
 // motor; the last lane's rotor 1 is at 40 %, so it rolls over and fails (attitude limit).
 std::vector<QuadrotorPlant> sampled_plants(const Scenario& s) {
   std::vector<QuadrotorPlant> plants;
   for (int i = 0; i < kLaneWidth; ++i) {
     QuadrotorPlant p = make_plant(thesis_vehicle(), s);
-    p.mass = MassProfile::constant(0.486 * (1.0 + 0.05 * i));
+    const double scale = 1.0 + 0.05 * i;  // the scenario's own mass profile, or the thesis's
+    if (s.plant.mass) {                   // make_plant took it
+      p.mass.initial_kg *= scale;
+      p.mass.final_kg *= scale;
+    } else {
+      p.mass = MassProfile::constant(0.486 * scale);
+    }
     p.params.Ix *= 1.0 + 0.1 * (i % 3);
     p.params.Kfdx *= 1.0 + 2.0 * (i % 2);
     p.motor_efficiency[i % 4] = 1.0 - 0.03 * i;
@@ -42,29 +48,50 @@ std::vector<QuadrotorPlant> sampled_plants(const Scenario& s) {
   return plants;
 }
 
+// The law's parameter estimates at the end of a flight (of one lane for an ensemble); none for
+// a law that does not adapt.
+template <typename Law>
+std::vector<double> final_estimates(const Law& law, int lane) {
+  if constexpr (requires { law.estimate_values(lane); }) {
+    const auto e = law.estimate_values(lane);
+    return {e.begin(), e.end()};
+  }
+  return {};
+}
+
 // Flies the sampled plants in one ensemble and each alone with the law of `kind`, and checks
-// every lane against its scalar flight.
-void check_lanes(ControllerKind kind) {
-  Scenario s = *builtin_scenario("aerodrome");
-  s.duration_s = 12.0;  // the first x and y steps and a yaw pulse
+// every lane against its scalar flight: status, metrics and cost terms to 1e-9 relative (the
+// issue's bound); the final state and, for adaptive backstepping, the final estimates to
+// `final_rel` relative or 1e-12 absolute (a state at rest is rounding noise).
+void check_lanes(ControllerKind kind, const char* scenario = "aerodrome", double duration_s = 12.0,
+                 double final_rel = 1e-9) {
+  Scenario s = *builtin_scenario(scenario);
+  s.duration_s = duration_s;  // aerodrome: the first x and y steps and a yaw pulse
   const std::vector<QuadrotorPlant> plants = sampled_plants(s);
   const SimulationOptions opt;
   ControllerConfig c;
   c.kind = kind;
   const NamedGains gains = default_gains(kind);
+  std::vector<std::vector<double>> lane_estimates(kLaneWidth);
   const EnsembleFlight f =
-      with_ensemble_law(c, thesis_vehicle(), s.reference, gains,
-                        [&](auto& law) { return fly_ensemble(plants, law, s, opt); });
+      with_ensemble_law(c, thesis_vehicle(), s.reference, gains, [&](auto& law) {
+        EnsembleFlight flight = fly_ensemble(plants, law, s, opt);
+        for (int i = 0; i < kLaneWidth; ++i) lane_estimates[i] = final_estimates(law, i);
+        return flight;
+      });
   const CostTerms<EnsembleScalar> lane_sums = f.acc.terms();
   int failures = 0;
   for (int i = 0; i < kLaneWidth; ++i) {
     INFO("lane " << i);
     MissionAccumulatorT<double> acc = mission_accumulator<double>(plants[i], s, false);
     QuadState<double> x;
+    std::vector<double> estimates;
     const RunStatus st =
         with_quadrotor_law(c, thesis_vehicle(), s.reference, gains, [&](auto& law) {
-          return fly(plants[i], law, s, opt, acc, x,
-                     [](double, const auto&, const auto&, double) {});
+          const RunStatus r =
+              fly(plants[i], law, s, opt, acc, x, [](double, const auto&, const auto&, double) {});
+          estimates = final_estimates(law, 0);
+          return r;
         });
     failures += st.failed;
     CHECK(f.status[i].failed == st.failed);
@@ -91,7 +118,20 @@ void check_lanes(ControllerKind kind) {
     CHECK(close(ta.saturation, tb.saturation));
     CHECK(close(ta.max_tilt_deg, tb.max_tilt_deg));
     if (!st.failed) {
-      for (int j = 0; j < kStateSize; ++j) CHECK(close(f.final_state[j][i], x[j]));
+      auto near = [&](double a, double b) {
+        return close(a, b, final_rel) || std::abs(a - b) <= 1e-12;
+      };
+      for (int j = 0; j < kStateSize; ++j) {
+        INFO("state " << j << ": " << std::setprecision(17) << f.final_state[j][i] << " vs "
+                      << x[j]);
+        CHECK(near(f.final_state[j][i], x[j]));
+      }
+      REQUIRE(lane_estimates[i].size() == estimates.size());
+      for (size_t j = 0; j < estimates.size(); ++j) {
+        INFO("estimate " << j << ": " << std::setprecision(17) << lane_estimates[i][j] << " vs "
+                         << estimates[j]);
+        CHECK(near(lane_estimates[i][j], estimates[j]));
+      }
     }
   }
   // The weak-rotor lane fails and the others fly on: both cases are exercised.
@@ -109,6 +149,28 @@ TEST_CASE("Every lane of an ensemble PID flight equals the scalar flight of its 
 TEST_CASE("Every lane of an ensemble backstepping flight equals the scalar flight of its plant",
           "[ensemble]") {
   check_lanes(ControllerKind::kBackstepping);
+}
+
+TEST_CASE("Every lane of an ensemble adaptive backstepping flight equals the scalar flight",
+          "[ensemble]") {
+  // The adaptation pauses beyond 20° of roll or pitch lane by lane: the weak-rotor lane tilts
+  // past it before it fails while the others adapt on. adaptive-yaw (asymmetric inertia, yaw
+  // friction) and adaptive-altitude (the mass falls in flight) move the estimates.
+  //
+  // The final state of an adaptive flight is ill-conditioned, so it is held to 1e-6: changing
+  // the plant's mass by 1e-15 relative moves the scalar flight's final state by up to 1e-9
+  // relative on aerodrome and 7.4e-8 on adaptive-altitude (measured, scalar against scalar),
+  // the size of what libmvec's last bits do here. The metrics, integrals over the flight,
+  // keep the 1e-9 bound.
+  SECTION("aerodrome") {
+    check_lanes(ControllerKind::kAdaptive, "aerodrome", 12.0, 1e-6);
+  }
+  SECTION("adaptive-yaw") {
+    check_lanes(ControllerKind::kAdaptive, "adaptive-yaw", 15.0, 1e-6);
+  }
+  SECTION("adaptive-altitude") {
+    check_lanes(ControllerKind::kAdaptive, "adaptive-altitude", 20.0, 1e-6);
+  }
 }
 
 TEST_CASE("A batch comparison flown in lanes reports what each plant's own mission gives",

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "quadtune/autodiff.hpp"
+#include "quadtune/lanes.hpp"
 #include "quadtune/model/kinematics.hpp"
 
 namespace quadtune {
@@ -91,23 +92,24 @@ void AdaptiveBacksteppingT<T>::reset(double t0, const QuadState<T>&) {
   comp_ = {};
   have_last_ = false;
   // Projection boxes: h and m within [0.2, 5] x nominal; inertia differences within ±5 h;
-  // friction and rotor-inertia terms keep their physical sign, up to 100x nominal.
-  auto set_channel = [&](int off, const Channel& c, int sign_l2, int sign_l3) {
-    const double h = value_of(c.h);
+  // friction and rotor-inertia terms keep their physical sign, up to 100x nominal. From the
+  // nominal model's doubles (the starting estimates above), the same in every lane.
+  auto set_channel = [&](int off, double h, double lambda2, double lambda3, int sign_l2,
+                         int sign_l3) {
     lower_[off] = 0.2 * h;
     upper_[off] = 5.0 * h;
     lower_[off + 1] = -5.0 * h;
     upper_[off + 1] = 5.0 * h;
-    const double l2 = std::max(std::abs(value_of(c.lambda[1])), 1e-6) * 100.0;
-    const double l3 = std::max(std::abs(value_of(c.lambda[2])), 1e-6) * 100.0;
+    const double l2 = std::max(std::abs(lambda2), 1e-6) * 100.0;
+    const double l3 = std::max(std::abs(lambda3), 1e-6) * 100.0;
     lower_[off + 2] = sign_l2 < 0 ? -l2 : 0.0;
     upper_[off + 2] = sign_l2 < 0 ? 0.0 : l2;
     lower_[off + 3] = sign_l3 < 0 ? -l3 : (sign_l3 > 0 ? 0.0 : -l3);
     upper_[off + 3] = sign_l3 < 0 ? 0.0 : l3;
   };
-  set_channel(0, roll_, -1, -1);   // λ2 = −Kfax/d <= 0, λ3 = −Jr/d <= 0
-  set_channel(4, pitch_, -1, +1);  // λ2 = −Kfay/d <= 0, λ3 = +Jr/d >= 0
-  set_channel(8, yaw_, -1, +1);    // λ2 = −Kfaz <= 0; λ3 unused (stays 0)
+  set_channel(0, 1.0 / m.b1, m.a2 / m.b1, m.a3 / m.b1, -1, -1);  // λ2 = −Kfax/d, λ3 = −Jr/d <= 0
+  set_channel(4, 1.0 / m.b2, m.a5 / m.b2, m.a6 / m.b2, -1, +1);  // λ2 = −Kfay/d <= 0, λ3 = +Jr/d
+  set_channel(8, 1.0 / m.b3, m.a8 / m.b3, 0.0, -1, +1);  // λ2 = −Kfaz <= 0; λ3 unused (stays 0)
   lower_[12] = -100.0 * std::max(nominal_.Kfdz, 1e-6);
   upper_[12] = 0.0;
   lower_[13] = 0.2 * nominal_.mass;
@@ -132,10 +134,13 @@ T AdaptiveBacksteppingT<T>::attitude_channel(const Channel& ch, const T& c_e, co
 }
 
 template <typename T>
-void AdaptiveBacksteppingT<T>::apply(Channel& ch, const Channel& step, int off) {
+void AdaptiveBacksteppingT<T>::apply(Channel& ch, const Channel& step, int off,
+                                     const MaskOf<T>& adapting) {
   for (int i = 0; i < 3; ++i)
-    ch.lambda[i] = project(ch.lambda[i] + step.lambda[i], lower_[off + 1 + i], upper_[off + 1 + i]);
-  ch.h = project(ch.h + step.h, lower_[off], upper_[off]);
+    ch.lambda[i] = select(
+        adapting, project(ch.lambda[i] + step.lambda[i], lower_[off + 1 + i], upper_[off + 1 + i]),
+        ch.lambda[i]);
+  ch.h = select(adapting, project(ch.h + step.h, lower_[off], upper_[off]), ch.h);
 }
 
 template <typename T>
@@ -151,7 +156,7 @@ QuadInput<T> AdaptiveBacksteppingT<T>::control_law(double t, const QuadState<T>&
   const SynthesisStateT<T> X = synthesis_state(s);
   const T omega_bar = rotor_speed_sum(s);
   const T c = cos(X[0]) * cos(X[2]);
-  const T tilt = c < T(0.1) ? T(0.1) : c;
+  const T tilt = select(c < T(0.1), T(0.1), c);  // floor: no blow-up
   if (have_last_) {
     // δ over the last period: delivered (measured rotor speeds) minus asked.
     const VirtualInputs<T> got = this->drive_.delivered(s);
@@ -198,14 +203,20 @@ QuadInput<T> AdaptiveBacksteppingT<T>::control_law(double t, const QuadState<T>&
   u.U3 = this->pass(LoopPoint::kU3, u.U3);
   u.U4 = this->pass(LoopPoint::kU4, u.U4);
   const QuadInput<T> input = this->drive_rotors(s);
-  if (std::abs(value_of(X[0])) < kSmallAngleRad && std::abs(value_of(X[2])) < kSmallAngleRad) {
-    apply(roll_, roll_step, 0);
-    apply(pitch_, pitch_step, 4);
-    apply(yaw_, yaw_step, 8);
+  // Adaptation pauses beyond the small-angle range, lane by lane for an ensemble.
+  const MaskOf<T> adapting =
+      abs_value(primal(X[0])) < kSmallAngleRad && abs_value(primal(X[2])) < kSmallAngleRad;
+  if (any_lane(adapting)) {
+    apply(roll_, roll_step, 0, adapting);
+    apply(pitch_, pitch_step, 4, adapting);
+    apply(yaw_, yaw_step, 8, adapting);
     // Altitude adaptation (4.32c) on the compensated z̄12.
     const T z12c = z12 - comp_[3].xi2;
-    lambda11_ = project(T(lambda11_ + dt * gamma_[3] * z12c * X[11]), lower_[12], upper_[12]);
-    mass_ = project(T(mass_ - dt * gamma_[3] * z12c * Yz), lower_[13], upper_[13]);
+    lambda11_ = select(
+        adapting, project(T(lambda11_ + dt * gamma_[3] * z12c * X[11]), lower_[12], upper_[12]),
+        lambda11_);
+    mass_ = select(adapting, project(T(mass_ - dt * gamma_[3] * z12c * Yz), lower_[13], upper_[13]),
+                   mass_);
   }
   return input;
 }
@@ -219,10 +230,10 @@ const std::vector<std::string>& AdaptiveBacksteppingT<T>::estimate_names() const
 }
 
 template <typename T>
-std::array<double, AdaptiveBacksteppingT<T>::kEstimates> AdaptiveBacksteppingT<T>::estimate_values()
-    const {
+std::array<double, AdaptiveBacksteppingT<T>::kEstimates> AdaptiveBacksteppingT<T>::estimate_values(
+    int lane) const {
   const double d = nominal_.arm_length;
-  auto v = [](const T& x) { return value_of(x); };
+  auto v = [lane](const T& x) { return lane_value(x, lane); };
   // h = I/d, λ = a/b: undo the scaling to physical units.
   return {
       v(roll_.h) * d,  v(roll_.lambda[0]) * d,  -v(roll_.lambda[1]) * d,  -v(roll_.lambda[2]) * d,
@@ -286,5 +297,6 @@ std::vector<T> AdaptiveBacksteppingT<T>::loop_state_rate() const {
 template class AdaptiveBacksteppingT<double>;
 template class AdaptiveBacksteppingT<GainJet>;
 template class AdaptiveBacksteppingT<ClosedLoopJet>;
+template class AdaptiveBacksteppingT<EnsembleScalar>;
 
 }  // namespace quadtune

@@ -205,6 +205,7 @@ std::vector<T> BacksteppingT<T>::loop_state_rate() const {
 template SynthesisStateT<double> synthesis_state(const QuadState<double>&);
 template SynthesisStateT<GainJet> synthesis_state(const QuadState<GainJet>&);
 template SynthesisStateT<ClosedLoopJet> synthesis_state(const QuadState<ClosedLoopJet>&);
+template SynthesisStateT<EnsembleScalar> synthesis_state(const QuadState<EnsembleScalar>&);
 template struct BacksteppingGainsT<double>;
 template class BacksteppingT<double>;
 template class BacksteppingT<GainJet>;

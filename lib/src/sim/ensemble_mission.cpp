@@ -7,7 +7,7 @@
 namespace quadtune {
 
 bool flies_in_lanes(const Mission& m, size_t count) {
-  return count > 1 && has_ensemble_law(m.controller.kind) &&
+  return count > 1 && m.scenario.kind == ScenarioKind::kQuadrotor &&
          m.simulation.integrator == Integrator::kRk4;
 }
 

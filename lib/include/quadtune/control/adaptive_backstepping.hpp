@@ -34,7 +34,7 @@
 namespace quadtune {
 
 // Written for any scalar T like the other laws (estimates, compensators and gains in T).
-// Explicit instances: double, GainJet, ClosedLoopJet.
+// Explicit instances: double, GainJet, ClosedLoopJet, EnsembleScalar.
 template <typename T>
 class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
  public:
@@ -73,9 +73,9 @@ class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
   }
 
   // Estimates in physical units: Ix, Iy−Iz, Kfax, Jr (roll), Iy, Iz−Ix, Kfay, Jr (pitch), Iz,
-  // Ix−Iy, Kfaz, Kfdz, mass.
+  // Ix−Iy, Kfaz, Kfdz, mass; of lane `lane` for an ensemble.
   const std::vector<std::string>& estimate_names() const;
-  std::array<double, kEstimates> estimate_values() const;
+  std::array<double, kEstimates> estimate_values(int lane = 0) const;
   // The plant's values of the same quantities (mass at t_end).
   std::array<double, kEstimates> true_estimates(const QuadrotorPlant& plant, double t_end) const;
 
@@ -104,7 +104,8 @@ class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
   T attitude_channel(const Channel& ch, const T& c_e, const T& c_z, const T& gamma, const T& e,
                      const T& e_rate, const SignalSampleT<T>& ref, const std::array<T, 3>& W,
                      const T& xi2, double dt, Channel& step) const;
-  void apply(Channel& ch, const Channel& step, int bounds_offset);
+  // The projected estimates after `step` where `adapting` holds (per lane for an ensemble).
+  void apply(Channel& ch, const Channel& step, int bounds_offset, const MaskOf<T>& adapting);
 
   VehicleParams nominal_;
   SynthesisModel model_;

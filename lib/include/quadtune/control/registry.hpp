@@ -142,15 +142,8 @@ decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams
   return f(law);
 }
 
-// Laws that fly ensembles (issue 15: plants in SIMD lanes, sim/ensemble_flight.hpp): the
-// cascade PID and backstepping. Adaptive backstepping gates its adaptation on the state (a
-// branch per lane still to be written as a select), so it flies plant by plant.
-inline bool has_ensemble_law(ControllerKind kind) {
-  return kind == ControllerKind::kPid || kind == ControllerKind::kBackstepping;
-}
-
-// Builds the ensemble instance of c's law (has_ensemble_law(c.kind) must hold) with `gains` in
-// every lane and returns f(law).
+// Builds the ensemble instance (issue 15: plants in SIMD lanes, sim/ensemble_flight.hpp) of c's
+// law with `gains` in every lane and returns f(law). Every quadrotor law has one.
 template <typename F>
 decltype(auto) with_ensemble_law(const ControllerConfig& c, const VehicleParams& nominal,
                                  const QuadReference& reference, const NamedGains& gains, F&& f) {
@@ -158,9 +151,11 @@ decltype(auto) with_ensemble_law(const ControllerConfig& c, const VehicleParams&
     CascadePidT<EnsembleScalar> law(nominal, reference, gains, pid_options(c));
     return f(law);
   }
-  if (c.kind != ControllerKind::kBackstepping)
-    throw std::invalid_argument("with_ensemble_law: this law flies plant by plant");
-  BacksteppingT<EnsembleScalar> law(nominal, reference, gains, backstepping_options(c));
+  if (c.kind == ControllerKind::kBackstepping) {
+    BacksteppingT<EnsembleScalar> law(nominal, reference, gains, backstepping_options(c));
+    return f(law);
+  }
+  AdaptiveBacksteppingT<EnsembleScalar> law(nominal, reference, gains, backstepping_options(c));
   return f(law);
 }
 

@@ -11,8 +11,8 @@
 
 namespace quadtune {
 
-// True when `count` missions like m are worth one ensemble flight: more than one, a law with an
-// ensemble instance (control/registry.hpp), RK4.
+// True when `count` missions like m are worth one ensemble flight: more than one, a quadrotor
+// scenario (every quadrotor law has an ensemble instance, control/registry.hpp), RK4.
 bool flies_in_lanes(const Mission& m, size_t count);
 
 // Flies missions (1 … kLaneWidth; the same law, reference, duration and options, each its own

@@ -264,13 +264,15 @@ TEST_CASE("quadtune-tune on SIGINT writes the best so far and exits 130", "[cli]
 }
 
 TEST_CASE("A phase-margin constraint active at the optimum ends met", "[cli][tune][margins]") {
-  // Table 3.3's x loop has PM −1.1° (the growing oscillation), and the unconstrained tuning
-  // leaves it below 30°: tuning for position error pushes the margin down, so PM >= 35° binds.
+  // Table 3.3's x loop has PM −1.1° (the growing oscillation). Where an unconstrained tuning
+  // leaves it depends on the optimizer's path (COBYLA, 400 evaluations: 42.0° in one build,
+  // below 30° in another), so the bound sits well above both: PM >= 50° binds, and the tuning
+  // ends on it (50.006° here).
   const fs::path dir = scratch_dir("tune-pm");
   const CommandResult r = run_command(kTune,
                                       "--scenario aerodrome --limits none --optimizer "
                                       "nlopt:LN_COBYLA "
-                                      "--constraint 'x.phase_margin_deg>=35' --max-evals 400 "
+                                      "--constraint 'x.phase_margin_deg>=50' --max-evals 400 "
                                       "--out t.json",
                                       dir);
   REQUIRE(r.exit_code == 0);
@@ -278,8 +280,8 @@ TEST_CASE("A phase-margin constraint active at the optimum ends met", "[cli][tun
   const auto& c = t["constraints"][0];
   CHECK(c["name"] == "x.phase_margin_deg");
   CHECK(c["met"] == true);
-  CHECK(c["value"].get<double>() >= 35.0 - 1e-6);
-  CHECK(c["value"].get<double>() <= 37.0);  // active (within 2° of the bound)
+  CHECK(c["value"].get<double>() >= 50.0 - 1e-6);
+  CHECK(c["value"].get<double>() <= 52.0);  // active (within 2° of the bound)
   CHECK(t["initial"]["margins"]["loops"][4]["phase_margin_deg"].get<double>() < 0.0);
   CHECK(t["best"]["margins"]["loops"][4]["name"] == "x");
   CHECK(t["best"]["margins"]["loops"][4]["phase_margin_deg"].get<double>() ==

@@ -1,7 +1,6 @@
 // Ensembles in SIMD lanes (issue 15): every lane of an ensemble flight equals the scalar flight
 // of its plant. The oracle is the scalar kernel itself (sim/flight.hpp), flown plant by plant;
-// the lanes do the same IEEE operations and call the same element functions, so in a build
-// without FMA they are equal bit for bit (kLanesExact), and within 1e-9 relative otherwise.
+// the lanes do the same IEEE operations, so the issue's 1e-9 relative bound has a wide margin.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -22,23 +21,8 @@ using namespace quadtune;
 
 namespace {
 
-// A lane computes what the scalar flight of its plant computes: the same IEEE operations and
-// the same element functions for sin, cos and asin (vector_math.hpp). Without FMA they are the
-// same values bit for bit; with FMA (-march=native) the compiler may contract a lane's a*b+c
-// and a scalar's differently, and the issue's bound of 1e-9 relative applies.
-#if defined(__FMA__)
-constexpr bool kLanesExact = false;
-#else
-constexpr bool kLanesExact = true;
-#endif
-
-// a == b where lanes are exact, else |a − b| <= rel max(|a|, |b|) (or both below 1e-300).
+// |a − b| <= rel max(|a|, |b|) (or both below 1e-300).
 bool close(double a, double b, double rel = 1e-9) {
-  if (kLanesExact) return a == b || (std::isnan(a) && std::isnan(b));
-  return std::abs(a - b) <= rel * std::max({std::abs(a), std::abs(b), 1e-300});
-}
-// |a − b| <= rel max(|a|, |b|), for values that are not one flight computed two ways.
-bool within(double a, double b, double rel) {
   return std::abs(a - b) <= rel * std::max({std::abs(a), std::abs(b), 1e-300});
 }
 
@@ -76,9 +60,8 @@ std::vector<double> final_estimates(const Law& law, int lane) {
 }
 
 // Flies the sampled plants in one ensemble and each alone with the law of `kind`, and checks
-// every lane against its scalar flight: status, metrics, cost terms, the final state and, for
-// adaptive backstepping, the final estimates — bit for bit where lanes are exact; else metrics
-// and cost terms to 1e-9 relative (the issue's bound), the final state and estimates to
+// every lane against its scalar flight: status, metrics and cost terms to 1e-9 relative (the
+// issue's bound); the final state and, for adaptive backstepping, the final estimates to
 // `final_rel` relative or 1e-12 absolute (a state at rest is rounding noise).
 void check_lanes(ControllerKind kind, const char* scenario = "aerodrome", double duration_s = 12.0,
                  double final_rel = 1e-9) {
@@ -136,8 +119,7 @@ void check_lanes(ControllerKind kind, const char* scenario = "aerodrome", double
     CHECK(close(ta.max_tilt_deg, tb.max_tilt_deg));
     if (!st.failed) {
       auto near = [&](double a, double b) {
-        if (kLanesExact) return a == b;
-        return within(a, b, final_rel) || std::abs(a - b) <= 1e-12;
+        return close(a, b, final_rel) || std::abs(a - b) <= 1e-12;
       };
       for (int j = 0; j < kStateSize; ++j) {
         INFO("state " << j << ": " << std::setprecision(17) << f.final_state[j][i] << " vs "
@@ -175,10 +157,11 @@ TEST_CASE("Every lane of an ensemble adaptive backstepping flight equals the sca
   // past it before it fails while the others adapt on. adaptive-yaw (asymmetric inertia, yaw
   // friction) and adaptive-altitude (the mass falls in flight) move the estimates.
   //
-  // Where lanes are not exact (FMA), the final state of an adaptive flight is held to 1e-6: it
-  // is ill-conditioned — changing the plant's mass by 1e-15 relative moves the scalar flight's
-  // final state by up to 1e-9 relative on aerodrome and 7.4e-8 on adaptive-altitude (measured,
-  // scalar against scalar). The metrics, integrals over the flight, keep the 1e-9 bound.
+  // The final state of an adaptive flight is ill-conditioned, so it is held to 1e-6: changing
+  // the plant's mass by 1e-15 relative moves the scalar flight's final state by up to 1e-9
+  // relative on aerodrome and 7.4e-8 on adaptive-altitude (measured, scalar against scalar),
+  // the size of what libmvec's last bits do here. The metrics, integrals over the flight,
+  // keep the 1e-9 bound.
   SECTION("aerodrome") {
     check_lanes(ControllerKind::kAdaptive, "aerodrome", 12.0, 1e-6);
   }
@@ -282,8 +265,7 @@ TEST_CASE("A robust evaluation flown in lanes gives each plant's own cost terms"
   // plant's own scalar mission (run_mission) on the same perturbed scenario. The scenario does
   // not saturate the rotors: in saturation the voltage clamps and the allocation switch, and a
   // last-bit difference (libmvec, FMA contraction) can move a switching instant by a step
-  // (README, Known limitations). Not bit for bit even where lanes are exact: the evaluation's
-  // gains went through the tuner's scaling (a last-bit change), run_mission's did not.
+  // (README, Known limitations).
   GainTuningOptions o;
   o.scenarios = {{testing::gentle(), 1.0}};
   o.robust.samples = 5;
@@ -299,12 +281,12 @@ TEST_CASE("A robust evaluation flown in lanes gives each plant's own cost terms"
     const CostTerms<double> t = cost_terms(one.metrics);
     const CaseResult& r = e.cases[c];
     CHECK(r.failed == one.status.failed);
-    CHECK(within(r.terms.position_itae, t.position_itae, 1e-9));
-    CHECK(within(r.terms.position_ise, t.position_ise, 1e-9));
-    CHECK(within(r.terms.yaw_iae, t.yaw_iae, 1e-9));
-    CHECK(within(r.terms.effort, t.effort, 1e-9));
-    CHECK(within(r.terms.max_tilt_deg, t.max_tilt_deg, 1e-9));
+    CHECK(close(r.terms.position_itae, t.position_itae));
+    CHECK(close(r.terms.position_ise, t.position_ise));
+    CHECK(close(r.terms.yaw_iae, t.yaw_iae));
+    CHECK(close(r.terms.effort, t.effort));
+    CHECK(close(r.terms.max_tilt_deg, t.max_tilt_deg));
     CHECK(r.terms.saturation == t.saturation);
-    CHECK(within(r.final_position_error_m, one.metrics.final_position_error_m, 1e-9));
+    CHECK(close(r.final_position_error_m, one.metrics.final_position_error_m));
   }
 }

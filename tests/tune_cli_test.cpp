@@ -265,9 +265,10 @@ TEST_CASE("quadtune-tune on SIGINT writes the best so far and exits 130", "[cli]
 
 TEST_CASE("A phase-margin constraint active at the optimum ends met", "[cli][tune][margins]") {
   // Table 3.3's x loop has PM −1.1° (the growing oscillation). Where an unconstrained tuning
-  // leaves it depends on the optimizer's path (COBYLA, 400 evaluations: 42.0° in one build,
-  // below 30° in another), so the bound sits well above both: PM >= 50° binds, and the tuning
-  // ends on it (50.006° here).
+  // leaves it depends on the optimizer's path (COBYLA, 400 evaluations: 21.5° in this build,
+  // 42.0° in one whose sines differed in the last bits, where PM >= 35° no longer bound), so the
+  // bound sits above both: PM >= 50° binds, and the tuning ends on it (50.000° here, 50.006°
+  // there).
   const fs::path dir = scratch_dir("tune-pm");
   const CommandResult r = run_command(kTune,
                                       "--scenario aerodrome --limits none --optimizer "

@@ -2,17 +2,15 @@
 // instruction stream. The plant, the controllers and the accumulator take it as they take double
 // or a Jet; arithmetic is lane by lane in SIMD registers, a comparison gives a LaneMask, and
 // branches become selects (select, cut_above, ...). Arithmetic, division and sqrt are the IEEE
-// operations of a scalar run, and sin, cos and asin are the element functions a scalar run
-// uses (vector_math.hpp), so a lane computes the values of the scalar run of its plant (bit for
-// bit unless the compiler contracts a lane's and a scalar's a*b+c differently, as it may with
-// FMA in the native build).
+// operations of a scalar run; sin, cos and asin come from glibc's libmvec (within 4 ulp of
+// libm), so a lane equals the scalar run of its plant to about 1e-14, not bit for bit.
 //
 //   Lanes<4> x(1.0);             // broadcast
 //   Lanes<4> y = x * 2.0 + 1.0;  // lane by lane
 //   LaneMask<4> big = y > 2.5;
 //   y = select(big, y, Lanes<4>(0.0));
 //
-// kLaneWidth (vector_math.hpp) is the build's SIMD width: 2 (SSE2, portable), 4 (AVX), 8 (AVX-512).
+// kLaneWidth is the SIMD width of the build's target: 2 (SSE2, portable), 4 (AVX), 8 (AVX-512).
 #pragma once
 
 #include <Eigen/Core>
@@ -26,6 +24,35 @@
 #include "quadtune/scalar.hpp"
 
 namespace quadtune {
+
+#if defined(__AVX512F__)
+inline constexpr int kLaneWidth = 8;
+#elif defined(__AVX__)
+inline constexpr int kLaneWidth = 4;
+#else
+inline constexpr int kLaneWidth = 2;
+#endif
+
+namespace lanes_detail {
+// GCC vector types of K doubles and K 64-bit masks (the size must be a constant per type).
+template <int K>
+struct Vectors;
+template <>
+struct Vectors<2> {
+  typedef double D __attribute__((vector_size(16)));
+  typedef std::int64_t M __attribute__((vector_size(16)));
+};
+template <>
+struct Vectors<4> {
+  typedef double D __attribute__((vector_size(32)));
+  typedef std::int64_t M __attribute__((vector_size(32)));
+};
+template <>
+struct Vectors<8> {
+  typedef double D __attribute__((vector_size(64)));
+  typedef std::int64_t M __attribute__((vector_size(64)));
+};
+}  // namespace lanes_detail
 
 // Per-lane truth values: all bits set (true) or clear (false) in each 64-bit lane.
 template <int K>
@@ -172,24 +199,65 @@ Lanes<K> sqrt(const Lanes<K>& x) {
   return r;
 }
 
-// Transcendentals: sin, cos and asin are one call of the build's vector function
-// (vector_math.hpp), the element function a scalar flight uses too; acos (rare: the tilt record)
-// is libm's, lane by lane, as in a scalar flight.
-template <int K>
-Lanes<K> acos(const Lanes<K>& x) {
-  Lanes<K> r;
-  for (int i = 0; i < K; ++i) r.v[i] = std::acos(x.v[i]);
-  return r;
+// Transcendentals. With glibc's libmvec (QUADTUNE_LIBMVEC, set by CMake when it is found) sin,
+// cos and asin take one vector call of the x86-64 vector function ABI; its results are within
+// 4 ulp of libm's (glibc manual), so a lane may differ from the scalar run in the last bits.
+// Without it, and for acos (rare: the tilt record), the scalar libm lane by lane.
+#define QUADTUNE_LANEWISE(fn)                             \
+  template <int K>                                        \
+  Lanes<K> fn##_lanewise(const Lanes<K>& x) {             \
+    Lanes<K> r;                                           \
+    for (int i = 0; i < K; ++i) r.v[i] = std::fn(x.v[i]); \
+    return r;                                             \
+  }
+QUADTUNE_LANEWISE(sin)
+QUADTUNE_LANEWISE(cos)
+QUADTUNE_LANEWISE(asin)
+QUADTUNE_LANEWISE(acos)
+#undef QUADTUNE_LANEWISE
+
+#if defined(QUADTUNE_LIBMVEC) && defined(__x86_64__)
+// libmvec's entry points for the build's vector width: b = SSE2 (2 lanes), c = AVX and d = AVX2
+// (4), e = AVX-512 (8).
+#if defined(__AVX512F__)
+#define QUADTUNE_MVEC(fn) _ZGVeN8v_##fn
+#elif defined(__AVX2__)
+#define QUADTUNE_MVEC(fn) _ZGVdN4v_##fn
+#elif defined(__AVX__)
+#define QUADTUNE_MVEC(fn) _ZGVcN4v_##fn
+#else
+#define QUADTUNE_MVEC(fn) _ZGVbN2v_##fn
+#endif
+extern "C" {
+EnsembleScalar::V QUADTUNE_MVEC(sin)(EnsembleScalar::V);
+EnsembleScalar::V QUADTUNE_MVEC(cos)(EnsembleScalar::V);
+EnsembleScalar::V QUADTUNE_MVEC(asin)(EnsembleScalar::V);
 }
 inline EnsembleScalar sin(const EnsembleScalar& x) {
-  return EnsembleScalar(vector_math::sin(x.v));
+  return EnsembleScalar(QUADTUNE_MVEC(sin)(x.v));
 }
 inline EnsembleScalar cos(const EnsembleScalar& x) {
-  return EnsembleScalar(vector_math::cos(x.v));
+  return EnsembleScalar(QUADTUNE_MVEC(cos)(x.v));
 }
 inline EnsembleScalar asin(const EnsembleScalar& x) {
-  return EnsembleScalar(vector_math::asin(x.v));
+  return EnsembleScalar(QUADTUNE_MVEC(asin)(x.v));
 }
+#undef QUADTUNE_MVEC
+#else
+inline EnsembleScalar sin(const EnsembleScalar& x) {
+  return sin_lanewise(x);
+}
+inline EnsembleScalar cos(const EnsembleScalar& x) {
+  return cos_lanewise(x);
+}
+inline EnsembleScalar asin(const EnsembleScalar& x) {
+  return asin_lanewise(x);
+}
+#endif
+inline EnsembleScalar acos(const EnsembleScalar& x) {
+  return acos_lanewise(x);
+}
+
 inline void sin_cos(const EnsembleScalar& x, EnsembleScalar& s, EnsembleScalar& c) {
   s = sin(x);
   c = cos(x);

@@ -6,13 +6,9 @@
 #pragma once
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstddef>
 #include <type_traits>
 #include <utility>
-
-#include "quadtune/vector_math.hpp"
 
 namespace ceres {
 template <typename T, int N>
@@ -118,8 +114,8 @@ inline double clamp_value(double x, double lo, double hi) {
   return std::min(std::max(x, lo), hi);
 }
 
-// sin x and cos x together: for a Jet this evaluates the real part's sine and cosine once
-// (ceres::sin and ceres::cos each take both).
+// sin x and cos x together: for a double the compiler fuses them into one sincos; for a Jet
+// this evaluates the real part's sine and cosine once (ceres::sin and ceres::cos each take both).
 inline void sin_cos(double x, double& s, double& c) {
   s = std::sin(x);
   c = std::cos(x);
@@ -133,79 +129,6 @@ void sin_cos(const ceres::Jet<T, N>& x, ceres::Jet<T, N>& s, ceres::Jet<T, N>& c
   s.v = ca * x.v;
   c.a = ca;
   c.v = -sa * x.v;
-}
-
-// The trigonometry of a flight's state (the Euler angles in the plant and the laws, the tilt).
-// For a double, and for a Jet's real part, the values come from the build's vector functions
-// (vector_math.hpp), kLaneWidth angles per call: the element function an ensemble's lanes use,
-// so a lane, the scalar flight and the Jet flight of one plant compute the same values.
-//
-// sin and cos of N angles: *s[i], *c[i] = sin, cos of *x[i] (written in place, so an ensemble's
-// lanes go straight to their destinations, each angle filling one vector call).
-template <typename T, std::size_t N>
-void sin_cos_angles(const std::array<const T*, N>& x, const std::array<T*, N>& s,
-                    const std::array<T*, N>& c) {
-  for (std::size_t i = 0; i < N; ++i) sin_cos(*x[i], *s[i], *c[i]);
-}
-template <std::size_t N>
-void sin_cos_angles(const std::array<const double*, N>& x, const std::array<double*, N>& s,
-                    const std::array<double*, N>& c) {
-  double a[N], sa[N], ca[N];
-  for (std::size_t i = 0; i < N; ++i) a[i] = *x[i];
-  sin_cos_packed(a, sa, ca);
-  for (std::size_t i = 0; i < N; ++i) *s[i] = sa[i], *c[i] = ca[i];
-}
-template <typename T, int J, std::size_t N>
-void sin_cos_angles(const std::array<const ceres::Jet<T, J>*, N>& x,
-                    const std::array<ceres::Jet<T, J>*, N>& s,
-                    const std::array<ceres::Jet<T, J>*, N>& c) {
-  double a[N], sa[N], ca[N];
-  for (std::size_t i = 0; i < N; ++i) a[i] = x[i]->a;
-  sin_cos_packed(a, sa, ca);
-  for (std::size_t i = 0; i < N; ++i) {
-    s[i]->a = sa[i];
-    s[i]->v = ca[i] * x[i]->v;
-    c[i]->a = ca[i];
-    c[i]->v = -sa[i] * x[i]->v;
-  }
-}
-
-// cos a · cos b (the cosine of the tilt of the thrust axis).
-template <typename T>
-T cos_product(const T& a, const T& b) {
-  using std::cos;
-  return cos(a) * cos(b);
-}
-inline double cos_product(double a, double b) {
-  return cos_product_packed(a, b);
-}
-template <typename T, int J>
-ceres::Jet<T, J> cos_product(const ceres::Jet<T, J>& a, const ceres::Jet<T, J>& b) {
-  const double x[2] = {a.a, b.a};
-  double s[2], c[2];
-  sin_cos_packed(x, s, c);
-  ceres::Jet<T, J> r;
-  r.a = c[0] * c[1];
-  r.v = (-s[0] * c[1]) * a.v + (-c[0] * s[1]) * b.v;
-  return r;
-}
-
-// asin x (the attitude command from the thrust direction).
-template <typename T>
-T asin_value(const T& x) {
-  using std::asin;
-  return asin(x);
-}
-inline double asin_value(double x) {
-  return asin_packed(x);
-}
-template <typename T, int J>
-ceres::Jet<T, J> asin_value(const ceres::Jet<T, J>& x) {
-  using std::sqrt;
-  ceres::Jet<T, J> r;
-  r.a = asin_packed(x.a);
-  r.v = (T(1.0) / sqrt(T(1.0) - x.a * x.a)) * x.v;  // d asin x = dx / sqrt(1 − x²)
-  return r;
 }
 
 inline double sign_of(double x) {

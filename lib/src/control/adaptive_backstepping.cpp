@@ -151,10 +151,11 @@ QuadInput<T> AdaptiveBacksteppingT<T>::control_law_flattened(double t, const Qua
 
 template <typename T>
 QuadInput<T> AdaptiveBacksteppingT<T>::control_law(double t, const QuadState<T>& s, double dt) {
+  using std::cos;
   const SmoothReference& r = shaper_.update(t, dt);
   const SynthesisStateT<T> X = synthesis_state(s);
   const T omega_bar = rotor_speed_sum(s);
-  const T c = cos_product(X[0], X[2]);
+  const T c = cos(X[0]) * cos(X[2]);
   const T tilt = select(c < T(0.1), T(0.1), c);  // floor: no blow-up
   if (have_last_) {
     // δ over the last period: delivered (measured rotor speeds) minus asked.

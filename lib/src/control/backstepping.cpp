@@ -111,10 +111,11 @@ VirtualInputs<T> BacksteppingT<T>::attitude_law(const SynthesisStateT<T>& X, con
 
 template <typename T>
 T BacksteppingT<T>::altitude_thrust(const SynthesisStateT<T>& X, const SignalSampleT<T>& z) const {
+  using std::cos;
   // Altitude (3.30c with m, as in 4.31c): z̈ = a11 ż − g + cφcθ U1 / m.
   const BackstepResult<T> h =
       backstep(X[10] - z.value, X[11] - z.rate, z.accel, k_.ka[5], k_.kb[5]);
-  const T c = cos_product(X[0], X[2]);
+  const T c = cos(X[0]) * cos(X[2]);
   const T tilt = select(c < T(0.1), T(0.1), c);  // floor: no blow-up
   return model_.mass / tilt * (h.acceleration - model_.a11 * X[11] + kGravity);
 }

@@ -23,6 +23,7 @@ using TiltCommand = TiltCommandT<double>;
 // sin_max_tilt is sin of the tilt limit (precomputed by the caller: this runs every tick).
 template <typename T>
 TiltCommandT<T> attitude_from_thrust_direction(T ux, T uy, double psi_d, double sin_max_tilt) {
+  using std::asin;
   using std::sqrt;
   TiltCommandT<T> c;
   const T n2 = ux * ux + uy * uy;
@@ -34,9 +35,9 @@ TiltCommandT<T> attitude_from_thrust_direction(T ux, T uy, double psi_d, double 
   }
   const double s = std::sin(psi_d), co = std::cos(psi_d);
   const T sin_phi = clamp_value(T(ux * s - uy * co), -1.0, 1.0);
-  c.phi_rad = asin_value(sin_phi);
+  c.phi_rad = asin(sin_phi);
   const T cos_phi = sqrt(T(1.0) - sin_phi * sin_phi);  // cos(asin(a)), φd in [−90°, 90°]
-  c.theta_rad = asin_value(clamp_value(T((ux * co + uy * s) / cos_phi), -1.0, 1.0));
+  c.theta_rad = asin(clamp_value(T((ux * co + uy * s) / cos_phi), -1.0, 1.0));
   return c;
 }
 

@@ -82,6 +82,7 @@ class MissionAccumulatorT {
   void add(double t, const QuadState<T>& x, const QuadInput<T>& u, M allocation_limited,
            double dt) {
     using std::acos;
+    using std::cos;
     using std::max;
     using std::sqrt;
     const T e3[3] = {x[idx::x] - ref_.x.value(t), x[idx::y] - ref_.y.value(t),
@@ -118,7 +119,7 @@ class MissionAccumulatorT {
     const R bound = abs_value(primal(x[idx::phi])) + abs_value(primal(x[idx::theta]));
     const M record = active_ && bound > max_tilt_bound_;
     if (any_lane(record)) {
-      const T cos_tilt = cos_product(x[idx::phi], x[idx::theta]);
+      const T cos_tilt = cos(x[idx::phi]) * cos(x[idx::theta]);
       const R c = primal(cos_tilt);
       const M lower = record && c < min_cos_;
       if (any_lane(lower)) {

@@ -2,10 +2,8 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
 #include <cmath>
 #include <numbers>
-#include <type_traits>
 
 #include "quadtune/scalar.hpp"
 
@@ -16,29 +14,14 @@ template <typename T>
 struct EulerTrig {
   T sphi, cphi, sth, cth, spsi, cpsi;
   // Roll and pitch only (ψ terms as for ψ = 0), for code that needs no yaw rotation.
-  // A double or a Jet packs its angles into one vector call (sin_cos_angles); an ensemble's
-  // angle already fills a vector with its lanes.
-  static constexpr bool kPacked = std::is_same_v<PrimalOf<T>, double>;
   EulerTrig(const T& phi, const T& theta) {
-    if constexpr (kPacked) {
-      sin_cos_angles(std::array<const T*, 2>{&phi, &theta}, std::array<T*, 2>{&sphi, &sth},
-                     std::array<T*, 2>{&cphi, &cth});
-    } else {
-      sin_cos(phi, sphi, cphi);
-      sin_cos(theta, sth, cth);
-    }
+    sin_cos(phi, sphi, cphi);
+    sin_cos(theta, sth, cth);
     spsi = T(0.0);
     cpsi = T(1.0);
   }
-  EulerTrig(const T& phi, const T& theta, const T& psi) {
-    if constexpr (kPacked) {
-      sin_cos_angles(std::array<const T*, 3>{&phi, &theta, &psi},
-                     std::array<T*, 3>{&sphi, &sth, &spsi}, std::array<T*, 3>{&cphi, &cth, &cpsi});
-    } else {
-      sin_cos(phi, sphi, cphi);
-      sin_cos(theta, sth, cth);
-      sin_cos(psi, spsi, cpsi);
-    }
+  EulerTrig(const T& phi, const T& theta, const T& psi) : EulerTrig(phi, theta) {
+    sin_cos(psi, spsi, cpsi);
   }
   // Third column of R = Rz(ψ) Ry(θ) Rx(φ): the thrust direction (2.24 / 2.39).
   Eigen::Matrix<T, 3, 1> thrust_direction() const {

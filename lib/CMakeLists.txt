@@ -4,6 +4,12 @@ add_library(quadtune STATIC ${QUADTUNE_SOURCES})
 add_library(quadtune::quadtune ALIAS quadtune)
 target_include_directories(quadtune PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                            $<INSTALL_INTERFACE:include>)
+# A native build's instruction set is part of the headers' ABI (Eigen's alignment of fixed-size
+# types, the ensemble's lane width kLaneWidth): a program built against an installed native
+# libquadtune compiles with the same -march=native (a consumer without it crashed).
+if(QUADTUNE_NATIVE)
+  target_compile_options(quadtune INTERFACE -march=native)
+endif()
 target_link_libraries(quadtune PUBLIC Eigen3::Eigen Ceres::ceres NLopt::nlopt PkgConfig::IPOPT nlohmann_json::nlohmann_json
                                       OpenMP::OpenMP_CXX)
 # glibc's libmvec (part of libc6-dev): vector sin, cos and asin for the ensemble lanes

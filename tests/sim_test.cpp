@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/control/registry.hpp"
 #include "quadtune/model/trim.hpp"
 #include "quadtune/sim/mission.hpp"
 
@@ -108,4 +109,37 @@ TEST_CASE("The plant clamps the motor voltage to [0, Vmax]", "[model]") {
       plant.derivative(0.0, x, QuadInput<double>(QuadInput<double>::Constant(12.0)));
   CHECK(a[idx::w1] == b[idx::w1]);
   CHECK(b[idx::w1] == Approx(280.19 * 12.0 - 189.63 - 6.0612 * 200.0 - 0.0122 * 40000.0));
+}
+
+TEST_CASE("Every quadrotor law commands the same when handed the plant's attitude trigonometry",
+          "[sim]") {
+  // The flight kernel (closed_loop.hpp) computes sin and cos of φ, θ, ψ once a step and hands
+  // them to the law's update and to RK4's first stage. The plant's set carries ψ terms the
+  // laws' own (φ and θ only) leaves at ψ = 0, so this also checks that no law reads them.
+  // Exact equality: the same sines and cosines, the same operations.
+  const Scenario s = *builtin_scenario("aerodrome");
+  const VehicleParams v = thesis_vehicle();
+  QuadState<double> x = QuadState<double>::Zero();
+  x[idx::phi] = 0.21, x[idx::theta] = -0.14, x[idx::psi] = 0.7;
+  x[idx::p] = 0.3, x[idx::q] = -0.2, x[idx::r] = 0.1, x[idx::vx] = 1.5, x[idx::vz] = -0.4;
+  for (int i = 0; i < 4; ++i) x[idx::w1 + i] = 400.0 + 10.0 * i;
+  for (ControllerKind kind :
+       {ControllerKind::kPid, ControllerKind::kBackstepping, ControllerKind::kAdaptive}) {
+    ControllerConfig c;
+    c.kind = kind;
+    const NamedGains g = law_of(kind, ScenarioKind::kQuadrotor).default_gains();
+    with_quadrotor_law(c, v, s.reference, g, [&](auto& own) {
+      with_quadrotor_law(c, v, s.reference, g, [&](auto& shared) {
+        own.reset(0.0, x);
+        shared.reset(0.0, x);
+        for (int k = 0; k < 3; ++k) {
+          const double t = 1e-3 * k;
+          const QuadInput<double> a = own.update(t, x, 1e-3);
+          const QuadInput<double> b = shared.update(t, x, 1e-3, QuadrotorPlant::attitude_trig(x));
+          INFO(controller_name(kind) << " tick " << k);
+          for (int i = 0; i < 4; ++i) CHECK(a[i] == b[i]);
+        }
+      });
+    });
+  }
 }

@@ -145,17 +145,17 @@ void AdaptiveBacksteppingT<T>::apply(Channel& ch, const Channel& step, int off,
 
 template <typename T>
 QuadInput<T> AdaptiveBacksteppingT<T>::control_law_flattened(double t, const QuadState<T>& s,
-                                                             double dt) {
-  return control_law(t, s, dt);
+                                                             double dt, const EulerTrig<T>& trig) {
+  return control_law(t, s, dt, trig);
 }
 
 template <typename T>
-QuadInput<T> AdaptiveBacksteppingT<T>::control_law(double t, const QuadState<T>& s, double dt) {
-  using std::cos;
+QuadInput<T> AdaptiveBacksteppingT<T>::control_law(double t, const QuadState<T>& s, double dt,
+                                                   const EulerTrig<T>& trig) {
   const SmoothReference& r = shaper_.update(t, dt);
-  const SynthesisStateT<T> X = synthesis_state(s);
+  const SynthesisStateT<T> X = synthesis_state(s, trig);
   const T omega_bar = rotor_speed_sum(s);
-  const T c = cos(X[0]) * cos(X[2]);
+  const T c = trig.cphi * trig.cth;
   const T tilt = select(c < T(0.1), T(0.1), c);  // floor: no blow-up
   if (have_last_) {
     // δ over the last period: delivered (measured rotor speeds) minus asked.

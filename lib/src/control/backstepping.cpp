@@ -44,9 +44,8 @@ NamedGains BacksteppingT<T>::default_gains() {
 }
 
 template <typename T>
-SynthesisStateT<T> synthesis_state(const QuadState<T>& s) {
-  const Eigen::Matrix<T, 3, 1> eta_dot =
-      EulerTrig<T>(s[idx::phi], s[idx::theta]).euler_rates(s[idx::p], s[idx::q], s[idx::r]);
+SynthesisStateT<T> synthesis_state(const QuadState<T>& s, const EulerTrig<T>& trig) {
+  const Eigen::Matrix<T, 3, 1> eta_dot = trig.euler_rates(s[idx::p], s[idx::q], s[idx::r]);
   return {s[idx::phi], eta_dot[0], s[idx::theta], eta_dot[1], s[idx::psi], eta_dot[2],
           s[idx::x],   s[idx::vx], s[idx::y],     s[idx::vy], s[idx::z],   s[idx::vz]};
 }
@@ -78,8 +77,9 @@ template <typename T>
 VirtualInputs<T> BacksteppingT<T>::attitude_altitude_law(
     const SynthesisStateT<T>& X, const T& omega_bar, const SignalSampleT<T>& phi,
     const SignalSampleT<T>& theta, const SignalSampleT<T>& psi, const SignalSampleT<T>& z) const {
+  using std::cos;
   VirtualInputs<T> u = attitude_law(X, omega_bar, phi, theta, psi);
-  u.U1 = altitude_thrust(X, z);
+  u.U1 = altitude_thrust(X, z, cos(X[0]) * cos(X[2]));
   return u;
 }
 
@@ -110,13 +110,12 @@ VirtualInputs<T> BacksteppingT<T>::attitude_law(const SynthesisStateT<T>& X, con
 }
 
 template <typename T>
-T BacksteppingT<T>::altitude_thrust(const SynthesisStateT<T>& X, const SignalSampleT<T>& z) const {
-  using std::cos;
+T BacksteppingT<T>::altitude_thrust(const SynthesisStateT<T>& X, const SignalSampleT<T>& z,
+                                    const T& cos_tilt) const {
   // Altitude (3.30c with m, as in 4.31c): z̈ = a11 ż − g + cφcθ U1 / m.
   const BackstepResult<T> h =
       backstep(X[10] - z.value, X[11] - z.rate, z.accel, k_.ka[5], k_.kb[5]);
-  const T c = cos(X[0]) * cos(X[2]);
-  const T tilt = select(c < T(0.1), T(0.1), c);  // floor: no blow-up
+  const T tilt = select(cos_tilt < T(0.1), T(0.1), cos_tilt);  // floor: no blow-up
   return model_.mass / tilt * (h.acceleration - model_.a11 * X[11] + kGravity);
 }
 
@@ -158,17 +157,19 @@ T BacksteppingT<T>::lyapunov_rate(const SynthesisStateT<T>& X, const SignalSampl
 }
 
 template <typename T>
-QuadInput<T> BacksteppingT<T>::control_law_flattened(double t, const QuadState<T>& s, double dt) {
-  return control_law(t, s, dt);
+QuadInput<T> BacksteppingT<T>::control_law_flattened(double t, const QuadState<T>& s, double dt,
+                                                     const EulerTrig<T>& trig) {
+  return control_law(t, s, dt, trig);
 }
 
 template <typename T>
-QuadInput<T> BacksteppingT<T>::control_law(double t, const QuadState<T>& s, double dt) {
+QuadInput<T> BacksteppingT<T>::control_law(double t, const QuadState<T>& s, double dt,
+                                           const EulerTrig<T>& trig) {
   const SmoothReference& r = shaper_.update(t, dt);
-  const SynthesisStateT<T> X = synthesis_state(s);
+  const SynthesisStateT<T> X = synthesis_state(s, trig);
   const T omega_bar = rotor_speed_sum(s);
   // Thrust first: it sets ux = m ẍcmd / U1 and does not depend on the attitude set-points.
-  const T thrust = altitude_thrust(X, sample_as<T>(r.z));
+  const T thrust = altitude_thrust(X, sample_as<T>(r.z), trig.cphi * trig.cth);
   const AttitudeSetpointT<T> sp = position_.update(X, r, ref_.attitude_mode, model_, T(model_.mass),
                                                    thrust, dt, [this](T& ux, T& uy) {
                                                      ux = this->pass(LoopPoint::kUx, ux);
@@ -202,10 +203,14 @@ std::vector<T> BacksteppingT<T>::loop_state_rate() const {
   return {f.begin(), f.end()};
 }
 
-template SynthesisStateT<double> synthesis_state(const QuadState<double>&);
-template SynthesisStateT<GainJet> synthesis_state(const QuadState<GainJet>&);
-template SynthesisStateT<ClosedLoopJet> synthesis_state(const QuadState<ClosedLoopJet>&);
-template SynthesisStateT<EnsembleScalar> synthesis_state(const QuadState<EnsembleScalar>&);
+template SynthesisStateT<double> synthesis_state(const QuadState<double>&,
+                                                 const EulerTrig<double>&);
+template SynthesisStateT<GainJet> synthesis_state(const QuadState<GainJet>&,
+                                                  const EulerTrig<GainJet>&);
+template SynthesisStateT<ClosedLoopJet> synthesis_state(const QuadState<ClosedLoopJet>&,
+                                                        const EulerTrig<ClosedLoopJet>&);
+template SynthesisStateT<EnsembleScalar> synthesis_state(const QuadState<EnsembleScalar>&,
+                                                         const EulerTrig<EnsembleScalar>&);
 template struct BacksteppingGainsT<double>;
 template class BacksteppingT<double>;
 template class BacksteppingT<GainJet>;

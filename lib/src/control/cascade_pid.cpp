@@ -97,12 +97,14 @@ std::array<T, 6> CascadePidT<T>::integrated_errors() const {
 }
 
 template <typename T>
-QuadInput<T> CascadePidT<T>::control_law_flattened(double t, const QuadState<T>& s, double dt) {
-  return control_law(t, s, dt);
+QuadInput<T> CascadePidT<T>::control_law_flattened(double t, const QuadState<T>& s, double dt,
+                                                   const EulerTrig<T>& trig) {
+  return control_law(t, s, dt, trig);
 }
 
 template <typename T>
-QuadInput<T> CascadePidT<T>::control_law(double t, const QuadState<T>& s, double dt) {
+QuadInput<T> CascadePidT<T>::control_law(double t, const QuadState<T>& s, double dt,
+                                         const EulerTrig<T>& trig) {
   const SignalSample psi_ref = ref_.psi.at(t);
   if (ref_.attitude_mode) {
     this->phi_d_ = T(ref_.phi.at(t).value);
@@ -121,7 +123,6 @@ QuadInput<T> CascadePidT<T>::control_law(double t, const QuadState<T>& s, double
   const SignalSample zr = ref_.z.at(t);  // (3.11c)
   const T u1_pid = z_.update(zr.value - s[idx::z], zr.rate - s[idx::vz], dt);
   const double weight = v_.mass * kGravity;
-  const EulerTrig<T> trig(s[idx::phi], s[idx::theta]);
   const T tilt_cos = trig.cphi * trig.cth;
   const T cos_tilt = select(primal(tilt_cos) < 0.1, T(0.1), tilt_cos);  // floor: no blow-up
   VirtualInputs<T>& u = this->u_;

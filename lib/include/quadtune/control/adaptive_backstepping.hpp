@@ -29,6 +29,7 @@
 
 #include "quadtune/control/backstepping.hpp"
 #include "quadtune/flatten.hpp"
+#include "quadtune/model/kinematics.hpp"
 #include "quadtune/model/quadrotor.hpp"
 
 namespace quadtune {
@@ -49,12 +50,16 @@ class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
 
   void reset(double t0, const QuadState<T>& x0);
   QuadInput<T> update(double t, const QuadState<T>& x, double dt) {
+    return update(t, x, dt, EulerTrig<T>(x[idx::phi], x[idx::theta]));
+  }
+  // The same, given the attitude's trigonometry at x (the plant's, closed_loop.hpp).
+  QuadInput<T> update(double t, const QuadState<T>& x, double dt, const EulerTrig<T>& trig) {
     // A Jet law runs flattened (no out-of-line Eigen kernels for its derivative parts); a
     // double law is left to the compiler, which inlines well on its own.
     if constexpr (std::is_same_v<T, double>)
-      return control_law(t, x, dt);
+      return control_law(t, x, dt, trig);
     else
-      return control_law_flattened(t, x, dt);
+      return control_law_flattened(t, x, dt, trig);
   }
 
   // The states of the loop for linearization: the φd, θd command filters, the compensators ξ
@@ -80,8 +85,9 @@ class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
   std::array<double, kEstimates> true_estimates(const QuadrotorPlant& plant, double t_end) const;
 
  private:
-  QuadInput<T> control_law(double t, const QuadState<T>& x, double dt);
-  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt);
+  QuadInput<T> control_law(double t, const QuadState<T>& x, double dt, const EulerTrig<T>& trig);
+  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt,
+                                                      const EulerTrig<T>& trig);
 
   // Parameter vector θ of one attitude channel: h and λ1..λ3 (yaw uses λ1, λ2).
   struct Channel {

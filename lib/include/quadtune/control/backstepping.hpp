@@ -27,6 +27,7 @@
 #include "quadtune/control/reference_shaper.hpp"
 #include "quadtune/control/synthesis_model.hpp"
 #include "quadtune/flatten.hpp"
+#include "quadtune/model/kinematics.hpp"
 
 namespace quadtune {
 
@@ -46,9 +47,10 @@ struct BacksteppingGainsT {
   static BacksteppingGainsT from(const std::array<T, 12>& g);
 };
 
-// The synthesis state (φ, φ̇, θ, θ̇, ψ, ψ̇, x, ẋ, y, ẏ, z, ż) of a plant state: Euler rates by (2.11).
+// The synthesis state (φ, φ̇, θ, θ̇, ψ, ψ̇, x, ẋ, y, ẏ, z, ż) of a plant state: Euler rates by (2.11)
+// from the attitude's trigonometry at s.
 template <typename T>
-SynthesisStateT<T> synthesis_state(const QuadState<T>& s);
+SynthesisStateT<T> synthesis_state(const QuadState<T>& s, const EulerTrig<T>& trig);
 
 // Ω̄ = ω1 − ω2 + ω3 − ω4 (2.35), the rotor-speed sum of the gyroscopic terms.
 template <typename T>
@@ -71,12 +73,16 @@ class BacksteppingT : public QuadrotorControllerBaseT<T> {
   // Plant input for state x at time t; dt is the controller period [s]. With dt = 0 the
   // filters hold and the output is that of their current state (continuous linearization).
   QuadInput<T> update(double t, const QuadState<T>& x, double dt) {
+    return update(t, x, dt, EulerTrig<T>(x[idx::phi], x[idx::theta]));
+  }
+  // The same, given the attitude's trigonometry at x (the plant's, closed_loop.hpp).
+  QuadInput<T> update(double t, const QuadState<T>& x, double dt, const EulerTrig<T>& trig) {
     // A Jet law runs flattened (no out-of-line Eigen kernels for its derivative parts); a
     // double law is left to the compiler, which inlines well on its own.
     if constexpr (std::is_same_v<T, double>)
-      return control_law(t, x, dt);
+      return control_law(t, x, dt, trig);
     else
-      return control_law_flattened(t, x, dt);
+      return control_law_flattened(t, x, dt, trig);
   }
 
   // The states of the loop for linearization: the command filters of φd and θd (the reference
@@ -97,7 +103,9 @@ class BacksteppingT : public QuadrotorControllerBaseT<T> {
                                          const SignalSampleT<T>& psi,
                                          const SignalSampleT<T>& z) const;
   // Collective thrust U1 [N] of the altitude law for the shaped altitude reference.
-  T altitude_thrust(const SynthesisStateT<T>& X, const SignalSampleT<T>& z) const;
+  // cos_tilt = cφ cθ at X.
+  T altitude_thrust(const SynthesisStateT<T>& X, const SignalSampleT<T>& z,
+                    const T& cos_tilt) const;
   // Lyapunov function V = Σ ½e² + ½z² of the roll, pitch, yaw and z channels for these refs.
   T lyapunov(const SynthesisStateT<T>& X, const SignalSampleT<T>& phi,
              const SignalSampleT<T>& theta, const SignalSampleT<T>& psi,
@@ -109,8 +117,9 @@ class BacksteppingT : public QuadrotorControllerBaseT<T> {
   const SynthesisModel& model() const { return model_; }
 
  private:
-  QuadInput<T> control_law(double t, const QuadState<T>& x, double dt);
-  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt);
+  QuadInput<T> control_law(double t, const QuadState<T>& x, double dt, const EulerTrig<T>& trig);
+  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt,
+                                                      const EulerTrig<T>& trig);
 
   // Roll, pitch and yaw laws (U2, U3, U4; U1 left 0).
   VirtualInputs<T> attitude_law(const SynthesisStateT<T>& X, const T& omega_bar,

@@ -20,6 +20,7 @@
 #include "quadtune/control/pid_axis.hpp"
 #include "quadtune/control/quadrotor_controller.hpp"
 #include "quadtune/flatten.hpp"
+#include "quadtune/model/kinematics.hpp"
 #include "quadtune/reference/scenario.hpp"
 
 namespace quadtune {
@@ -55,12 +56,16 @@ class CascadePidT : public QuadrotorControllerBaseT<T> {
   void reset(double t0, const QuadState<T>& x0);
   // Plant input (voltages) for state x at time t; dt is the controller period [s].
   QuadInput<T> update(double t, const QuadState<T>& x, double dt) {
+    return update(t, x, dt, EulerTrig<T>(x[idx::phi], x[idx::theta]));
+  }
+  // The same, given the attitude's trigonometry at x (the plant's, closed_loop.hpp).
+  QuadInput<T> update(double t, const QuadState<T>& x, double dt, const EulerTrig<T>& trig) {
     // A Jet law runs flattened (no out-of-line Eigen kernels for its derivative parts); a
     // double law is left to the compiler, which inlines well on its own.
     if constexpr (std::is_same_v<T, double>)
-      return control_law(t, x, dt);
+      return control_law(t, x, dt, trig);
     else
-      return control_law_flattened(t, x, dt);
+      return control_law_flattened(t, x, dt, trig);
   }
 
   // Linearization (linear/closed_loop_model.hpp): the six integrators x, y, U1 … U4 as states,
@@ -91,8 +96,9 @@ class CascadePidT : public QuadrotorControllerBaseT<T> {
   }
 
  private:
-  QuadInput<T> control_law(double t, const QuadState<T>& x, double dt);
-  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt);
+  QuadInput<T> control_law(double t, const QuadState<T>& x, double dt, const EulerTrig<T>& trig);
+  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt,
+                                                      const EulerTrig<T>& trig);
 
   VehicleParams v_;
   const QuadReference& ref_;

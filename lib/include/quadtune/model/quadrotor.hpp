@@ -21,12 +21,10 @@ namespace quadtune {
 // State derivative of the rigid body plus rotors for rotor speeds `omega` [rad/s] and mass [kg].
 // The rotor-speed rows are left zero: the caller fills them (rotor model or ideal rotors).
 // P is the parameters' scalar: double (for a double or Jet state), or an ensemble's lanes.
+// `trig` is the attitude's trigonometry at s (QuadrotorPlantT::attitude_trig).
 template <typename T, typename P>
 QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const P& mass, const QuadState<T>& s,
-                                   const RotorVector<T>& omega) {
-  // The trigonometry first: few values are live across its calls (a vector call of an
-  // ensemble, or sincos, clobbers every SIMD register).
-  const EulerTrig<T> trig(s[idx::phi], s[idx::theta], s[idx::psi]);
+                                   const RotorVector<T>& omega, const EulerTrig<T>& trig) {
   const T p = s[idx::p], q = s[idx::q], r = s[idx::r];
   // Parameters stay double: a Jet times a double costs half a Jet times a Jet, and a double
   // run computes exactly the same expressions.
@@ -90,14 +88,29 @@ struct QuadrotorPlantT {
     return p;
   }
 
+  // The sines and cosines of roll, pitch and yaw at s: what every derivative evaluation at s
+  // computes first, and what a controller tick at s needs too (closed_loop.hpp shares them).
+  template <typename T>
+  static EulerTrig<T> attitude_trig(const QuadState<T>& s) {
+    return EulerTrig<T>(s[idx::phi], s[idx::theta], s[idx::psi]);
+  }
+
   // dx/dt at time t [s] for input u (voltages [V], or rotor speeds [rad/s] with ideal rotors).
   template <typename T>
   QuadState<T> derivative(double t, const QuadState<T>& s, const QuadInput<T>& u) const {
-    if (ideal_rotors) return rigid_body_derivative<T>(params, P(mass.at(t)), s, u);
+    // The trigonometry first: few values are live across its calls (a vector call of an
+    // ensemble, or sincos, clobbers every SIMD register).
+    return derivative(t, s, u, attitude_trig(s));
+  }
+  // The same, given the attitude's trigonometry at s (attitude_trig).
+  template <typename T>
+  QuadState<T> derivative(double t, const QuadState<T>& s, const QuadInput<T>& u,
+                          const EulerTrig<T>& trig) const {
+    if (ideal_rotors) return rigid_body_derivative<T>(params, P(mass.at(t)), s, u, trig);
     RotorVector<T> omega;
     for (int i = 0; i < 4; ++i)
       omega[i] = select(s[idx::w1 + i] < T(0.0), T(0.0), T(s[idx::w1 + i]));
-    QuadState<T> ds = rigid_body_derivative<T>(params, P(mass.at(t)), s, omega);
+    QuadState<T> ds = rigid_body_derivative<T>(params, P(mass.at(t)), s, omega, trig);
     // The motor driver cannot apply more than [0, Vmax] whatever it is asked (SPEC §2).
     for (int i = 0; i < 4; ++i)
       ds[idx::w1 + i] = rotor_acceleration(

@@ -6,6 +6,11 @@
 // Plant:      State, Input; State derivative(double t, const State&, const Input&) const;
 //             void apply_input(State&, const Input&) const;
 // Controller: Input update(double t, const State&, double period_s);
+//
+// A plant with `attitude_trig(State)` (the quadrotor) shares what its derivative computes from
+// the state first — the attitude's sines and cosines — with RK4's first stage and with a
+// controller that takes it, update(t, state, period_s, trig): computed once a step, not two or
+// three times (the same values, so the same results).
 // Observer:   FailureKind operator()(double t, const State&, const Input&, double dt);
 //             called at every step start and once at the end with dt = 0.
 #pragma once
@@ -13,7 +18,9 @@
 #include <cassert>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 #include <type_traits>
+#include <utility>
 
 #include "quadtune/scalar.hpp"
 
@@ -23,6 +30,17 @@
 
 namespace quadtune {
 
+// controller.update(t, x, dt, shared...) if the controller takes what the plant shares, else
+// controller.update(t, x, dt).
+template <typename Controller, typename State, typename... Shared>
+auto controller_tick(Controller& controller, double t, const State& x, double dt,
+                     const std::tuple<Shared...>& shared) {
+  if constexpr (requires { controller.update(t, x, dt, std::declval<const Shared&>()...); })
+    return std::apply([&](const auto&... s) { return controller.update(t, x, dt, s...); }, shared);
+  else
+    return controller.update(t, x, dt);
+}
+
 template <typename Plant, typename Controller, typename State, typename Observer>
 RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, double duration_s,
                           const SimulationOptions& opt, Observer&& observe) {
@@ -30,6 +48,9 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
   // A scalar state (double, Jet) stops the run when it turns non-finite; an ensemble's observer
   // judges each lane itself (a diverged lane fails alone), and flies RK4 only.
   constexpr bool kScalarState = std::is_same_v<MaskOf<typename State::Scalar>, bool>;
+  constexpr bool kSharedTrig = requires {
+    plant.attitude_trig(x);
+  };
   assert(opt.dt_s > 0.0 && opt.controller_period_steps >= 1 && duration_s >= 0.0);
   RunStatus status;
   const long n = std::lround(duration_s / opt.dt_s);
@@ -43,8 +64,16 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
   int since_update = 0;  // steps since the last controller update (a counter: no division)
   for (long k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * opt.dt_s;
+    // What the plant's derivative at x and the controller share (apply_input changes rotor
+    // states only): the attitude's trigonometry, or nothing.
+    const auto shared = [&] {
+      if constexpr (kSharedTrig)
+        return std::tuple(plant.attitude_trig(x));
+      else
+        return std::tuple<>();
+    }();
     if (since_update == period) {
-      u = controller.update(t, x, control_dt);
+      u = controller_tick(controller, t, x, control_dt, shared);
       plant.apply_input(x, u);
       since_update = 0;
     }
@@ -55,7 +84,8 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
       return status;
     }
     if (opt.integrator == Integrator::kRk4) {
-      x = rk4_step(plant, t, x, u, opt.dt_s);
+      x = std::apply([&](const auto&... s) { return rk4_step(plant, t, x, u, opt.dt_s, s...); },
+                     shared);
     } else if constexpr (kScalarState) {
       dormand_prince(plant, t, t + opt.dt_s, x, u, oracle);
     } else {

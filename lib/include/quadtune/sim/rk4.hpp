@@ -6,10 +6,12 @@
 namespace quadtune {
 
 // One RK4 step of dx/dt = plant.derivative(t, x, u) from t to t + dt with u constant.
-template <typename Plant, typename State, typename Input>
+// `at_x`: what the caller already computed from x for the plant (the first stage's
+// plant.derivative(t, x, u, at_x...); closed_loop.hpp), none by default.
+template <typename Plant, typename State, typename Input, typename... AtX>
 QUADTUNE_FLATTEN State rk4_step(const Plant& plant, double t, const State& x, const Input& u,
-                                double dt) {
-  const State k1 = plant.derivative(t, x, u);
+                                double dt, const AtX&... at_x) {
+  const State k1 = plant.derivative(t, x, u, at_x...);
   const State k2 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k1), u);
   const State k3 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k2), u);
   const State k4 = plant.derivative(t + dt, State(x + dt * k3), u);

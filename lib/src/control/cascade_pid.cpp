@@ -111,12 +111,12 @@ QuadInput<T> CascadePidT<T>::control_law(double t, const QuadState<T>& s, double
     this->theta_d_ = T(ref_.theta.at(t).value);
   } else {
     const SignalSample xr = ref_.x.at(t), yr = ref_.y.at(t);  // (3.11a-b)
+    heading_.at(psi_ref.value);
     const T ux =
         this->pass(LoopPoint::kUx, x_.update(xr.value - s[idx::x], xr.rate - s[idx::vx], dt));
     const T uy =
         this->pass(LoopPoint::kUy, y_.update(yr.value - s[idx::y], yr.rate - s[idx::vy], dt));
-    const TiltCommandT<T> tilt =
-        attitude_from_thrust_direction(ux, uy, psi_ref.value, sin_max_tilt_);
+    const TiltCommandT<T> tilt = attitude_from_thrust_direction(ux, uy, heading_, sin_max_tilt_);
     this->phi_d_ = tilt.phi_rad;
     this->theta_d_ = tilt.theta_rad;
   }

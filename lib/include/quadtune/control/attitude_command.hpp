@@ -6,7 +6,10 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "quadtune/scalar.hpp"
 
@@ -20,9 +23,31 @@ struct TiltCommandT {
 };
 using TiltCommand = TiltCommandT<double>;
 
-// sin_max_tilt is sin of the tilt limit (precomputed by the caller: this runs every tick).
+// sin ψd and cos ψd of the desired heading, recomputed only when ψd changes: a piecewise or
+// pulse heading holds for seconds, and a tick then takes no sincos. Keyed on the bits of ψd
+// (−0 and +0 have sines of their own sign; a NaN heading recomputes, and gives NaN).
+class HeadingTrig {
+ public:
+  void at(double psi_d) {
+    const std::uint64_t bits = std::bit_cast<std::uint64_t>(psi_d);
+    if (bits == bits_) return;
+    bits_ = bits;
+    sin_ = std::sin(psi_d);
+    cos_ = std::cos(psi_d);
+  }
+  double sin() const { return sin_; }
+  double cos() const { return cos_; }
+
+ private:
+  std::uint64_t bits_ = std::bit_cast<std::uint64_t>(0.0);
+  double sin_ = 0.0, cos_ = 1.0;
+};
+
+// sin_max_tilt is sin of the tilt limit (precomputed by the caller: this runs every tick);
+// `heading` holds sin ψd and cos ψd.
 template <typename T>
-TiltCommandT<T> attitude_from_thrust_direction(T ux, T uy, double psi_d, double sin_max_tilt) {
+TiltCommandT<T> attitude_from_thrust_direction(T ux, T uy, const HeadingTrig& heading,
+                                               double sin_max_tilt) {
   using std::asin;
   using std::sqrt;
   TiltCommandT<T> c;
@@ -33,7 +58,7 @@ TiltCommandT<T> attitude_from_thrust_direction(T ux, T uy, double psi_d, double 
     ux *= scale;
     uy *= scale;
   }
-  const double s = std::sin(psi_d), co = std::cos(psi_d);
+  const double s = heading.sin(), co = heading.cos();
   const T sin_phi = clamp_value(T(ux * s - uy * co), -1.0, 1.0);
   c.phi_rad = asin(sin_phi);
   const T cos_phi = sqrt(T(1.0) - sin_phi * sin_phi);  // cos(asin(a)), φd in [−90°, 90°]

@@ -16,6 +16,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "quadtune/control/attitude_command.hpp"
 #include "quadtune/control/named_gains.hpp"
 #include "quadtune/control/pid_axis.hpp"
 #include "quadtune/control/quadrotor_controller.hpp"
@@ -105,6 +106,7 @@ class CascadePidT : public QuadrotorControllerBaseT<T> {
   CascadePidOptions opt_;
   PidAxisT<T> x_, y_, z_, roll_, pitch_, yaw_;
   double sin_max_tilt_ = 0.0;
+  HeadingTrig heading_;  // sin and cos of the desired heading ψd (3.5)
 };
 using CascadePid = CascadePidT<double>;
 

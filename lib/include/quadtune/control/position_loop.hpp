@@ -55,7 +55,8 @@ class PositionLoopT {
     T ux = mass * (bx.acceleration - model.a9 * X[7]) / thrust;
     T uy = mass * (by.acceleration - model.a10 * X[9]) / thrust;
     tap(ux, uy);
-    tilt_ = attitude_from_thrust_direction(ux, uy, r.psi.value, sin_max_tilt_);
+    heading_.at(r.psi.value);
+    tilt_ = attitude_from_thrust_direction(ux, uy, heading_, sin_max_tilt_);
     return {phi_.step(tilt_.phi_rad, dt), theta_.step(tilt_.theta_rad, dt)};
   }
 
@@ -82,6 +83,7 @@ class PositionLoopT {
   double sin_max_tilt_;
   ReferencePrefilterT<T> phi_, theta_;
   TiltCommandT<T> tilt_;  // the unfiltered set-points of the last update
+  HeadingTrig heading_;   // sin and cos of the shaped heading ψd
   bool driven_ = false;   // the last update was in position mode
 };
 using PositionLoop = PositionLoopT<double>;

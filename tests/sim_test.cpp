@@ -1,7 +1,11 @@
 // Integrator accuracy against the adaptive oracle, and the thesis PID on the thesis scenarios.
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
+#include "quadtune/control/attitude_command.hpp"
 #include "quadtune/control/cascade_pid.hpp"
 #include "quadtune/control/registry.hpp"
 #include "quadtune/model/trim.hpp"
@@ -141,5 +145,22 @@ TEST_CASE("Every quadrotor law commands the same when handed the plant's attitud
         }
       });
     });
+  }
+}
+
+TEST_CASE("The heading's cached sine and cosine are std::sin and std::cos of the latest heading",
+          "[sim]") {
+  // HeadingTrig (attitude_command.hpp) recomputes only when ψd's bits change. Oracle: std::sin
+  // and std::cos of each heading, bit for bit — through repeats, −0 after +0 (sin −0 is −0),
+  // and NaN (which never matches itself, so it recomputes and stays NaN).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double headings[] = {0.0, 0.0, 0.3927, 0.3927, -0.0, -0.0, 1.0, nan, nan, -2.5, 0.0};
+  HeadingTrig h;
+  auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  for (double psi : headings) {
+    h.at(psi);
+    INFO("psi " << psi << (std::signbit(psi) ? " (negative sign)" : ""));
+    CHECK(bits(h.sin()) == bits(std::sin(psi)));
+    CHECK(bits(h.cos()) == bits(std::cos(psi)));
   }
 }

@@ -59,6 +59,15 @@ QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const P& mass, co
   return ds;
 }
 
+// The same, taking the trigonometry first: few values are live across its calls (a vector call
+// of an ensemble, or sincos, clobbers every SIMD register).
+template <typename T, typename P>
+QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const P& mass, const QuadState<T>& s,
+                                   const RotorVector<T>& omega) {
+  return rigid_body_derivative(v, mass, s, omega,
+                               EulerTrig<T>(s[idx::phi], s[idx::theta], s[idx::psi]));
+}
+
 // The mass profile a plant of parameter scalar P carries: one, or one per lane (plant_lanes.hpp).
 template <typename P>
 struct MassProfileOf {
@@ -95,22 +104,17 @@ struct QuadrotorPlantT {
     return EulerTrig<T>(s[idx::phi], s[idx::theta], s[idx::psi]);
   }
 
-  // dx/dt at time t [s] for input u (voltages [V], or rotor speeds [rad/s] with ideal rotors).
-  template <typename T>
-  QuadState<T> derivative(double t, const QuadState<T>& s, const QuadInput<T>& u) const {
-    // The trigonometry first: few values are live across its calls (a vector call of an
-    // ensemble, or sincos, clobbers every SIMD register).
-    return derivative(t, s, u, attitude_trig(s));
-  }
-  // The same, given the attitude's trigonometry at s (attitude_trig).
-  template <typename T>
+  // dx/dt at time t [s] for input u (voltages [V], or rotor speeds [rad/s] with ideal rotors);
+  // `trig`: the attitude's trigonometry at s (attitude_trig) if the caller has it.
+  template <typename T, typename... Trig>
   QuadState<T> derivative(double t, const QuadState<T>& s, const QuadInput<T>& u,
-                          const EulerTrig<T>& trig) const {
-    if (ideal_rotors) return rigid_body_derivative<T>(params, P(mass.at(t)), s, u, trig);
+                          const Trig&... trig) const {
+    static_assert(sizeof...(Trig) <= 1);
+    if (ideal_rotors) return rigid_body_derivative<T>(params, P(mass.at(t)), s, u, trig...);
     RotorVector<T> omega;
     for (int i = 0; i < 4; ++i)
       omega[i] = select(s[idx::w1 + i] < T(0.0), T(0.0), T(s[idx::w1 + i]));
-    QuadState<T> ds = rigid_body_derivative<T>(params, P(mass.at(t)), s, omega, trig);
+    QuadState<T> ds = rigid_body_derivative<T>(params, P(mass.at(t)), s, omega, trig...);
     // The motor driver cannot apply more than [0, Vmax] whatever it is asked (SPEC §2).
     for (int i = 0; i < 4; ++i)
       ds[idx::w1 + i] = rotor_acceleration(

@@ -6,13 +6,13 @@
 // Plant:      State, Input; State derivative(double t, const State&, const Input&) const;
 //             void apply_input(State&, const Input&) const;
 // Controller: Input update(double t, const State&, double period_s);
+// Observer:   FailureKind operator()(double t, const State&, const Input&, double dt);
+//             called at every step start and once at the end with dt = 0.
 //
 // A plant with `attitude_trig(State)` (the quadrotor) shares what its derivative computes from
 // the state first — the attitude's sines and cosines — with RK4's first stage and with a
 // controller that takes it, update(t, state, period_s, trig): computed once a step, not two or
 // three times (the same values, so the same results).
-// Observer:   FailureKind operator()(double t, const State&, const Input&, double dt);
-//             called at every step start and once at the end with dt = 0.
 #pragma once
 
 #include <cassert>

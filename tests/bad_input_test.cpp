@@ -26,7 +26,8 @@ std::string deep_arrays(int levels) {
 
 TEST_CASE("Hostile inputs exit 2 with one message that names the place, and write nothing",
           "[cli][bad-input]") {
-  const fs::path dir = scratch_dir("bad-input-corpus");
+  const ScratchDir scratch("bad-input-corpus");
+  const fs::path& dir = scratch.path();
   // A config nested 100 000 deep once overflowed the stack while the error was printed.
   write_text(dir / "deep.json", "{\"vehicle\": " + deep_arrays(100000) + "}");
   write_text(dir / "deep-report.json", deep_arrays(70));
@@ -191,7 +192,8 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
 
 TEST_CASE("Colliding or impossible output paths are refused before anything is written",
           "[cli][bad-input]") {
-  const fs::path dir = scratch_dir("bad-output-paths");
+  const ScratchDir scratch("bad-output-paths");
+  const fs::path& dir = scratch.path();
   write_text(dir / "a-file", "keep me");
   fs::create_directories(dir / "a-dir");
   struct Case {
@@ -225,7 +227,8 @@ TEST_CASE("Colliding or impossible output paths are refused before anything is w
 // complete (the JSON parses, the CSV ends with a full line); no temporary remains.
 TEST_CASE("Signals at any moment leave complete outputs or none, and no temporary",
           "[cli][signals]") {
-  const fs::path dir = scratch_dir("signal-faults");
+  const ScratchDir scratch("signal-faults");
+  const fs::path& dir = scratch.path();
   const std::string sim = QUADTUNE_SIM_BINARY;
   int interrupted = 0;
   for (int k = 0; k < 12; ++k) {
@@ -267,7 +270,8 @@ TEST_CASE("Signals at any moment leave complete outputs or none, and no temporar
 // (exit 130) with no figure temporaries. Every output present is complete; no temporary remains.
 TEST_CASE("Signals during tune, bench and report leave complete outputs and no temporary",
           "[cli][signals]") {
-  const fs::path dir = scratch_dir("signal-faults-tools");
+  const ScratchDir scratch("signal-faults-tools");
+  const fs::path& dir = scratch.path();
   const std::string tune = QUADTUNE_TUNE_BINARY, bench = QUADTUNE_BENCH_BINARY,
                     report = QUADTUNE_REPORT_BINARY, fixtures = QUADTUNE_FIXTURES_DIR;
   struct Run {

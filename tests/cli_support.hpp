@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <system_error>
 
 namespace quadtune::testing {
 
@@ -19,14 +20,29 @@ struct CommandResult {
   std::string err;
 };
 
-// A fresh scratch directory per call site.
-inline std::filesystem::path scratch_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("quadtune-test-" + std::to_string(::getpid()) + "-" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+// A fresh scratch directory per call site, removed with everything in it when the test case
+// ends (set QUADTUNE_KEEP_TEST_FILES=1 to keep it for a look after a failure).
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() /
+              ("quadtune-test-" + std::to_string(::getpid()) + "-" + name)) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() {
+    if (std::getenv("QUADTUNE_KEEP_TEST_FILES") != nullptr) return;
+    std::error_code ignored;  // a destructor does not throw: a leftover is harmless
+    std::filesystem::remove_all(path_, ignored);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 inline std::string read_text(const std::filesystem::path& p) {
   std::ifstream in(p);

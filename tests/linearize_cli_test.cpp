@@ -23,7 +23,8 @@ Eigen::MatrixXd matrix(const nlohmann::json& rows) {
 }  // namespace
 
 TEST_CASE("quadtune-linearize with no arguments reports Table 3.3 at hover", "[cli][linear]") {
-  const fs::path dir = scratch_dir("linearize-default");
+  const ScratchDir scratch("linearize-default");
+  const fs::path& dir = scratch.path();
   const CommandResult r = run_command(kLinearize, "", dir);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -68,7 +69,8 @@ TEST_CASE("quadtune-linearize with no arguments reports Table 3.3 at hover", "[c
 
 TEST_CASE("quadtune-linearize takes a tune report: tuned gains give a stable closed loop",
           "[cli][linear]") {
-  const fs::path dir = scratch_dir("linearize-tuned");
+  const ScratchDir scratch("linearize-tuned");
+  const fs::path& dir = scratch.path();
   REQUIRE(run_command(kTune, "--out t.json", dir).exit_code == 0);
   const CommandResult r = run_command(kLinearize, "--gains t.json --out l.json", dir);
   REQUIRE(r.exit_code == 0);
@@ -80,7 +82,8 @@ TEST_CASE("quadtune-linearize takes a tune report: tuned gains give a stable clo
 }
 
 TEST_CASE("quadtune-linearize refuses bad input with exit 2", "[cli][linear]") {
-  const fs::path dir = scratch_dir("linearize-bad");
+  const ScratchDir scratch("linearize-bad");
+  const fs::path& dir = scratch.path();
   for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
            {"--controller lqr", "unknown controller"},
            {"--hover 1,2,3", "expected x,y,z,psi"},
@@ -97,7 +100,8 @@ TEST_CASE("quadtune-linearize refuses bad input with exit 2", "[cli][linear]") {
 
 TEST_CASE("quadtune-linearize covers backstepping and adaptive backstepping, continuous or sampled",
           "[cli][linear][sampled]") {
-  const fs::path dir = scratch_dir("linearize-backstepping");
+  const ScratchDir scratch("linearize-backstepping");
+  const fs::path& dir = scratch.path();
   for (const char* controller : {"backstepping", "adaptive"})
     for (const double T : {0.0, 0.001}) {  // continuous by default; --sampled: over the 1 ms period
       const std::string args = std::string("--controller ") + controller +

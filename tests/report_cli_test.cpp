@@ -28,7 +28,8 @@ bool has_chromium() {
 
 TEST_CASE("quadtune-report writes every figure, each a valid SVG with labelled axes",
           "[cli][report]") {
-  const fs::path dir = scratch_dir("report-figures");
+  const ScratchDir scratch("report-figures");
+  const fs::path& dir = scratch.path();
   const CommandResult r = run_command(kReport, fixture_args() + " --out out", dir);
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
@@ -81,7 +82,8 @@ TEST_CASE("The HTML report renders in headless Chromium without console errors",
   // scripts/install-deps installs Chromium and CI runs it: a missing browser is a failure, not
   // a skip that would pass without checking anything.
   REQUIRE(has_chromium());
-  const fs::path dir = scratch_dir("report-chromium");
+  const ScratchDir scratch("report-chromium");
+  const fs::path& dir = scratch.path();
   REQUIRE(run_command(kReport, fixture_args() + " --out out", dir).exit_code == 0);
   const std::string page = "file://" + (dir / "out" / "index.html").string();
   const std::string flags =
@@ -108,7 +110,8 @@ TEST_CASE("The HTML report renders in headless Chromium without console errors",
 }
 
 TEST_CASE("quadtune-report refuses bad input with exit 2 and writes nothing", "[cli][report]") {
-  const fs::path dir = scratch_dir("report-bad");
+  const ScratchDir scratch("report-bad");
+  const fs::path& dir = scratch.path();
   write_text(dir / "broken.json", "{\"schema\": ");
   write_text(dir / "other.json", R"({"schema": "someone.else/1"})");
   write_text(dir / "noschema.json", R"({"metrics": {}})");
@@ -131,7 +134,8 @@ TEST_CASE("quadtune-report refuses bad input with exit 2 and writes nothing", "[
 }
 
 TEST_CASE("quadtune-bench figures equal separate quadtune-sim runs", "[cli][bench]") {
-  const fs::path dir = scratch_dir("bench-vs-sim");
+  const ScratchDir scratch("bench-vs-sim");
+  const fs::path& dir = scratch.path();
   const CommandResult r = run_command(
       kBench, "--controller pid --controller backstepping --scenario helix --out c.json", dir);
   REQUIRE(r.exit_code == 0);
@@ -156,7 +160,8 @@ TEST_CASE("quadtune-bench figures equal separate quadtune-sim runs", "[cli][benc
 
 TEST_CASE("quadtune-bench over sampled plants: same figures on 1 and 2 threads",
           "[cli][bench][threads]") {
-  const fs::path dir = scratch_dir("bench-threads");
+  const ScratchDir scratch("bench-threads");
+  const fs::path& dir = scratch.path();
   const std::string args = "--controller pid --scenario helix --samples 3 --seed 2 --runs --out ";
   REQUIRE(run_command(kBench, args + "one.json --threads 1", dir).exit_code == 0);
   REQUIRE(run_command(kBench, args + "two.json --threads 2", dir).exit_code == 0);

@@ -22,7 +22,8 @@ struct BadInput {
 // Runs the case with --out and --trajectory and checks: exit 2, the one expected message, and
 // neither output file written.
 void expect_rejected(const BadInput& c) {
-  const fs::path dir = scratch_dir("sim-bad");
+  const ScratchDir scratch("sim-bad");
+  const fs::path& dir = scratch.path();
   std::string args = std::string(c.args) + " --out out.json --trajectory out.csv";
   if (*c.config) {
     write_text(dir / "config.json", c.config);
@@ -40,7 +41,8 @@ void expect_rejected(const BadInput& c) {
 }  // namespace
 
 TEST_CASE("quadtune-sim flies the embedded default and writes the sim JSON", "[cli][sim]") {
-  const fs::path dir = scratch_dir("sim-default");
+  const ScratchDir scratch("sim-default");
+  const fs::path& dir = scratch.path();
   const CommandResult r = run_command(kSim, "--out sim.json --trajectory traj.csv", dir);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(read_text(dir / "sim.json"));
@@ -61,7 +63,8 @@ TEST_CASE("quadtune-sim flies the embedded default and writes the sim JSON", "[c
 }
 
 TEST_CASE("quadtune-sim takes gains from a gains file and a tune report", "[cli][sim]") {
-  const fs::path dir = scratch_dir("sim-gains");
+  const ScratchDir scratch("sim-gains");
+  const fs::path& dir = scratch.path();
   write_text(dir / "gains.json", R"({"U3.kp": 1.0, "U3.kd": 0.8})");
   write_text(dir / "report.json",
              R"({"schema": "quadtune.tune/1", "best": {"gains": {"U3.kp": 1.0, "U3.kd": 0.8}}})");
@@ -118,7 +121,8 @@ TEST_CASE("quadtune-sim rejects bad input with exit 2 and writes nothing", "[cli
 }
 
 TEST_CASE("Every example config flies without failure", "[cli][sim][examples]") {
-  const fs::path dir = scratch_dir("sim-examples");
+  const ScratchDir scratch("sim-examples");
+  const fs::path& dir = scratch.path();
   int count = 0;
   for (const auto& entry : fs::directory_iterator(QUADTUNE_EXAMPLES_DIR)) {
     if (entry.path().extension() != ".json") continue;
@@ -133,7 +137,8 @@ TEST_CASE("Every example config flies without failure", "[cli][sim][examples]") 
 }
 
 TEST_CASE("quadtune-sim flies every controller on every quadrotor scenario", "[cli][sim]") {
-  const fs::path dir = scratch_dir("sim-matrix");
+  const ScratchDir scratch("sim-matrix");
+  const fs::path& dir = scratch.path();
   for (const char* controller : {"pid", "backstepping", "adaptive"}) {
     for (const char* scenario :
          {"helix", "helix-climb", "aerodrome", "adaptive-yaw", "adaptive-altitude"}) {
@@ -152,7 +157,8 @@ TEST_CASE("quadtune-sim flies every controller on every quadrotor scenario", "[c
 }
 
 TEST_CASE("quadtune-sim reports estimates in the JSON and the trajectory", "[cli][sim]") {
-  const fs::path dir = scratch_dir("sim-estimates");
+  const ScratchDir scratch("sim-estimates");
+  const fs::path& dir = scratch.path();
   CommandResult r = run_command(
       kSim, "--controller adaptive --scenario adaptive-altitude --out a.json --trajectory a.csv",
       dir);
@@ -197,7 +203,8 @@ TEST_CASE("quadtune-sim rejects controller/scenario mismatches and bad gains", "
 TEST_CASE("quadtune-sim writes neither output when one cannot be written", "[cli][sim]") {
   // The JSON and the CSV are staged together (AtomicOutputs): an unwritable trajectory path must
   // not leave a metrics file behind, nor temporaries.
-  const fs::path dir = scratch_dir("sim-unwritable");
+  const ScratchDir scratch("sim-unwritable");
+  const fs::path& dir = scratch.path();
   const CommandResult r = run_command(kSim, "--out o.json --trajectory no-such-dir/t.csv", dir);
   CHECK(r.exit_code == 2);
   CHECK(r.err.find("no-such-dir/t.csv: cannot open for writing") != std::string::npos);
@@ -207,7 +214,8 @@ TEST_CASE("quadtune-sim writes neither output when one cannot be written", "[cli
 }
 
 TEST_CASE("quadtune-sim --help prints the usage and exits 0", "[cli][sim]") {
-  const fs::path dir = scratch_dir("sim-help");
+  const ScratchDir scratch("sim-help");
+  const fs::path& dir = scratch.path();
   const CommandResult r = run_command(kSim, "--help", dir);
   CHECK(r.exit_code == 0);
   CHECK(r.out.find("--scenario") != std::string::npos);
@@ -215,7 +223,8 @@ TEST_CASE("quadtune-sim --help prints the usage and exits 0", "[cli][sim]") {
 }
 
 TEST_CASE("quadtune-sim takes a user scenario from its own JSON file", "[cli][sim]") {
-  const fs::path dir = scratch_dir("sim-scenario-file");
+  const ScratchDir scratch("sim-scenario-file");
+  const fs::path& dir = scratch.path();
   write_text(dir / "hop.json", R"({"name": "hop", "duration_s": 10,
       "reference": {"z": {"type": "piecewise", "times_s": [1], "values": [0, 2]}}})");
   write_text(dir / "bad.json", R"({"name": "bad", "reference": {"z": {"type": "spiral"}}})");
@@ -234,7 +243,8 @@ TEST_CASE("quadtune-sim takes a user scenario from its own JSON file", "[cli][si
 
 TEST_CASE("quadtune-sim exits 130 on SIGINT and leaves no output", "[cli][sim]") {
   // A 20 000 s mission (about 8 s of computing) interrupted after 0.5 s (DESIGN: exit 130).
-  const fs::path dir = scratch_dir("sim-sigint");
+  const ScratchDir scratch("sim-sigint");
+  const fs::path& dir = scratch.path();
   write_text(dir / "long.json",
              R"({"scenario": {"name": "hover", "duration_s": 20000, "reference": {"z": 1}}})");
   const std::string cmd = "cd '" + dir.string() + "' && ('" + kSim +
@@ -247,7 +257,8 @@ TEST_CASE("quadtune-sim exits 130 on SIGINT and leaves no output", "[cli][sim]")
 
 TEST_CASE("quadtune-sim --list-gains prints each law's named gains with defaults and bounds",
           "[cli][sim]") {
-  const fs::path dir = scratch_dir("sim-list-gains");
+  const ScratchDir scratch("sim-list-gains");
+  const fs::path& dir = scratch.path();
   CommandResult r = run_command(kSim, "--list-gains", dir);
   REQUIRE(r.exit_code == 0);
   auto j = nlohmann::json::parse(r.out);

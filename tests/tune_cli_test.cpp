@@ -17,7 +17,8 @@ const std::string kSim = QUADTUNE_SIM_BINARY;
 // evaluations (the default is 1000; the note quotes the full run). Table 3.3 is the start.
 TEST_CASE("quadtune-tune by default gives gains no worse than Table 3.3 on every thesis scenario",
           "[cli][tune]") {
-  const fs::path dir = scratch_dir("tune-default");
+  const ScratchDir scratch("tune-default");
+  const fs::path& dir = scratch.path();
   const CommandResult r = run_command(kTune, "--max-evals 600", dir);  // report on stdout
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -97,7 +98,8 @@ TEST_CASE("quadtune-tune by default gives gains no worse than Table 3.3 on every
 // Issue 10, item 4: the single-scenario problem of issue 4 (aerodrome alone, default weights,
 // 18 PID gains, no limits, seed 1): J <= 1.30 within 400 evaluations (issue 4 ended at 1.325).
 TEST_CASE("Single-scenario tuning reaches J <= 1.30 in 400 evaluations", "[cli][tune]") {
-  const fs::path dir = scratch_dir("tune-single");
+  const ScratchDir scratch("tune-single");
+  const fs::path& dir = scratch.path();
   const CommandResult r = run_command(
       kTune, "--scenario aerodrome --limits none --no-validate --seed 1 --max-evals 400", dir);
   REQUIRE(r.exit_code == 0);
@@ -121,7 +123,8 @@ TEST_CASE("Single-scenario tuning reaches J <= 1.30 in 400 evaluations", "[cli][
 
 TEST_CASE("quadtune-tune writes the best gains as a config fragment other tools accept",
           "[cli][tune]") {
-  const fs::path dir = scratch_dir("tune-fragment");
+  const ScratchDir scratch("tune-fragment");
+  const fs::path& dir = scratch.path();
   const CommandResult r = run_command(
       kTune,
       "--scenario aerodrome --limits none --free x.kp,x.kd --free y.kp --max-evals 30 --out "
@@ -140,7 +143,8 @@ TEST_CASE("quadtune-tune writes the best gains as a config fragment other tools 
 }
 
 TEST_CASE("quadtune-tune gives the same result on 1 and 2 threads", "[cli][tune][threads]") {
-  const fs::path dir = scratch_dir("tune-threads");
+  const ScratchDir scratch("tune-threads");
+  const fs::path& dir = scratch.path();
   const std::string args =
       "--scenario helix --free x.kp,x.kd,U3.kp --samples 3 --seed 5 --max-evals 20 --out ";
   REQUIRE(run_command(kTune, args + "one.json --threads 1", dir).exit_code == 0);
@@ -162,7 +166,8 @@ TEST_CASE("quadtune-tune gives the same result on 1 and 2 threads", "[cli][tune]
 }
 
 TEST_CASE("quadtune-tune honours a constraint and reports it", "[cli][tune]") {
-  const fs::path dir = scratch_dir("tune-constraint");
+  const ScratchDir scratch("tune-constraint");
+  const fs::path& dir = scratch.path();
   const CommandResult r =
       run_command(kTune,
                   "--scenario aerodrome --limits none --optimizer nlopt:LN_COBYLA "
@@ -188,7 +193,8 @@ TEST_CASE("quadtune-tune honours a constraint and reports it", "[cli][tune]") {
 }
 
 TEST_CASE("quadtune-tune refuses bad input with exit 2 and writes nothing", "[cli][tune]") {
-  const fs::path dir = scratch_dir("tune-bad");
+  const ScratchDir scratch("tune-bad");
+  const fs::path& dir = scratch.path();
   write_text(dir / "unknown.json", R"({"tuning": {"optimiser": "ceres"}})");
   write_text(dir / "bounds.json", R"({"tuning": {"bounds": {"x.kp": [1, 0]}}})");
   write_text(dir / "outside.json", R"({"tuning": {"bounds": {"x.kp": [0.5, 1]}}})");
@@ -245,7 +251,8 @@ TEST_CASE("quadtune-tune refuses bad input with exit 2 and writes nothing", "[cl
 }
 
 TEST_CASE("quadtune-tune on SIGINT writes the best so far and exits 130", "[cli][tune]") {
-  const fs::path dir = scratch_dir("tune-sigint");
+  const ScratchDir scratch("tune-sigint");
+  const fs::path& dir = scratch.path();
   const std::string cmd = "cd '" + dir.string() + "' && ('" + kTune +
                           "' --max-evals 100000 --limits none --optimizer nlopt:GN_CRS2_LM"
                           " --out t.json"
@@ -269,7 +276,8 @@ TEST_CASE("A phase-margin constraint active at the optimum ends met", "[cli][tun
   // 42.0° in one whose sines differed in the last bits, where PM >= 35° no longer bound), so the
   // bound sits above both: PM >= 50° binds, and the tuning ends on it (50.000° here, 50.006°
   // there).
-  const fs::path dir = scratch_dir("tune-pm");
+  const ScratchDir scratch("tune-pm");
+  const fs::path& dir = scratch.path();
   const CommandResult r = run_command(kTune,
                                       "--scenario aerodrome --limits none --optimizer "
                                       "nlopt:LN_COBYLA "
@@ -291,7 +299,8 @@ TEST_CASE("A phase-margin constraint active at the optimum ends met", "[cli][tun
 
 TEST_CASE("Tuning with PM >= 40° and GM >= 6 dB on every loop ends stable with all met",
           "[cli][tune][margins]") {
-  const fs::path dir = scratch_dir("tune-all-margins");
+  const ScratchDir scratch("tune-all-margins");
+  const fs::path& dir = scratch.path();
   std::string constraints;
   for (const char* loop : {"z", "roll", "pitch", "yaw", "x", "y"})
     constraints += std::string(" --constraint ") + loop + ".phase_margin_deg'>='40 --constraint " +

@@ -38,10 +38,11 @@ int main(int argc, char** argv) {
       std::string file, stem;
       nlohmann::ordered_json json;
       bool is_csv = false;
+      std::string csv_text;  // the embedded default's trajectory, in memory (no file)
     };
     std::vector<Input> list;
     for (const std::string& f : inputs) {
-      Input in{f, fs::path(f).stem().string(), {}, fs::path(f).extension() == ".csv"};
+      Input in{f, fs::path(f).stem().string(), {}, fs::path(f).extension() == ".csv", {}};
       if (!in.is_csv) {
         in.json = read_ordered_json_file(f);  // keeps the order of the gains
       }
@@ -51,11 +52,8 @@ int main(int argc, char** argv) {
       Config cfg = default_config();
       cfg.mission.simulation.log_every_steps = 10;
       const QuadrotorRun run = run_mission(cfg.mission);
-      const std::string dir = (fs::temp_directory_path() / "quadtune-report-default").string();
-      fs::create_directories(dir);
-      write_file_atomic(dir + "/aerodrome.csv", trajectory_csv(run.trajectory));
-      list.push_back({"aerodrome.json", "aerodrome", sim_report(cfg.mission, run), false});
-      list.push_back({dir + "/aerodrome.csv", "aerodrome", {}, true});
+      list.push_back({"aerodrome.json", "aerodrome", sim_report(cfg.mission, run), false, {}});
+      list.push_back({"aerodrome.csv", "aerodrome", {}, true, trajectory_csv(run.trajectory)});
     }
     // Validate every input's kind before drawing anything.
     for (Input& in : list) {
@@ -70,7 +68,9 @@ int main(int argc, char** argv) {
     }
     std::vector<report::Csv> csvs;
     for (const Input& in : list)
-      if (in.is_csv) csvs.push_back(report::read_csv(in.file));
+      if (in.is_csv)
+        csvs.push_back(in.csv_text.empty() ? report::read_csv(in.file)
+                                           : read_trajectory_csv(in.csv_text, in.file));
     std::vector<bool> used(csvs.size(), false);
     auto find_csv = [&](const std::string& stem) -> const report::Csv* {
       for (size_t k = 0; k < csvs.size(); ++k)

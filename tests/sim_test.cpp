@@ -115,36 +115,43 @@ TEST_CASE("The plant clamps the motor voltage to [0, Vmax]", "[model]") {
   CHECK(b[idx::w1] == Approx(280.19 * 12.0 - 189.63 - 6.0612 * 200.0 - 0.0122 * 40000.0));
 }
 
-TEST_CASE("Every quadrotor law commands the same when handed the plant's attitude trigonometry",
-          "[sim]") {
-  // The flight kernel (closed_loop.hpp) computes sin and cos of φ, θ, ψ once a step and hands
-  // them to the law's update and to RK4's first stage. The plant's set carries ψ terms the
+TEST_CASE(
+    "Every quadrotor law commands the same when handed the plant's trigonometry and the "
+    "kernel's references",
+    "[sim]") {
+  // The flight kernel (closed_loop.hpp, flight.hpp) computes sin and cos of φ, θ, ψ and samples
+  // every reference once a step, and hands them to the law's update (and the trigonometry to
+  // RK4's first stage, the references to the metrics). The plant's set carries ψ terms the
   // laws' own (φ and θ only) leaves at ψ = 0, so this also checks that no law reads them.
-  // Exact equality: the same sines and cosines, the same operations.
-  const Scenario s = *builtin_scenario("aerodrome");
+  // Exact equality: the same sines, cosines and samples, the same operations. Scenarios: steps
+  // and a pulse (aerodrome, at and after x's step at 5 s), sines (helix), attitude mode
+  // (adaptive-altitude).
   const VehicleParams v = thesis_vehicle();
   QuadState<double> x = QuadState<double>::Zero();
   x[idx::phi] = 0.21, x[idx::theta] = -0.14, x[idx::psi] = 0.7;
   x[idx::p] = 0.3, x[idx::q] = -0.2, x[idx::r] = 0.1, x[idx::vx] = 1.5, x[idx::vz] = -0.4;
   for (int i = 0; i < 4; ++i) x[idx::w1 + i] = 400.0 + 10.0 * i;
-  for (ControllerKind kind :
-       {ControllerKind::kPid, ControllerKind::kBackstepping, ControllerKind::kAdaptive}) {
-    ControllerConfig c;
-    c.kind = kind;
-    const NamedGains g = law_of(kind, ScenarioKind::kQuadrotor).default_gains();
-    with_quadrotor_law(c, v, s.reference, g, [&](auto& own) {
-      with_quadrotor_law(c, v, s.reference, g, [&](auto& shared) {
-        own.reset(0.0, x);
-        shared.reset(0.0, x);
-        for (int k = 0; k < 3; ++k) {
-          const double t = 1e-3 * k;
-          const QuadInput<double> a = own.update(t, x, 1e-3);
-          const QuadInput<double> b = shared.update(t, x, 1e-3, QuadrotorPlant::attitude_trig(x));
-          INFO(controller_name(kind) << " tick " << k);
-          for (int i = 0; i < 4; ++i) CHECK(a[i] == b[i]);
-        }
+  for (const char* name : {"aerodrome", "helix", "adaptive-altitude"}) {
+    const Scenario s = *builtin_scenario(name);
+    for (ControllerKind kind :
+         {ControllerKind::kPid, ControllerKind::kBackstepping, ControllerKind::kAdaptive}) {
+      ControllerConfig c;
+      c.kind = kind;
+      const NamedGains g = law_of(kind, ScenarioKind::kQuadrotor).default_gains();
+      with_quadrotor_law(c, v, s.reference, g, [&](auto& own) {
+        with_quadrotor_law(c, v, s.reference, g, [&](auto& shared) {
+          own.reset(0.0, x);
+          shared.reset(0.0, x);
+          for (double t : {0.0, 1e-3, 2e-3, 5.0, 5.001}) {
+            const QuadInput<double> a = own.update(t, x, 1e-3);
+            const QuadInput<double> b = shared.update(t, x, 1e-3, QuadrotorPlant::attitude_trig(x),
+                                                      sample_references(s.reference, t));
+            INFO(name << ", " << controller_name(kind) << ", t = " << t);
+            for (int i = 0; i < 4; ++i) CHECK(a[i] == b[i]);
+          }
+        });
       });
-    });
+    }
   }
 }
 

@@ -144,15 +144,17 @@ void AdaptiveBacksteppingT<T>::apply(Channel& ch, const Channel& step, int off,
 }
 
 template <typename T>
-QuadInput<T> AdaptiveBacksteppingT<T>::control_law_flattened(double t, const QuadState<T>& s,
-                                                             double dt, const EulerTrig<T>& trig) {
-  return control_law(t, s, dt, trig);
+QuadInput<T> AdaptiveBacksteppingT<T>::control_law_flattened(const QuadState<T>& s, double dt,
+                                                             const EulerTrig<T>& trig,
+                                                             const QuadReferenceSample& r) {
+  return control_law(s, dt, trig, r);
 }
 
 template <typename T>
-QuadInput<T> AdaptiveBacksteppingT<T>::control_law(double t, const QuadState<T>& s, double dt,
-                                                   const EulerTrig<T>& trig) {
-  const SmoothReference& r = shaper_.update(t, dt);
+QuadInput<T> AdaptiveBacksteppingT<T>::control_law(const QuadState<T>& s, double dt,
+                                                   const EulerTrig<T>& trig,
+                                                   const QuadReferenceSample& ref) {
+  const SmoothReference& r = shaper_.update(ref, dt);
   const SynthesisStateT<T> X = synthesis_state(s, trig);
   const T omega_bar = rotor_speed_sum(s);
   const T c = trig.cphi * trig.cth;

@@ -157,15 +157,17 @@ T BacksteppingT<T>::lyapunov_rate(const SynthesisStateT<T>& X, const SignalSampl
 }
 
 template <typename T>
-QuadInput<T> BacksteppingT<T>::control_law_flattened(double t, const QuadState<T>& s, double dt,
-                                                     const EulerTrig<T>& trig) {
-  return control_law(t, s, dt, trig);
+QuadInput<T> BacksteppingT<T>::control_law_flattened(const QuadState<T>& s, double dt,
+                                                     const EulerTrig<T>& trig,
+                                                     const QuadReferenceSample& r) {
+  return control_law(s, dt, trig, r);
 }
 
 template <typename T>
-QuadInput<T> BacksteppingT<T>::control_law(double t, const QuadState<T>& s, double dt,
-                                           const EulerTrig<T>& trig) {
-  const SmoothReference& r = shaper_.update(t, dt);
+QuadInput<T> BacksteppingT<T>::control_law(const QuadState<T>& s, double dt,
+                                           const EulerTrig<T>& trig,
+                                           const QuadReferenceSample& ref) {
+  const SmoothReference& r = shaper_.update(ref, dt);
   const SynthesisStateT<T> X = synthesis_state(s, trig);
   const T omega_bar = rotor_speed_sum(s);
   // Thrust first: it sets ux = m ẍcmd / U1 and does not depend on the attitude set-points.

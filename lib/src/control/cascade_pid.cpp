@@ -97,20 +97,21 @@ std::array<T, 6> CascadePidT<T>::integrated_errors() const {
 }
 
 template <typename T>
-QuadInput<T> CascadePidT<T>::control_law_flattened(double t, const QuadState<T>& s, double dt,
-                                                   const EulerTrig<T>& trig) {
-  return control_law(t, s, dt, trig);
+QuadInput<T> CascadePidT<T>::control_law_flattened(const QuadState<T>& s, double dt,
+                                                   const EulerTrig<T>& trig,
+                                                   const QuadReferenceSample& r) {
+  return control_law(s, dt, trig, r);
 }
 
 template <typename T>
-QuadInput<T> CascadePidT<T>::control_law(double t, const QuadState<T>& s, double dt,
-                                         const EulerTrig<T>& trig) {
-  const SignalSample psi_ref = ref_.psi.at(t);
+QuadInput<T> CascadePidT<T>::control_law(const QuadState<T>& s, double dt, const EulerTrig<T>& trig,
+                                         const QuadReferenceSample& r) {
+  const SignalSample& psi_ref = r.psi;
   if (ref_.attitude_mode) {
-    this->phi_d_ = T(ref_.phi.at(t).value);
-    this->theta_d_ = T(ref_.theta.at(t).value);
+    this->phi_d_ = T(r.phi.value);
+    this->theta_d_ = T(r.theta.value);
   } else {
-    const SignalSample xr = ref_.x.at(t), yr = ref_.y.at(t);  // (3.11a-b)
+    const SignalSample &xr = r.x, &yr = r.y;  // (3.11a-b)
     heading_.at(psi_ref.value);
     const T ux =
         this->pass(LoopPoint::kUx, x_.update(xr.value - s[idx::x], xr.rate - s[idx::vx], dt));
@@ -120,7 +121,7 @@ QuadInput<T> CascadePidT<T>::control_law(double t, const QuadState<T>& s, double
     this->phi_d_ = tilt.phi_rad;
     this->theta_d_ = tilt.theta_rad;
   }
-  const SignalSample zr = ref_.z.at(t);  // (3.11c)
+  const SignalSample& zr = r.z;  // (3.11c)
   const T u1_pid = z_.update(zr.value - s[idx::z], zr.rate - s[idx::vz], dt);
   const double weight = v_.mass * kGravity;
   const T tilt_cos = trig.cphi * trig.cth;

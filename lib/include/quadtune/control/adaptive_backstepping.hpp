@@ -50,16 +50,18 @@ class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
 
   void reset(double t0, const QuadState<T>& x0);
   QuadInput<T> update(double t, const QuadState<T>& x, double dt) {
-    return update(t, x, dt, EulerTrig<T>(x[idx::phi], x[idx::theta]));
+    return update(t, x, dt, EulerTrig<T>(x[idx::phi], x[idx::theta]), sample_references(ref_, t));
   }
-  // The same, given the attitude's trigonometry at x (the plant's, closed_loop.hpp).
-  QuadInput<T> update(double t, const QuadState<T>& x, double dt, const EulerTrig<T>& trig) {
+  // The same, given the attitude's trigonometry at x (the plant's) and the references at t (the
+  // flight kernel's): closed_loop.hpp.
+  QuadInput<T> update(double /*t*/, const QuadState<T>& x, double dt, const EulerTrig<T>& trig,
+                      const QuadReferenceSample& r) {
     // A Jet law runs flattened (no out-of-line Eigen kernels for its derivative parts); a
     // double law is left to the compiler, which inlines well on its own.
     if constexpr (std::is_same_v<T, double>)
-      return control_law(t, x, dt, trig);
+      return control_law(x, dt, trig, r);
     else
-      return control_law_flattened(t, x, dt, trig);
+      return control_law_flattened(x, dt, trig, r);
   }
 
   // The states of the loop for linearization: the φd, θd command filters, the compensators ξ
@@ -85,9 +87,11 @@ class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
   std::array<double, kEstimates> true_estimates(const QuadrotorPlant& plant, double t_end) const;
 
  private:
-  QuadInput<T> control_law(double t, const QuadState<T>& x, double dt, const EulerTrig<T>& trig);
-  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt,
-                                                      const EulerTrig<T>& trig);
+  QuadInput<T> control_law(const QuadState<T>& x, double dt, const EulerTrig<T>& trig,
+                           const QuadReferenceSample& r);
+  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(const QuadState<T>& x, double dt,
+                                                      const EulerTrig<T>& trig,
+                                                      const QuadReferenceSample& r);
 
   // Parameter vector θ of one attitude channel: h and λ1..λ3 (yaw uses λ1, λ2).
   struct Channel {

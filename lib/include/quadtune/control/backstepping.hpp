@@ -73,16 +73,18 @@ class BacksteppingT : public QuadrotorControllerBaseT<T> {
   // Plant input for state x at time t; dt is the controller period [s]. With dt = 0 the
   // filters hold and the output is that of their current state (continuous linearization).
   QuadInput<T> update(double t, const QuadState<T>& x, double dt) {
-    return update(t, x, dt, EulerTrig<T>(x[idx::phi], x[idx::theta]));
+    return update(t, x, dt, EulerTrig<T>(x[idx::phi], x[idx::theta]), sample_references(ref_, t));
   }
-  // The same, given the attitude's trigonometry at x (the plant's, closed_loop.hpp).
-  QuadInput<T> update(double t, const QuadState<T>& x, double dt, const EulerTrig<T>& trig) {
+  // The same, given the attitude's trigonometry at x (the plant's) and the references at t (the
+  // flight kernel's): closed_loop.hpp.
+  QuadInput<T> update(double /*t*/, const QuadState<T>& x, double dt, const EulerTrig<T>& trig,
+                      const QuadReferenceSample& r) {
     // A Jet law runs flattened (no out-of-line Eigen kernels for its derivative parts); a
     // double law is left to the compiler, which inlines well on its own.
     if constexpr (std::is_same_v<T, double>)
-      return control_law(t, x, dt, trig);
+      return control_law(x, dt, trig, r);
     else
-      return control_law_flattened(t, x, dt, trig);
+      return control_law_flattened(x, dt, trig, r);
   }
 
   // The states of the loop for linearization: the command filters of φd and θd (the reference
@@ -117,9 +119,11 @@ class BacksteppingT : public QuadrotorControllerBaseT<T> {
   const SynthesisModel& model() const { return model_; }
 
  private:
-  QuadInput<T> control_law(double t, const QuadState<T>& x, double dt, const EulerTrig<T>& trig);
-  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt,
-                                                      const EulerTrig<T>& trig);
+  QuadInput<T> control_law(const QuadState<T>& x, double dt, const EulerTrig<T>& trig,
+                           const QuadReferenceSample& r);
+  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(const QuadState<T>& x, double dt,
+                                                      const EulerTrig<T>& trig,
+                                                      const QuadReferenceSample& r);
 
   // Roll, pitch and yaw laws (U2, U3, U4; U1 left 0).
   VirtualInputs<T> attitude_law(const SynthesisStateT<T>& X, const T& omega_bar,

@@ -57,16 +57,18 @@ class CascadePidT : public QuadrotorControllerBaseT<T> {
   void reset(double t0, const QuadState<T>& x0);
   // Plant input (voltages) for state x at time t; dt is the controller period [s].
   QuadInput<T> update(double t, const QuadState<T>& x, double dt) {
-    return update(t, x, dt, EulerTrig<T>(x[idx::phi], x[idx::theta]));
+    return update(t, x, dt, EulerTrig<T>(x[idx::phi], x[idx::theta]), sample_references(ref_, t));
   }
-  // The same, given the attitude's trigonometry at x (the plant's, closed_loop.hpp).
-  QuadInput<T> update(double t, const QuadState<T>& x, double dt, const EulerTrig<T>& trig) {
+  // The same, given the attitude's trigonometry at x (the plant's) and the references at t (the
+  // flight kernel's): closed_loop.hpp.
+  QuadInput<T> update(double /*t*/, const QuadState<T>& x, double dt, const EulerTrig<T>& trig,
+                      const QuadReferenceSample& r) {
     // A Jet law runs flattened (no out-of-line Eigen kernels for its derivative parts); a
     // double law is left to the compiler, which inlines well on its own.
     if constexpr (std::is_same_v<T, double>)
-      return control_law(t, x, dt, trig);
+      return control_law(x, dt, trig, r);
     else
-      return control_law_flattened(t, x, dt, trig);
+      return control_law_flattened(x, dt, trig, r);
   }
 
   // Linearization (linear/closed_loop_model.hpp): the six integrators x, y, U1 … U4 as states,
@@ -97,9 +99,11 @@ class CascadePidT : public QuadrotorControllerBaseT<T> {
   }
 
  private:
-  QuadInput<T> control_law(double t, const QuadState<T>& x, double dt, const EulerTrig<T>& trig);
-  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(double t, const QuadState<T>& x, double dt,
-                                                      const EulerTrig<T>& trig);
+  QuadInput<T> control_law(const QuadState<T>& x, double dt, const EulerTrig<T>& trig,
+                           const QuadReferenceSample& r);
+  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(const QuadState<T>& x, double dt,
+                                                      const EulerTrig<T>& trig,
+                                                      const QuadReferenceSample& r);
 
   VehicleParams v_;
   const QuadReference& ref_;

@@ -8,9 +8,8 @@
 
 namespace quadtune {
 
-struct SmoothReference {
-  SignalSample x, y, z, psi, phi, theta;
-};
+// The shaped references: the same axes as the raw sample they come from.
+using SmoothReference = QuadReferenceSample;
 
 class ReferenceShaper {
  public:
@@ -34,24 +33,25 @@ class ReferenceShaper {
     started_ = false;
   }
 
-  // The shaped reference at time t; dt is the time since the previous call.
-  const SmoothReference& update(double t, double dt) {
+  // The shaped references given the raw ones at this call (sample_references); dt is the time
+  // since the previous call.
+  const SmoothReference& update(const QuadReferenceSample& raw, double dt) {
     const double h = started_ ? dt : 0.0;
     started_ = true;
-    out_.x = shape(ref_.x, fx_, t, h);
-    out_.y = shape(ref_.y, fy_, t, h);
-    out_.z = shape(ref_.z, fz_, t, h);
-    out_.psi = shape(ref_.psi, fpsi_, t, h);
+    out_.x = shape(ref_.x, raw.x, fx_, h);
+    out_.y = shape(ref_.y, raw.y, fy_, h);
+    out_.z = shape(ref_.z, raw.z, fz_, h);
+    out_.psi = shape(ref_.psi, raw.psi, fpsi_, h);
     if (ref_.attitude_mode) {
-      out_.phi = shape(ref_.phi, fphi_, t, h);
-      out_.theta = shape(ref_.theta, ftheta_, t, h);
+      out_.phi = shape(ref_.phi, raw.phi, fphi_, h);
+      out_.theta = shape(ref_.theta, raw.theta, ftheta_, h);
     }
     return out_;
   }
 
  private:
-  static SignalSample shape(const Signal& s, ReferencePrefilter& f, double t, double dt) {
-    const SignalSample raw = s.at(t);
+  static SignalSample shape(const Signal& s, const SignalSample& raw, ReferencePrefilter& f,
+                            double dt) {
     if (!s.has_steps()) return raw;
     return dt > 0.0 ? f.step(raw.value, dt) : f.sample(raw.value);
   }

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <type_traits>
 #include <vector>
@@ -78,15 +79,15 @@ class MissionAccumulatorT {
     if (spec_) add_steps(scenario);
   }
 
-  // One sample at time t over the step dt. `allocation_limited`: the mixer had to cut a demand.
-  void add(double t, const QuadState<T>& x, const QuadInput<T>& u, M allocation_limited,
-           double dt) {
+  // One sample at time t over the step dt, given the references at t (sample_references: the
+  // law's). `allocation_limited`: the mixer had to cut a demand.
+  void add(double t, const QuadState<T>& x, const QuadInput<T>& u, M allocation_limited, double dt,
+           const QuadReferenceSample& r) {
     using std::acos;
     using std::cos;
     using std::max;
     using std::sqrt;
-    const T e3[3] = {x[idx::x] - ref_.x.value(t), x[idx::y] - ref_.y.value(t),
-                     x[idx::z] - ref_.z.value(t)};
+    const T e3[3] = {x[idx::x] - r.x.value, x[idx::y] - r.y.value, x[idx::z] - r.z.value};
     T sq(0.0);
     if (!ref_.attitude_mode) sq += e3[0] * e3[0] + e3[1] * e3[1];
     sq += e3[2] * e3[2];
@@ -98,7 +99,7 @@ class MissionAccumulatorT {
     add_to(c_.position_ise, T(sq * dt));
     add_to(c_.position_iae, T(e * dt));
     add_to(c_.position_itae, T(e * (t * dt)));
-    const T ey = wrap_angle(T(x[idx::psi] - ref_.psi.value(t)));
+    const T ey = wrap_angle(T(x[idx::psi] - r.psi.value));
     const T ay = abs_value(ey);
     R ay_record = max_yaw_error_;  // a failed lane keeps its record
     keep(ay_record, primal(ay));
@@ -194,19 +195,30 @@ class MissionAccumulatorT {
         m_.steps.push_back(s);
         axis_steps_[a].push_back(m_.steps.size() - 1);
       }
+      advance_step(a, 0.0);
     }
+  }
+
+  // Moves axis a's cursor past the steps whose segment ended by t: the step being measured is
+  // the first whose segment_end_s is after t (none once they all ended).
+  void advance_step(int a, double t) {
+    size_t& k = cursor_[a];
+    const std::vector<size_t>& list = axis_steps_[a];
+    while (k < list.size() && t >= m_.steps[list[k]].segment_end_s) ++k;
+    step_[a] = k < list.size() ? static_cast<long>(list[k]) : -1;
+    step_end_s_[a] = k < list.size() ? m_.steps[list[k]].segment_end_s : kNever;
   }
 
   void add_spec(double t, const QuadState<double>& x, const double* e, bool allocation_limited,
                 double dt) {
     for (int a = 0; a < 3; ++a)
       if (m_.axis_tracked[a]) m_.axis[a].add(t, e[a], dt);
-    // Only the step whose segment contains t can take the sample; steps of an axis are in order.
+    // Only the step whose segment contains t can take the sample; steps of an axis are in order
+    // (the cursor moves when t reaches the end of its step's segment).
     for (int a = 0; a < 4; ++a) {
-      size_t& k = cursor_[a];
-      const std::vector<size_t>& list = axis_steps_[a];
-      while (k < list.size() && t >= m_.steps[list[k]].segment_end_s) ++k;
-      if (k < list.size()) m_.steps[list[k]].add(t, x[a == 3 ? idx::psi : idx::x + a], dt);
+      if (t >= step_end_s_[a]) advance_step(a, t);
+      if (step_[a] >= 0)
+        m_.steps[static_cast<size_t>(step_[a])].add(t, x[a == 3 ? idx::psi : idx::x + a], dt);
     }
     for (int i = 0; i < 4; ++i) {
       const double dw = x[idx::w1 + i] - hover_speed_;
@@ -252,7 +264,11 @@ class MissionAccumulatorT {
   T last_error_ = T(0.0);
   QuadrotorMetrics m_;                             // the spec-only parts
   std::array<std::vector<size_t>, 4> axis_steps_;  // per axis x y z ψ: indices into m_.steps
-  std::array<size_t, 4> cursor_{0, 0, 0, 0};       // per axis: the step being measured
+  std::array<size_t, 4> cursor_{0, 0, 0, 0};       // per axis: position in axis_steps_
+  // Per axis: the step being measured (index into m_.steps, -1: none) and its segment's end [s].
+  static constexpr double kNever = std::numeric_limits<double>::infinity();
+  std::array<long, 4> step_{-1, -1, -1, -1};
+  std::array<double, 4> step_end_s_{kNever, kNever, kNever, kNever};
 };
 
 }  // namespace quadtune

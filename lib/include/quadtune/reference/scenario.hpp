@@ -30,6 +30,22 @@ struct QuadReference {
   Signal theta = Signal::constant(0.0);  // [rad]
 };
 
+// Every reference of a mission at one time, with rates and accelerations. The flight kernel
+// (sim/flight.hpp) samples them once a step for the law and the metrics alike.
+struct QuadReferenceSample {
+  SignalSample x, y, z, psi;  // [m], [m], [m], [rad]
+  SignalSample phi, theta;    // [rad]; attitude mode only (zero otherwise)
+};
+
+inline QuadReferenceSample sample_references(const QuadReference& r, double t) {
+  QuadReferenceSample s{r.x.at(t), r.y.at(t), r.z.at(t), r.psi.at(t), {}, {}};
+  if (r.attitude_mode) {
+    s.phi = r.phi.at(t);
+    s.theta = r.theta.at(t);
+  }
+  return s;
+}
+
 // How the plant differs from the nominal vehicle: multiplicative factors on named vehicle fields
 // and an optional mass profile (which replaces the nominal mass).
 struct PlantPerturbation {

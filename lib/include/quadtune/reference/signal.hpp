@@ -74,7 +74,7 @@ struct Signal {
   double pulse_value(double t) const;
 };
 
-// Inline: a mission samples its references twice a step (controller and metrics).
+// Inline: a mission samples its references every step (sample_references, scenario.hpp).
 inline SignalSample Signal::at(double t) const {
   switch (kind) {
     case Kind::kConstant:
@@ -94,8 +94,8 @@ inline SignalSample Signal::at(double t) const {
   return {};
 }
 
-// The same values as at(t).value, without the derivatives' sample (the metrics read four
-// references a step).
+// The same values as at(t).value, without the derivatives' sample (the residuals of a
+// least-squares tuning read them).
 inline double Signal::value(double t) const {
   switch (kind) {
     case Kind::kConstant:

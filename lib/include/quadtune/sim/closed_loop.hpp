@@ -9,10 +9,13 @@
 // Observer:   FailureKind operator()(double t, const State&, const Input&, double dt);
 //             called at every step start and once at the end with dt = 0.
 //
-// A plant with `attitude_trig(State)` (the quadrotor) shares what its derivative computes from
-// the state first — the attitude's sines and cosines — with RK4's first stage and with a
-// controller that takes it, update(t, state, period_s, trig): computed once a step, not two or
-// three times (the same values, so the same results).
+// What a step shares, computed once and handed on (the same values, so the same results):
+// - a plant with `attitude_trig(State)` (the quadrotor) shares what its derivative computes from
+//   the state first — the attitude's sines and cosines — with RK4's first stage and the law;
+// - the `references` argument, when given, samples what the law and the observer both read at
+//   t (the quadrotor mission's references, sim/flight.hpp).
+// A controller takes them as update(t, state, period_s, plant's..., references...), an observer
+// as observe(t, state, input, dt, references...), each if it has that overload.
 #pragma once
 
 #include <cassert>
@@ -30,20 +33,39 @@
 
 namespace quadtune {
 
-// controller.update(t, x, dt, shared...) if the controller takes what the plant shares, else
+// controller.update(t, x, dt, shared...) if the controller takes what the step shares, else
 // controller.update(t, x, dt).
 template <typename Controller, typename State, typename... Shared>
 auto controller_tick(Controller& controller, double t, const State& x, double dt,
-                     const std::tuple<Shared...>& shared) {
-  if constexpr (requires { controller.update(t, x, dt, std::declval<const Shared&>()...); })
-    return std::apply([&](const auto&... s) { return controller.update(t, x, dt, s...); }, shared);
+                     const Shared&... shared) {
+  if constexpr (requires { controller.update(t, x, dt, shared...); })
+    return controller.update(t, x, dt, shared...);
   else
     return controller.update(t, x, dt);
 }
 
-template <typename Plant, typename Controller, typename State, typename Observer>
+// observe(t, x, u, dt, references...) if the observer takes them, else observe(t, x, u, dt).
+template <typename Observer, typename State, typename Input, typename... References>
+FailureKind observe_sample(Observer& observe, double t, const State& x, const Input& u, double dt,
+                           const References&... references) {
+  if constexpr (std::is_invocable_v<Observer&, double, const State&, const Input&, double,
+                                    const References&...>)
+    return observe(t, x, u, dt, references...);
+  else
+    return observe(t, x, u, dt);
+}
+
+// The default `references` of run_closed_loop: nothing to share.
+struct NoReferences {
+  std::tuple<> operator()(double) const { return {}; }
+};
+
+// `references(t)` returns a std::tuple of what the law and the observer share at t.
+template <typename Plant, typename Controller, typename State, typename Observer,
+          typename References = NoReferences>
 RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, double duration_s,
-                          const SimulationOptions& opt, Observer&& observe) {
+                          const SimulationOptions& opt, Observer&& observe,
+                          const References& references = {}) {
   using Input = decltype(controller.update(0.0, x, 0.0));
   // A scalar state (double, Jet) stops the run when it turns non-finite; an ensemble's observer
   // judges each lane itself (a diverged lane fails alone), and flies RK4 only.
@@ -65,20 +87,30 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
   for (long k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * opt.dt_s;
     // What the plant's derivative at x and the controller share (apply_input changes rotor
-    // states only): the attitude's trigonometry, or nothing.
+    // states only): the attitude's trigonometry, or nothing; and the references at t.
     const auto shared = [&] {
       if constexpr (kSharedTrig)
         return std::tuple(plant.attitude_trig(x));
       else
         return std::tuple<>();
     }();
+    const auto refs = references(t);
     if (since_update == period) {
-      u = controller_tick(controller, t, x, control_dt, shared);
+      u = std::apply(
+          [&](const auto&... s) {
+            return std::apply(
+                [&](const auto&... r) {
+                  return controller_tick(controller, t, x, control_dt, s..., r...);
+                },
+                refs);
+          },
+          shared);
       plant.apply_input(x, u);
       since_update = 0;
     }
     ++since_update;
-    const FailureKind f = observe(t, x, u, opt.dt_s);
+    const FailureKind f = std::apply(
+        [&](const auto&... r) { return observe_sample(observe, t, x, u, opt.dt_s, r...); }, refs);
     if (f != FailureKind::kNone) {
       status = {true, f, t, k};
       return status;
@@ -99,8 +131,11 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
     }
   }
   status.steps = n;
-  const FailureKind f = observe(static_cast<double>(n) * opt.dt_s, x, u, 0.0);
-  if (f != FailureKind::kNone) status = {true, f, static_cast<double>(n) * opt.dt_s, n};
+  const double t_end = static_cast<double>(n) * opt.dt_s;
+  const FailureKind f =
+      std::apply([&](const auto&... r) { return observe_sample(observe, t_end, x, u, 0.0, r...); },
+                 references(t_end));
+  if (f != FailureKind::kNone) status = {true, f, t_end, n};
   return status;
 }
 

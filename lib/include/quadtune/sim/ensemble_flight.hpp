@@ -15,6 +15,7 @@
 #include <numbers>
 #include <span>
 #include <stdexcept>
+#include <tuple>
 
 #include "quadtune/lanes.hpp"
 #include "quadtune/metrics/mission_accumulator.hpp"
@@ -77,13 +78,13 @@ EnsembleFlight fly_ensemble(std::span<const QuadrotorPlant> plants, Law& law,
     failed = failed || now;
     f.acc.stop_lanes(now);
   };
-  auto observe = [&](double t, const QuadState<L>& s, const QuadInput<L>& u,
-                     double dt) -> FailureKind {
+  auto observe = [&](double t, const QuadState<L>& s, const QuadInput<L>& u, double dt,
+                     const QuadReferenceSample& r) -> FailureKind {
     L residue(0.0);  // Σ (x − x): 0 in a lane whose state is finite, NaN otherwise
     for (int j = 0; j < kStateSize; ++j) residue += s[j] - s[j];
     const M finite = isfinite(residue);
     if (!all_lanes(finite)) fail(!finite && !failed, FailureKind::kNonFinite, t);
-    f.acc.add(t, s, u, law.allocation_limited(), dt);
+    f.acc.add(t, s, u, law.allocation_limited(), dt, r);
     const L phi = abs_value(s[idx::phi]), theta = abs_value(s[idx::theta]);
     fail((phi >= L(max_att) || theta >= L(max_att)) && !failed, FailureKind::kAttitudeLimit, t);
     fail(f.acc.last_position_error_m() > L(opt.max_position_error_m) && !failed,
@@ -91,7 +92,9 @@ EnsembleFlight fly_ensemble(std::span<const QuadrotorPlant> plants, Law& law,
     ++k;
     return all_lanes(failed) ? FailureKind::kNonFinite : FailureKind::kNone;
   };
-  run_closed_loop(plant, law, x, scenario.duration_s, opt, observe);
+  // Every lane flies the same references: sampled once a step for the law and the metrics.
+  auto references = [&](double t) { return std::tuple(sample_references(scenario.reference, t)); };
+  run_closed_loop(plant, law, x, scenario.duration_s, opt, observe, references);
   const long n = std::lround(scenario.duration_s / opt.dt_s);
   for (int i = 0; i < kLaneWidth; ++i)
     if (!f.status[i].failed) f.status[i].steps = n;

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include "quadtune/metrics/mission_accumulator.hpp"
 #include "quadtune/model/quadrotor.hpp"
@@ -33,8 +34,9 @@ MissionAccumulatorT<T> mission_accumulator(const QuadrotorPlant& plant, const Sc
 }
 
 // Flies `law` from the scenario's initial state for its duration; x ends as the final state.
-// Every sample goes to `acc`, then to sink(t, x, u, dt); the run fails when roll or pitch
-// reach the attitude limit or the position error exceeds its bound (SimulationOptions).
+// Every sample goes to `acc` (with the references the law saw), then to sink(t, x, u, dt); the run
+// fails when roll or pitch reach the attitude limit or the position error exceeds its bound
+// (SimulationOptions).
 template <typename T, typename Law, typename Sink>
 RunStatus fly(const QuadrotorPlant& plant, Law& law, const Scenario& scenario,
               const SimulationOptions& opt, MissionAccumulatorT<T>& acc, QuadState<T>& x,
@@ -42,16 +44,18 @@ RunStatus fly(const QuadrotorPlant& plant, Law& law, const Scenario& scenario,
   x = initial_state(plant, scenario).template cast<T>();
   const double max_att = opt.max_attitude_deg * std::numbers::pi / 180.0;
   law.reset(0.0, x);
-  auto observe = [&](double t, const QuadState<T>& s, const QuadInput<T>& u,
-                     double dt) -> FailureKind {
-    acc.add(t, s, u, law.allocation_limited(), dt);
+  auto observe = [&](double t, const QuadState<T>& s, const QuadInput<T>& u, double dt,
+                     const QuadReferenceSample& r) -> FailureKind {
+    acc.add(t, s, u, law.allocation_limited(), dt, r);
     sink(t, s, u, dt);
     if (std::abs(value_of(s[idx::phi])) >= max_att || std::abs(value_of(s[idx::theta])) >= max_att)
       return FailureKind::kAttitudeLimit;
     if (acc.last_position_error_m() > opt.max_position_error_m) return FailureKind::kPositionError;
     return FailureKind::kNone;
   };
-  return run_closed_loop(plant, law, x, scenario.duration_s, opt, observe);
+  // The references at t, sampled once a step for the law and the metrics.
+  auto references = [&](double t) { return std::tuple(sample_references(scenario.reference, t)); };
+  return run_closed_loop(plant, law, x, scenario.duration_s, opt, observe, references);
 }
 
 }  // namespace quadtune

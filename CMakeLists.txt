@@ -102,6 +102,9 @@ if(QUADTUNE_BUILD_TESTS)
                COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test-mpi ${mode}
                        $<TARGET_FILE:quadtune-bench> $<TARGET_FILE:quadtune-tune>
                        ${MPIEXEC_EXECUTABLE})
+      # One MPI job at a time (each takes both ranks' cores and times its signals), and a
+      # bound on each (the script also bounds every wait).
+      set_tests_properties(mpi-${mode} PROPERTIES RESOURCE_LOCK mpi TIMEOUT 900)
     endforeach()
   endif()
   # The installed package builds a consumer project (not under the sanitizers: the consumer

@@ -34,9 +34,9 @@ MissionAccumulatorT<T> mission_accumulator(const QuadrotorPlant& plant, const Sc
 }
 
 // Flies `law` from the scenario's initial state for its duration; x ends as the final state.
-// Every sample goes to `acc` (with the references the law saw), then to sink(t, x, u, dt); the run
-// fails when roll or pitch reach the attitude limit or the position error exceeds its bound
-// (SimulationOptions).
+// Every sample goes to `acc` (with the references at t, the sample a law ticking at t is handed),
+// then to sink(t, x, u, dt); the run fails when roll or pitch reach the attitude limit or the
+// position error exceeds its bound (SimulationOptions).
 template <typename T, typename Law, typename Sink>
 RunStatus fly(const QuadrotorPlant& plant, Law& law, const Scenario& scenario,
               const SimulationOptions& opt, MissionAccumulatorT<T>& acc, QuadState<T>& x,

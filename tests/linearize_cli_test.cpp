@@ -68,7 +68,7 @@ TEST_CASE("quadtune-linearize with no arguments reports Table 3.3 at hover", "[c
 }
 
 TEST_CASE("quadtune-linearize takes a tune report: tuned gains give a stable closed loop",
-          "[cli][linear]") {
+          "[cli][linear][long]") {
   const ScratchDir scratch("linearize-tuned");
   const fs::path& dir = scratch.path();
   REQUIRE(run_command(kTune, "--out t.json", dir).exit_code == 0);

@@ -97,7 +97,7 @@ TEST_CASE("quadtune-tune by default gives gains no worse than Table 3.3 on every
 
 // Issue 10, item 4: the single-scenario problem of issue 4 (aerodrome alone, default weights,
 // 18 PID gains, no limits, seed 1): J <= 1.30 within 400 evaluations (issue 4 ended at 1.325).
-TEST_CASE("Single-scenario tuning reaches J <= 1.30 in 400 evaluations", "[cli][tune]") {
+TEST_CASE("Single-scenario tuning reaches J <= 1.30 in 400 evaluations", "[cli][tune][long]") {
   const ScratchDir scratch("tune-single");
   const fs::path& dir = scratch.path();
   const CommandResult r = run_command(
@@ -298,7 +298,7 @@ TEST_CASE("A phase-margin constraint active at the optimum ends met", "[cli][tun
 }
 
 TEST_CASE("Tuning with PM >= 40° and GM >= 6 dB on every loop ends stable with all met",
-          "[cli][tune][margins]") {
+          "[cli][tune][margins][long]") {
   const ScratchDir scratch("tune-all-margins");
   const fs::path& dir = scratch.path();
   std::string constraints;

@@ -124,7 +124,7 @@ TEST_CASE("Adaptive backstepping learns the mass on adaptive-altitude",
   for (const StepMetrics& s : adaptive.metrics.steps)
     if (s.axis == "z") step = &s;
   REQUIRE(step != nullptr);
-  CHECK(step->settling_time_s > 0.0);  // settled into the 2 % band within the segment
+  CHECK(step->settling_time_s() > 0.0);  // settled into the 2 % band within the segment
 }
 
 TEST_CASE("Adaptive backstepping tracks the yaw sine better than the same law without adaptation",

@@ -1,9 +1,12 @@
 // Reference signals, the pre-filter and step metrics against closed forms.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "quadtune/metrics/step_metrics.hpp"
 #include "quadtune/reference/prefilter.hpp"
+#include "quadtune/reference/reference_cursor.hpp"
 #include "quadtune/reference/scenario.hpp"
 
 using namespace quadtune;
@@ -66,8 +69,49 @@ TEST_CASE("Step metrics of a first-order response match ln 9 tau and ln 50 tau",
   m.to = 1.0;
   m.segment_end_s = 10.0;
   for (double t = 0.0; t < 10.0; t += dt) m.add(t, 1.0 - std::exp(-t / tau), dt);
-  CHECK(m.rise_time_s == Approx(tau * std::log(9.0)).margin(2 * dt));
-  CHECK(m.settling_time_s == Approx(tau * std::log(50.0)).margin(2 * dt));
+  CHECK(m.rise_time_s() == Approx(tau * std::log(9.0)).margin(2 * dt));
+  CHECK(m.settling_time_s() == Approx(tau * std::log(50.0)).margin(2 * dt));
   CHECK(m.overshoot_pct == 0.0);
   CHECK(std::abs(m.steady_state_error) < 1e-5);
+}
+
+// The flight kernel's ReferenceCursor re-evaluates a signal only when its sample can change; its
+// oracle is sample_references, which evaluates every signal at every call. Equal bit for bit on
+// every built-in quadrotor scenario, over the mission grid, at each switching time and the double
+// just below it, backwards in time, and at a NaN time.
+TEST_CASE("ReferenceCursor gives sample_references' samples exactly, at any time in any order",
+          "[reference]") {
+  auto same = [](const SignalSample& a, const SignalSample& b) {
+    auto eq = [](double u, double v) { return (std::isnan(u) && std::isnan(v)) || u == v; };
+    return eq(a.value, b.value) && eq(a.rate, b.rate) && eq(a.accel, b.accel) &&
+           std::signbit(a.value) == std::signbit(b.value);
+  };
+  int checked = 0;
+  for (const std::string& name : builtin_scenario_names()) {
+    const Scenario s = builtin_scenario(name).value();
+    if (s.kind != ScenarioKind::kQuadrotor) continue;  // MRAC and rotor scenarios: no QuadReference
+    const QuadReference& r = s.reference;
+    std::vector<double> times;
+    for (double t = 0.0; t <= s.duration_s; t += 1e-3) times.push_back(t);
+    for (const Signal* sig : {&r.x, &r.y, &r.z, &r.psi, &r.phi, &r.theta})
+      for (const StepEvent& e : sig->steps(s.duration_s))
+        times.insert(times.end(), {std::nextafter(e.time_s, -1.0), e.time_s, e.time_s});
+    const std::vector<double> forward = times;
+    times.insert(times.end(), forward.rbegin(), forward.rend());  // and back again
+    times.push_back(std::nan(""));
+    times.push_back(2.0);
+    ReferenceCursor cursor(r);
+    for (const double t : times) {
+      const QuadReferenceSample a = cursor.at(t), b = sample_references(r, t);
+      INFO(name << " t = " << t);
+      REQUIRE(same(a.x, b.x));
+      REQUIRE(same(a.y, b.y));
+      REQUIRE(same(a.z, b.z));
+      REQUIRE(same(a.psi, b.psi));
+      REQUIRE(same(a.phi, b.phi));
+      REQUIRE(same(a.theta, b.theta));
+      ++checked;
+    }
+  }
+  CHECK(checked > 100000);
 }

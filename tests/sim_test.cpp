@@ -9,6 +9,7 @@
 #include "quadtune/control/cascade_pid.hpp"
 #include "quadtune/control/registry.hpp"
 #include "quadtune/model/trim.hpp"
+#include "quadtune/sim/closed_loop.hpp"
 #include "quadtune/sim/mission.hpp"
 
 using namespace quadtune;
@@ -170,4 +171,28 @@ TEST_CASE("The heading's cached sine and cosine are std::sin and std::cos of the
     CHECK(bits(h.sin()) == bits(std::sin(psi)));
     CHECK(bits(h.cos()) == bits(std::cos(psi)));
   }
+}
+
+// The kernel's non-finite test for a double state (closed_loop.hpp, one vectorised sum of
+// x_i * 0) against Eigen's allFinite, element by element: ±inf, NaN, the largest doubles (whose
+// sum would overflow, not their products with 0), subnormals and −0, at every position.
+TEST_CASE("The kernel's finite-state test agrees with allFinite on every special value", "[sim]") {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double specials[] = {kInf,
+                             -kInf,
+                             std::nan(""),
+                             std::numeric_limits<double>::max(),
+                             -std::numeric_limits<double>::max(),
+                             std::numeric_limits<double>::denorm_min(),
+                             -0.0,
+                             1.0};
+  for (const double v : specials)
+    for (int i = 0; i < kStateSize; ++i) {
+      QuadState<double> x = QuadState<double>::Constant(std::numeric_limits<double>::max());
+      x[i] = v;
+      INFO("x[" << i << "] = " << v);
+      CHECK(all_finite(x) == x.allFinite());
+      CHECK(all_finite(x) == std::isfinite(v));
+    }
+  CHECK(all_finite(QuadState<double>::Zero()));
 }

@@ -68,6 +68,7 @@ struct LaneMask {
   friend LaneMask operator&&(const LaneMask& a, const LaneMask& b) { return LaneMask(a.m & b.m); }
   friend LaneMask operator||(const LaneMask& a, const LaneMask& b) { return LaneMask(a.m | b.m); }
   friend LaneMask operator!(const LaneMask& a) { return LaneMask(~a.m); }
+  friend LaneMask either(const LaneMask& a, const LaneMask& b) { return a || b; }
 };
 
 template <int K>

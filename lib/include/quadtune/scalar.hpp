@@ -55,6 +55,12 @@ template <typename T>
 T select(bool when, const T& a, const T& b) {
   return when ? a : b;
 }
+// a || b with both sides evaluated and no branch: for the comparisons it joins (no side
+// effects) the same answer, without a jump per term. A lane mask's || is bitwise already
+// (lanes.hpp).
+inline bool either(bool a, bool b) {
+  return a | b;
+}
 inline bool any_lane(bool b) {
   return b;
 }

@@ -31,8 +31,8 @@ nlohmann::ordered_json metrics_to_json(const QuadrotorMetrics& m) {
                      {"from", s.from},
                      {"to", s.to},
                      {"overshoot_pct", s.overshoot_pct},
-                     {"rise_time_s", optional_time(s.rise_time_s)},
-                     {"settling_time_s", optional_time(s.settling_time_s)},
+                     {"rise_time_s", optional_time(s.rise_time_s())},
+                     {"settling_time_s", optional_time(s.settling_time_s())},
                      {"steady_state_error", s.steady_state_error}});
   }
   return {{"position", integrals(m.position)},

@@ -18,13 +18,17 @@ struct StepMetrics {
   double to = 0.0;             // reference after the step
   double segment_end_s = 0.0;  // next step or end of the run
   double overshoot_pct = 0.0;
-  double rise_time_s = -1.0;        // < 0: never reached 90 %
-  double settling_time_s = -1.0;    // < 0: did not settle within the segment
   double steady_state_error = 0.0;  // output − reference at the end of the segment
+
+  // 10–90 % rise time [s]; < 0: never reached 90 %.
+  double rise_time_s() const { return (t10_ >= 0.0 && t90_ >= 0.0) ? t90_ - t10_ : -1.0; }
+  // 2 % settling time [s] from the step; < 0: did not settle within the segment.
+  double settling_time_s() const { return outside_at_end_ ? -1.0 : last_outside_ - time_s; }
 
   // Internal accumulators.
   double t10_ = -1.0, t90_ = -1.0, last_outside_ = 0.0, start_value_ = 0.0;
   bool started_ = false, outside_at_end_ = true;
+  double height_ = 0.0, band_ = 0.0;  // to − from and the 2 % band, taken at the first sample
 
   // Feed the output y at time t (only t in [time_s, segment_end_s) counts).
   void add(double t, double y, double dt) {
@@ -32,19 +36,19 @@ struct StepMetrics {
     if (!started_) {
       started_ = true;
       start_value_ = y;
+      height_ = to - from;
+      band_ = 0.02 * std::abs(height_);
     }
-    const double h = to - from;
+    const double h = height_;
     if (h == 0.0) return;
     const double frac = (y - from) / h;  // 0 before the step, 1 on target
     if (t10_ < 0.0 && frac >= 0.1) t10_ = t;
     if (t90_ < 0.0 && frac >= 0.9) t90_ = t;
     overshoot_pct = std::max(overshoot_pct, 100.0 * (frac - 1.0));
-    const bool outside = std::abs(y - to) > 0.02 * std::abs(h);
+    const bool outside = std::abs(y - to) > band_;
     if (outside) last_outside_ = t + dt;
     outside_at_end_ = outside;
     steady_state_error = y - to;
-    rise_time_s = (t10_ >= 0.0 && t90_ >= 0.0) ? t90_ - t10_ : -1.0;
-    settling_time_s = outside_at_end_ ? -1.0 : last_outside_ - time_s;
   }
 };
 

@@ -21,19 +21,13 @@ struct MassProfile {
   }
   static MassProfile step(double m0, double m1, double t) { return {Kind::kStep, m0, m1, t, t}; }
 
-  // Mass [kg] at time t [s].
+  // Mass [kg] at time t [s]. Every RK4 stage asks: tests in order of how often, no jump table.
   double at(double t) const {
-    switch (kind) {
-      case Kind::kConstant:
-        return initial_kg;
-      case Kind::kStep:
-        return t < start_s ? initial_kg : final_kg;
-      case Kind::kRamp:
-        if (t <= start_s) return initial_kg;
-        if (t >= end_s) return final_kg;
-        return initial_kg + (final_kg - initial_kg) * (t - start_s) / (end_s - start_s);
-    }
-    return initial_kg;
+    if (kind == Kind::kConstant) return initial_kg;
+    if (kind == Kind::kStep) return t < start_s ? initial_kg : final_kg;
+    if (t <= start_s) return initial_kg;  // a ramp
+    if (t >= end_s) return final_kg;
+    return initial_kg + (final_kg - initial_kg) * (t - start_s) / (end_s - start_s);
   }
 };
 

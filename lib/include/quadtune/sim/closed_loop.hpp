@@ -55,6 +55,16 @@ FailureKind observe_sample(Observer& observe, double t, const State& x, const In
     return observe(t, x, u, dt);
 }
 
+// x.allFinite(), and for a double state the same answer from one vectorised sum: x_i * 0 is ±0
+// for a finite x_i and NaN for ±inf or NaN, and a sum of ±0 with a NaN among them is NaN.
+template <typename State>
+bool all_finite(const State& x) {
+  if constexpr (std::is_same_v<typename State::Scalar, double>)
+    return !std::isnan((x * 0.0).sum());
+  else
+    return x.allFinite();
+}
+
 // The default `references` of run_closed_loop: nothing to share.
 struct NoReferences {
   std::tuple<> operator()(double) const { return {}; }
@@ -124,7 +134,7 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
       throw std::invalid_argument("run_closed_loop: an ensemble flies RK4 only");
     }
     if constexpr (kScalarState) {
-      if (!x.allFinite()) {
+      if (!all_finite(x)) {
         status = {true, FailureKind::kNonFinite, t + opt.dt_s, k + 1};
         return status;
       }

@@ -21,6 +21,7 @@
 #include "quadtune/metrics/mission_accumulator.hpp"
 #include "quadtune/model/plant_lanes.hpp"
 #include "quadtune/model/trim.hpp"
+#include "quadtune/reference/reference_cursor.hpp"
 #include "quadtune/reference/scenario.hpp"
 #include "quadtune/sim/closed_loop.hpp"
 
@@ -93,7 +94,9 @@ EnsembleFlight fly_ensemble(std::span<const QuadrotorPlant> plants, Law& law,
     return all_lanes(failed) ? FailureKind::kNonFinite : FailureKind::kNone;
   };
   // Every lane flies the same references: sampled once a step for the law and the metrics.
-  auto references = [&](double t) { return std::tuple(sample_references(scenario.reference, t)); };
+  // (ReferenceCursor: a signal is re-evaluated only when its sample can have changed.)
+  ReferenceCursor cursor(scenario.reference);
+  auto references = [&](double t) { return std::tuple<const QuadReferenceSample&>(cursor.at(t)); };
   run_closed_loop(plant, law, x, scenario.duration_s, opt, observe, references);
   const long n = std::lround(scenario.duration_s / opt.dt_s);
   for (int i = 0; i < kLaneWidth; ++i)

@@ -15,6 +15,7 @@
 #include "quadtune/metrics/mission_accumulator.hpp"
 #include "quadtune/model/quadrotor.hpp"
 #include "quadtune/model/trim.hpp"
+#include "quadtune/reference/reference_cursor.hpp"
 #include "quadtune/reference/scenario.hpp"
 #include "quadtune/sim/closed_loop.hpp"
 
@@ -54,7 +55,9 @@ RunStatus fly(const QuadrotorPlant& plant, Law& law, const Scenario& scenario,
     return FailureKind::kNone;
   };
   // The references at t, sampled once a step for the law and the metrics.
-  auto references = [&](double t) { return std::tuple(sample_references(scenario.reference, t)); };
+  // (ReferenceCursor: a signal is re-evaluated only when its sample can have changed.)
+  ReferenceCursor cursor(scenario.reference);
+  auto references = [&](double t) { return std::tuple<const QuadReferenceSample&>(cursor.at(t)); };
   return run_closed_loop(plant, law, x, scenario.duration_s, opt, observe, references);
 }
 

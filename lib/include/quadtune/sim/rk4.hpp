@@ -11,10 +11,13 @@ namespace quadtune {
 template <typename Plant, typename State, typename Input, typename... AtX>
 QUADTUNE_FLATTEN State rk4_step(const Plant& plant, double t, const State& x, const Input& u,
                                 double dt, const AtX&... at_x) {
-  const State k1 = plant.derivative(t, x, u, at_x...);
-  const State k2 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k1), u);
-  const State k3 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k2), u);
-  const State k4 = plant.derivative(t + dt, State(x + dt * k3), u);
+  // The held input as a local the stages share: the caller's may alias memory a call in a
+  // stage (sincos) could write, so each stage would reload it and redo what it computes from it.
+  const Input held = u;
+  const State k1 = plant.derivative(t, x, held, at_x...);
+  const State k2 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k1), held);
+  const State k3 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k2), held);
+  const State k4 = plant.derivative(t + dt, State(x + dt * k3), held);
   return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 

@@ -13,9 +13,9 @@ target_compile_definitions(quadtune-tests PRIVATE
   QUADTUNE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 add_dependencies(quadtune-tests quadtune-sim quadtune-tune quadtune-linearize quadtune-report
                  quadtune-bench)
-# Tests tagged [long] assert an optimizer's outcome after a long run (hundreds of missions); the
-# code they run is covered by shorter tests, so the sanitizer preset skips their label (CMakePresets.json)
-# and the release preset runs them.
+# Tests tagged [long] assert an optimizer's outcome after a long run (hundreds of missions);
+# the code they run is covered by shorter tests, so the sanitizer preset skips their label
+# (CMakePresets.json) and the release preset runs them.
 catch_discover_tests(quadtune-tests TEST_SPEC "~[long]" TEST_LIST quadtune_tests)
 catch_discover_tests(quadtune-tests TEST_SPEC "[long]" TEST_LIST quadtune_long_tests
                      PROPERTIES LABELS long)

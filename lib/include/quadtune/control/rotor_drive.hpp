@@ -48,7 +48,9 @@ class RotorDriveT {
       const T v =
           (opt_.speed_gain_per_s * (wd - w) + m.beta0 + m.beta1 * w + m.beta2 * w * w) / m.b;
       out[i] = clamp_value(v, 0.0, m.max_voltage);
-      voltage_saturated_ = either(voltage_saturated_, either(v<T(0.0), v> T(m.max_voltage)));
+      const MaskOf<T> below = v < T(0.0);
+      const MaskOf<T> above = v > T(m.max_voltage);
+      voltage_saturated_ = either(voltage_saturated_, either(below, above));
     }
     return out;
   }

@@ -1,6 +1,7 @@
 // A mission's references sampled step after step, each signal re-evaluated only when its sample
 // can have changed. A constant holds forever and a piecewise signal holds its value on
-// [t_k, t_k+1) (signal.hpp), so between switching times the last sample is the sample: the
+// [t_k, t_k+1) (signal.hpp; its switching times increase, as Signal::piecewise requires and the
+// config loader checks), so between switching times the last sample is the sample: the
 // values are exactly sample_references(reference, t)'s, at any t, in any order. Ramps, sines and
 // pulses are evaluated at every call (a pulse's edges come from a floor whose rounding an edge
 // time computed here might not match).

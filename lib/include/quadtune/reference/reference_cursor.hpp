@@ -4,7 +4,8 @@
 // config loader checks), so between switching times the last sample is the sample: the
 // values are exactly sample_references(reference, t)'s, at any t, in any order. Ramps, sines and
 // pulses are evaluated at every call (a pulse's edges come from a floor whose rounding an edge
-// time computed here might not match).
+// time computed here might not match; holding it between edges, 1e-9 of the time scale away
+// from them, was measured: 0.3 M of quadtune-sim's 195.5 M instructions on aerodrome).
 //
 //   ReferenceCursor cursor(scenario.reference);
 //   const QuadReferenceSample& r = cursor.at(t);   // valid until the next call
@@ -58,9 +59,7 @@ class ReferenceCursor {
       case Signal::Kind::kConstant:
         return {-kInf, kInf};
       case Signal::Kind::kPiecewise: {
-        // The same count as Signal::piecewise_value: switching times <= t.
-        size_t k = 0;
-        while (k < s.times_s.size() && s.times_s[k] <= t) ++k;
+        const size_t k = s.piecewise_index(t);  // the value's index
         return {k > 0 ? s.times_s[k - 1] : -kInf, k < s.times_s.size() ? s.times_s[k] : kInf};
       }
       default:

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 namespace quadtune {
@@ -68,6 +69,9 @@ struct Signal {
   bool has_steps() const { return kind == Kind::kPiecewise || kind == Kind::kPulse; }
   // The jumps of a piecewise or pulse signal up to duration_s (t > 0 only).
   std::vector<StepEvent> steps(double duration_s) const;
+  // Piecewise: the number of switching times <= t, so values[piecewise_index(t)] is the value
+  // at t (values hold on left-closed intervals [t_k, t_k+1)); 0 for a NaN t.
+  size_t piecewise_index(double t) const;
 
  private:
   double piecewise_value(double t) const;
@@ -112,12 +116,15 @@ inline double Signal::value(double t) const {
   return 0.0;
 }
 
-inline double Signal::piecewise_value(double t) const {
-  // Count the switching times <= t: values hold on left-closed intervals [t_k, t_k+1).
+inline size_t Signal::piecewise_index(double t) const {
   // A linear scan: scenarios have a handful of steps.
   size_t k = 0;
   while (k < times_s.size() && times_s[k] <= t) ++k;
-  return values[k];
+  return k;
+}
+
+inline double Signal::piecewise_value(double t) const {
+  return values[piecewise_index(t)];
 }
 
 inline double Signal::pulse_value(double t) const {

@@ -3,6 +3,7 @@
 
 #include <ceres/jet.h>
 
+#include "quadtune/lanes.hpp"
 #include "quadtune/model/state.hpp"
 
 namespace quadtune {
@@ -11,8 +12,12 @@ namespace quadtune {
 using LinearizationJet = ceres::Jet<double, kStateSize + kInputSize>;
 
 // Derivatives with respect to up to 18 gains (the cascade PID's 18, backstepping's 12, adaptive
-// backstepping's 16): gradients of a mission cost.
-using GainJet = ceres::Jet<double, 18>;
+// backstepping's 16): gradients of a mission cost. The width is 18 rounded up to a multiple of
+// the build's SIMD width (portable 18, AVX 20, AVX-512 24): Eigen vectorises a fixed-size
+// vector with the widest packet that divides its size, so 18 derivatives would take nine 2-wide
+// operations even with AVX-512, and 24 take three 8-wide ones. The padding derivatives stay 0.
+inline constexpr int kMaxGradientGains = 18;
+using GainJet = ceres::Jet<double, (kMaxGradientGains + kLaneWidth - 1) / kLaneWidth * kLaneWidth>;
 
 // Derivatives with respect to the closed loop of plant and law: 16 states, the law's
 // continuous-time loop states (PID 6 integrators, backstepping 4 filter states, adaptive

@@ -16,6 +16,7 @@ using LinearizationJet = ceres::Jet<double, kStateSize + kInputSize>;
 // the build's SIMD width (portable 18, AVX 20, AVX-512 24): Eigen vectorises a fixed-size
 // vector with the widest packet that divides its size, so 18 derivatives would take nine 2-wide
 // operations even with AVX-512, and 24 take three 8-wide ones. The padding derivatives stay 0.
+// tune/case_evaluation.cpp asserts that 18 is the most gains a law has.
 inline constexpr int kMaxGradientGains = 18;
 using GainJet = ceres::Jet<double, (kMaxGradientGains + kLaneWidth - 1) / kLaneWidth * kLaneWidth>;
 

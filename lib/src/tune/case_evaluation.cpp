@@ -18,6 +18,11 @@ namespace quadtune {
 
 namespace {
 
+// A GainJet carries one derivative per gain of the law with the most (autodiff.hpp): no more, or
+// the padding costs every Jet operation, and no fewer, or the seeding below writes past its end.
+static_assert(std::max({CascadePid::kGains, Backstepping::kGains, AdaptiveBackstepping::kGains}) ==
+              kMaxGradientGains);
+
 // A case's result from its flight's status and cost terms.
 CaseResult case_result(size_t scenario, size_t plant, const RunStatus& st,
                        const CostTerms<double>& terms, double final_err, const CostWeights& w,

@@ -7,6 +7,7 @@
 //                  trajectory logged every 10 steps)
 //   cost/<Controller>_<scenario>      the tuner's flight: cost terms only (the Handwritten work)
 //   gradient/<Controller>_<scenario>  the same flight in ceres::Jet over all the law's gains
+//                  (counter jet_width: the law's gains rounded up to the SIMD width)
 //
 // Counters: steps_per_s (integration steps per second of wall time) and mission_ms.
 #include <benchmark/benchmark.h>
@@ -98,7 +99,7 @@ BENCHMARK_CAPTURE(mission, RotorAsmc_rotor_asmc, ControllerKind::kAdaptive, "rot
 // The tuner's flight of a mission: the cost terms alone (ISE, IAE, ITAE of position and yaw,
 // effort, peak tilt; no SPEC §6 extras), through the one kernel (sim/flight.hpp) and the
 // accumulator the tuner uses. In double (cost/<Law>_<scenario>: the same work as Handwritten)
-// and in ceres::Jet over all of a law's gains (gradient/<Law>_<scenario>: PID 18, backstepping
+// and in the law's GradientJet over all its gains (gradient/<Law>_<scenario>: PID 18, backstepping
 // 12, adaptive backstepping 16; the exact gradient in one mission, no finite differences).
 // gradient / cost of the same law is the multiple a gradient costs.
 template <typename T>
@@ -137,7 +138,10 @@ static void cost(benchmark::State& state, ControllerKind kind, const char* scena
   cost_flight<double>(state, kind, scenario);
 }
 static void gradient(benchmark::State& state, ControllerKind kind, const char* scenario) {
-  cost_flight<GainJet>(state, kind, scenario);
+  with_gradient_jet(kind, [&]<typename Jet>(std::type_identity<Jet>) {
+    cost_flight<Jet>(state, kind, scenario);
+    state.counters["jet_width"] = Jet::DIMENSION;
+  });
 }
 BENCHMARK_CAPTURE(cost, Pid_aerodrome, ControllerKind::kPid, "aerodrome")
     ->Unit(benchmark::kMillisecond);

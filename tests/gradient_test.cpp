@@ -47,12 +47,13 @@ TEST_CASE("Jet gradients of a mission cost equal central differences", "[autodif
   const Scenario s = gentle();
   const NamedGains defaults = CascadePid::default_gains();
   std::array<double, 18> g{};
-  std::array<GainJet, 18> gj{};
+  using Jet = GradientJet<CascadePidT>;
+  std::array<Jet, 18> gj{};
   for (int k = 0; k < 18; ++k) {
     g[k] = defaults.specs()[k].value;
-    gj[k] = GainJet(g[k], k);
+    gj[k] = Jet(g[k], k);
   }
-  const GainJet cost = position_ise(gj, s);
+  const Jet cost = position_ise(gj, s);
   CHECK(cost.a == Approx(position_ise(g, s)).epsilon(1e-12));  // the Jet run is the double run
   double worst = 0.0;
   int nonzero = 0;

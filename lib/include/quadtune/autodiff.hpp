@@ -11,14 +11,18 @@ namespace quadtune {
 // Derivatives with respect to the 16 states and 4 inputs: linearization about a trim.
 using LinearizationJet = ceres::Jet<double, kStateSize + kInputSize>;
 
-// Derivatives with respect to up to 18 gains (the cascade PID's 18, backstepping's 12, adaptive
-// backstepping's 16): gradients of a mission cost. The width is 18 rounded up to a multiple of
-// the build's SIMD width (portable 18, AVX 20, AVX-512 24): Eigen vectorises a fixed-size
-// vector with the widest packet that divides its size, so 18 derivatives would take nine 2-wide
-// operations even with AVX-512, and 24 take three 8-wide ones. The padding derivatives stay 0.
-// tune/case_evaluation.cpp asserts that 18 is the most gains a law has.
-inline constexpr int kMaxGradientGains = 18;
-using GainJet = ceres::Jet<double, (kMaxGradientGains + kLaneWidth - 1) / kLaneWidth * kLaneWidth>;
+// Derivatives with respect to a law's `Gains` gains: the gradient of a mission cost
+// (GradientJet below: cascade PID 18, backstepping 12, adaptive backstepping 16). The width is
+// Gains rounded up to a multiple of the build's SIMD width (the PID's: portable 18, AVX 20, AVX-512
+// 24): Eigen vectorises a fixed-size vector with the widest packet that divides its size, so 18
+// derivatives would take nine 2-wide operations even with AVX-512, and 24 take three 8-wide ones.
+// The padding derivatives stay 0.
+template <int Gains>
+using GainJetOf = ceres::Jet<double, (Gains + kLaneWidth - 1) / kLaneWidth * kLaneWidth>;
+
+// The Jet a law's gradient is flown in: one derivative per gain of Law (CascadePidT, ...).
+template <template <typename> class Law>
+using GradientJet = GainJetOf<Law<double>::kGains>;
 
 // Derivatives with respect to the closed loop of plant and law: 16 states, the law's
 // continuous-time loop states (PID 6 integrators, backstepping 4 filter states, adaptive

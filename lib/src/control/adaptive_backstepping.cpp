@@ -297,7 +297,7 @@ std::vector<T> AdaptiveBacksteppingT<T>::loop_state_rate() const {
 }
 
 template class AdaptiveBacksteppingT<double>;
-template class AdaptiveBacksteppingT<GainJet>;
+template class AdaptiveBacksteppingT<GradientJet<AdaptiveBacksteppingT>>;
 template class AdaptiveBacksteppingT<ClosedLoopJet>;
 template class AdaptiveBacksteppingT<EnsembleScalar>;
 

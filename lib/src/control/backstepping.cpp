@@ -44,13 +44,6 @@ NamedGains BacksteppingT<T>::default_gains() {
 }
 
 template <typename T>
-SynthesisStateT<T> synthesis_state(const QuadState<T>& s, const EulerTrig<T>& trig) {
-  const Eigen::Matrix<T, 3, 1> eta_dot = trig.euler_rates(s[idx::p], s[idx::q], s[idx::r]);
-  return {s[idx::phi], eta_dot[0], s[idx::theta], eta_dot[1], s[idx::psi], eta_dot[2],
-          s[idx::x],   s[idx::vx], s[idx::y],     s[idx::vy], s[idx::z],   s[idx::vz]};
-}
-
-template <typename T>
 BacksteppingT<T>::BacksteppingT(const VehicleParams& nominal, const QuadReference& reference,
                                 const NamedGains& gains, BacksteppingOptions options)
     : BacksteppingT(nominal, reference, gain_array<T, kGains>(gains, default_gains()), options) {}
@@ -205,17 +198,9 @@ std::vector<T> BacksteppingT<T>::loop_state_rate() const {
   return {f.begin(), f.end()};
 }
 
-template SynthesisStateT<double> synthesis_state(const QuadState<double>&,
-                                                 const EulerTrig<double>&);
-template SynthesisStateT<GainJet> synthesis_state(const QuadState<GainJet>&,
-                                                  const EulerTrig<GainJet>&);
-template SynthesisStateT<ClosedLoopJet> synthesis_state(const QuadState<ClosedLoopJet>&,
-                                                        const EulerTrig<ClosedLoopJet>&);
-template SynthesisStateT<EnsembleScalar> synthesis_state(const QuadState<EnsembleScalar>&,
-                                                         const EulerTrig<EnsembleScalar>&);
 template struct BacksteppingGainsT<double>;
 template class BacksteppingT<double>;
-template class BacksteppingT<GainJet>;
+template class BacksteppingT<GradientJet<BacksteppingT>>;
 template class BacksteppingT<ClosedLoopJet>;
 template class BacksteppingT<EnsembleScalar>;
 

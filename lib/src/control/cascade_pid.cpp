@@ -150,7 +150,7 @@ QuadInput<T> CascadePidT<T>::control_law(const QuadState<T>& s, double dt, const
 }
 
 template class CascadePidT<double>;
-template class CascadePidT<GainJet>;
+template class CascadePidT<GradientJet<CascadePidT>>;
 template class CascadePidT<ClosedLoopJet>;
 template class CascadePidT<EnsembleScalar>;
 

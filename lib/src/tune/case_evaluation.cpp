@@ -9,6 +9,7 @@
 #include <optional>
 #include <set>
 #include <stdexcept>
+#include <type_traits>
 
 #include "case_flight.hpp"
 #include "quadtune/autodiff.hpp"
@@ -17,11 +18,6 @@
 namespace quadtune {
 
 namespace {
-
-// A GainJet carries one derivative per gain of the law with the most (autodiff.hpp): no more, or
-// the padding costs every Jet operation, and no fewer, or the seeding below writes past its end.
-static_assert(std::max({CascadePid::kGains, Backstepping::kGains, AdaptiveBackstepping::kGains}) ==
-              kMaxGradientGains);
 
 // A case's result from its flight's status and cost terms.
 CaseResult case_result(size_t scenario, size_t plant, const RunStatus& st,
@@ -55,45 +51,50 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
   };
   const bool jet = law_of(m.controller.kind, ScenarioKind::kQuadrotor).jet_gradient;
   if (jet && derivatives) {
-    // Every gain a Jet; the free ones carry the derivative direction dg/dz.
-    std::vector<GainJet> gj(g.size());
-    for (size_t k = 0; k < gj.size(); ++k) gj[k] = GainJet(g.specs()[k].value);
-    for (size_t j = 0; j < n; ++j) {
-      const GainSpec& s = gains_.specs()[free_[j]];
-      const double dg_dz = square_root_ ? 2.0 * std::clamp(z[j], 0.0, 1.0) : 1.0;
-      gj[free_[j]].v[j] = dg_dz * (s.upper - s.lower);
-    }
-    const CaseFlight<GainJet> f = fly_case<GainJet>(m, gj, layout);
-    CostTerms<double> terms;
-    terms.position_itae = f.terms.position_itae.a;
-    terms.position_ise = f.terms.position_ise.a;
-    terms.position_iae = f.terms.position_iae.a;
-    terms.yaw_itae = f.terms.yaw_itae.a;
-    terms.yaw_ise = f.terms.yaw_ise.a;
-    terms.yaw_iae = f.terms.yaw_iae.a;
-    terms.effort = f.terms.effort.a;
-    terms.saturation = f.terms.saturation;
-    terms.max_tilt_deg = f.terms.max_tilt_deg.a;
-    take_values(f.status, terms, f.final_position_error_m.a);
-    const GainJet J = weighted_cost(f.terms, options_.weights);
-    out.grad.assign(n, 0.0);
-    if (!f.status.failed)
-      for (size_t j = 0; j < n; ++j) out.grad[j] = J.v[j];
-    const auto q = flight_quantities(f);
-    out.q_grad.assign(kQuantities * n, 0.0);
-    for (int k = 0; k < kQuantities; ++k) {
-      out.q[k] = q[k].a;
-      for (size_t j = 0; j < n; ++j) out.q_grad[k * n + j] = q[k].v[j];
-    }
-    if (layout) {
-      out.r.resize(f.residuals.size());
-      out.r_jac.assign(f.residuals.size() * n, 0.0);
-      for (size_t k = 0; k < f.residuals.size(); ++k) {
-        out.r[k] = f.residuals[k].a;
-        for (size_t j = 0; j < n; ++j) out.r_jac[k * n + j] = f.residuals[k].v[j];
+    // Flown in the Jet of the law's own gradient (one derivative per gain of the law,
+    // autodiff.hpp): every gain a Jet, the free ones carrying the derivative direction dg/dz.
+    return with_gradient_jet(m.controller.kind, [&]<typename Jet>(std::type_identity<Jet>) {
+      if (n > static_cast<size_t>(Jet::DIMENSION))
+        throw std::logic_error("GainProblem: more free gains than the law's gradient Jet holds");
+      std::vector<Jet> gj(g.size());
+      for (size_t k = 0; k < gj.size(); ++k) gj[k] = Jet(g.specs()[k].value);
+      for (size_t j = 0; j < n; ++j) {
+        const GainSpec& s = gains_.specs()[free_[j]];
+        const double dg_dz = square_root_ ? 2.0 * std::clamp(z[j], 0.0, 1.0) : 1.0;
+        gj[free_[j]].v[j] = dg_dz * (s.upper - s.lower);
       }
-    }
-    return out;
+      const CaseFlight<Jet> f = fly_case<Jet>(m, gj, layout);
+      CostTerms<double> terms;
+      terms.position_itae = f.terms.position_itae.a;
+      terms.position_ise = f.terms.position_ise.a;
+      terms.position_iae = f.terms.position_iae.a;
+      terms.yaw_itae = f.terms.yaw_itae.a;
+      terms.yaw_ise = f.terms.yaw_ise.a;
+      terms.yaw_iae = f.terms.yaw_iae.a;
+      terms.effort = f.terms.effort.a;
+      terms.saturation = f.terms.saturation;
+      terms.max_tilt_deg = f.terms.max_tilt_deg.a;
+      take_values(f.status, terms, f.final_position_error_m.a);
+      const Jet J = weighted_cost(f.terms, options_.weights);
+      out.grad.assign(n, 0.0);
+      if (!f.status.failed)
+        for (size_t j = 0; j < n; ++j) out.grad[j] = J.v[j];
+      const auto q = flight_quantities(f);
+      out.q_grad.assign(kQuantities * n, 0.0);
+      for (int k = 0; k < kQuantities; ++k) {
+        out.q[k] = q[k].a;
+        for (size_t j = 0; j < n; ++j) out.q_grad[k * n + j] = q[k].v[j];
+      }
+      if (layout) {
+        out.r.resize(f.residuals.size());
+        out.r_jac.assign(f.residuals.size() * n, 0.0);
+        for (size_t k = 0; k < f.residuals.size(); ++k) {
+          out.r[k] = f.residuals[k].a;
+          for (size_t j = 0; j < n; ++j) out.r_jac[k * n + j] = f.residuals[k].v[j];
+        }
+      }
+      return out;
+    });
   }
   std::vector<double> gd(g.size());
   for (size_t k = 0; k < gd.size(); ++k) gd[k] = g.specs()[k].value;

@@ -35,7 +35,8 @@
 namespace quadtune {
 
 // Written for any scalar T like the other laws (estimates, compensators and gains in T).
-// Explicit instances: double, GainJet, ClosedLoopJet, EnsembleScalar.
+// Explicit instances: double, its GradientJet (registry.hpp; 16 derivatives), ClosedLoopJet,
+// EnsembleScalar.
 template <typename T>
 class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
  public:

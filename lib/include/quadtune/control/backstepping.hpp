@@ -12,8 +12,8 @@
 //
 // Written for any scalar T (DESIGN principle 1), like the cascade PID: with T = ceres::Jet the
 // gains, or the state and the injected loop signals, carry derivatives (exact gradients of a
-// mission cost; continuous-time linearization). Explicit instances: double, GainJet,
-// ClosedLoopJet.
+// mission cost; continuous-time linearization). Explicit instances: double, its GradientJet
+// (registry.hpp; 12 derivatives), ClosedLoopJet, EnsembleScalar.
 #pragma once
 
 #include <array>
@@ -50,7 +50,11 @@ struct BacksteppingGainsT {
 // The synthesis state (φ, φ̇, θ, θ̇, ψ, ψ̇, x, ẋ, y, ẏ, z, ż) of a plant state: Euler rates by (2.11)
 // from the attitude's trigonometry at s.
 template <typename T>
-SynthesisStateT<T> synthesis_state(const QuadState<T>& s, const EulerTrig<T>& trig);
+SynthesisStateT<T> synthesis_state(const QuadState<T>& s, const EulerTrig<T>& trig) {
+  const Eigen::Matrix<T, 3, 1> eta_dot = trig.euler_rates(s[idx::p], s[idx::q], s[idx::r]);
+  return {s[idx::phi], eta_dot[0], s[idx::theta], eta_dot[1], s[idx::psi], eta_dot[2],
+          s[idx::x],   s[idx::vx], s[idx::y],     s[idx::vy], s[idx::z],   s[idx::vz]};
+}
 
 // Ω̄ = ω1 − ω2 + ω3 − ω4 (2.35), the rotor-speed sum of the gyroscopic terms.
 template <typename T>

@@ -23,6 +23,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "quadtune/autodiff.hpp"
 #include "quadtune/control/adaptive_backstepping.hpp"
 #include "quadtune/control/backstepping.hpp"
 #include "quadtune/control/cascade_pid.hpp"
@@ -113,8 +114,18 @@ decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams
   return f(law);
 }
 
+// Whether Law has an instance in scalar T (its .cpp's explicit instances): double, the ensemble
+// lanes and ClosedLoopJet for every law, a gradient's Jet only for the law it is sized for.
+template <typename T>
+inline constexpr bool kIsGradientJet =
+    std::is_same_v<T, GradientJet<CascadePidT>> || std::is_same_v<T, GradientJet<BacksteppingT>> ||
+    std::is_same_v<T, GradientJet<AdaptiveBacksteppingT>>;
+template <template <typename> class Law, typename T>
+inline constexpr bool kLawBuiltFor = !kIsGradientJet<T> || std::is_same_v<T, GradientJet<Law>>;
+
 // The same for any scalar T: `gains` are the law's gains in its default_gains() order (all of
-// them), as T — with T = ceres::Jet they carry the derivative directions of a gradient.
+// them), as T — with T = GradientJet<Law> they carry the derivative directions of a gradient.
+// Throws std::invalid_argument for a gradient Jet that is another law's.
 template <typename T, typename F>
 decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams& nominal,
                                   const QuadReference& reference, std::span<const T> gains, F&& f) {
@@ -125,21 +136,37 @@ decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams
     return a;
   };
   if (c.kind == ControllerKind::kPid) {
-    CascadePidT<T> law(nominal, reference,
-                       first(std::integral_constant<size_t, CascadePidT<T>::kGains>{}),
-                       pid_options(c));
+    if constexpr (kLawBuiltFor<CascadePidT, T>) {
+      CascadePidT<T> law(nominal, reference,
+                         first(std::integral_constant<size_t, CascadePidT<T>::kGains>{}),
+                         pid_options(c));
+      return f(law);
+    }
+  } else if (c.kind == ControllerKind::kBackstepping) {
+    if constexpr (kLawBuiltFor<BacksteppingT, T>) {
+      BacksteppingT<T> law(nominal, reference,
+                           first(std::integral_constant<size_t, BacksteppingT<T>::kGains>{}),
+                           backstepping_options(c));
+      return f(law);
+    }
+  } else if constexpr (kLawBuiltFor<AdaptiveBacksteppingT, T>) {
+    AdaptiveBacksteppingT<T> law(
+        nominal, reference,
+        first(std::integral_constant<size_t, AdaptiveBacksteppingT<T>::kGains>{}),
+        backstepping_options(c));
     return f(law);
   }
-  if (c.kind == ControllerKind::kBackstepping) {
-    BacksteppingT<T> law(nominal, reference,
-                         first(std::integral_constant<size_t, BacksteppingT<T>::kGains>{}),
-                         backstepping_options(c));
-    return f(law);
-  }
-  AdaptiveBacksteppingT<T> law(
-      nominal, reference, first(std::integral_constant<size_t, AdaptiveBacksteppingT<T>::kGains>{}),
-      backstepping_options(c));
-  return f(law);
+  throw std::invalid_argument("with_quadrotor_law: a gradient Jet sized for another law");
+}
+
+// Calls f(std::type_identity<J>{}) with J = GradientJet<Law> for the quadrotor law of `kind`:
+// the Jet its gains' gradient is flown in (autodiff.hpp).
+template <typename F>
+decltype(auto) with_gradient_jet(ControllerKind kind, F&& f) {
+  if (kind == ControllerKind::kPid) return f(std::type_identity<GradientJet<CascadePidT>>{});
+  if (kind == ControllerKind::kBackstepping)
+    return f(std::type_identity<GradientJet<BacksteppingT>>{});
+  return f(std::type_identity<GradientJet<AdaptiveBacksteppingT>>{});
 }
 
 // Builds the ensemble instance (issue 15: plants in SIMD lanes, sim/ensemble_flight.hpp) of c's

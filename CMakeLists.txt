@@ -40,6 +40,17 @@ add_compile_options(-fno-math-errno)
 if(QUADTUNE_NATIVE)
   add_compile_options(-march=native)
 endif()
+# GCC's generic x86-64 tuning zeroes a fixed-size block of more than 128 bytes with `rep stosq`,
+# which takes tens of cycles to start. Every ceres::Jet<double, 18> that an Eigen state
+# default-constructs zeroes its 144 bytes of derivatives, so the portable PID gradient spent
+# about a third of its time there (issue 15). Vector stores up to 2 KiB instead: the portable
+# gradient/Pid_aerodrome 417 -> 215 ms. Only the code for clearing memory changes, no arithmetic.
+include(CheckCXXCompilerFlag)
+set(QUADTUNE_MEMSET_STRATEGY "-mmemset-strategy=vector_loop:2048:noalign,libcall:-1:noalign")
+check_cxx_compiler_flag("${QUADTUNE_MEMSET_STRATEGY}" QUADTUNE_HAS_MEMSET_STRATEGY)
+if(QUADTUNE_HAS_MEMSET_STRATEGY)
+  add_compile_options("${QUADTUNE_MEMSET_STRATEGY}")
+endif()
 if(QUADTUNE_FUZZ)
   # Coverage instrumentation for libFuzzer everywhere; the targets link -fsanitize=fuzzer.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer

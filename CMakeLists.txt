@@ -44,7 +44,7 @@ endif()
 # which takes tens of cycles to start. Every ceres::Jet<double, 18> that an Eigen state
 # default-constructs zeroes its 144 bytes of derivatives, so the portable PID gradient spent
 # about a third of its time there (issue 15). Vector stores up to 2 KiB instead: the portable
-# gradient/Pid_aerodrome 417 -> 215 ms. Only the code for clearing memory changes, no arithmetic.
+# gradient/Pid_aerodrome 371 -> 225 ms (README, Benchmarks). Only how memory is cleared changes.
 include(CheckCXXCompilerFlag)
 set(QUADTUNE_MEMSET_STRATEGY "-mmemset-strategy=vector_loop:2048:noalign,libcall:-1:noalign")
 check_cxx_compiler_flag("${QUADTUNE_MEMSET_STRATEGY}" QUADTUNE_HAS_MEMSET_STRATEGY)

@@ -35,7 +35,7 @@
 namespace quadtune {
 
 // Written for any scalar T like the other laws (estimates, compensators and gains in T).
-// Explicit instances: double, its GradientJet (registry.hpp; 16 derivatives), ClosedLoopJet,
+// Explicit instances: double, its GradientJet (autodiff.hpp; 16 derivatives), ClosedLoopJet,
 // EnsembleScalar.
 template <typename T>
 class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {

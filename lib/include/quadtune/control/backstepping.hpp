@@ -13,7 +13,7 @@
 // Written for any scalar T (DESIGN principle 1), like the cascade PID: with T = ceres::Jet the
 // gains, or the state and the injected loop signals, carry derivatives (exact gradients of a
 // mission cost; continuous-time linearization). Explicit instances: double, its GradientJet
-// (registry.hpp; 12 derivatives), ClosedLoopJet, EnsembleScalar.
+// (autodiff.hpp; 12 derivatives), ClosedLoopJet, EnsembleScalar.
 #pragma once
 
 #include <array>

@@ -41,7 +41,7 @@ struct CascadePidOptions {
 // Written for any scalar T (DESIGN principle 1): with T = ceres::Jet the gains carry derivatives
 // and so does everything they touch, which gives exact gradients of a cost with respect to the
 // gains. CascadePid is the double instance; explicit instances: double, its GradientJet
-// (registry.hpp; 18 derivatives), ClosedLoopJet, EnsembleScalar.
+// (autodiff.hpp; 18 derivatives), ClosedLoopJet, EnsembleScalar.
 template <typename T>
 class CascadePidT : public QuadrotorControllerBaseT<T> {
  public:

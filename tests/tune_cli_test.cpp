@@ -13,13 +13,15 @@ const std::string kSim = QUADTUNE_SIM_BINARY;
 }  // namespace
 
 // Issue 10, "done when": the default run (training set aerodrome, helix, adaptive-yaw; default
-// limits; validation on helix-climb and adaptive-altitude) on a shortened budget of 600
-// evaluations (the default is 1000; the note quotes the full run). Table 3.3 is the start.
+// limits; validation on helix-climb and adaptive-altitude) exactly as a user gets it, with the
+// default budget of 1000 evaluations (about 32 s here; a shortened budget of 600 passed in the
+// portable build but ended 0.2 % short on adaptive-yaw in the native one, whose FMA changes the
+// optimizer's path). Table 3.3 is the start.
 TEST_CASE("quadtune-tune by default gives gains no worse than Table 3.3 on every thesis scenario",
           "[cli][tune]") {
   const ScratchDir scratch("tune-default");
   const fs::path& dir = scratch.path();
-  const CommandResult r = run_command(kTune, "--max-evals 600", dir);  // report on stdout
+  const CommandResult r = run_command(kTune, "", dir);  // report on stdout
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["schema"] == "quadtune.tune/1");

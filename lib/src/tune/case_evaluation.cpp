@@ -64,17 +64,7 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
         gj[free_[j]].v[j] = dg_dz * (s.upper - s.lower);
       }
       const CaseFlight<Jet> f = fly_case<Jet>(m, gj, layout);
-      CostTerms<double> terms;
-      terms.position_itae = f.terms.position_itae.a;
-      terms.position_ise = f.terms.position_ise.a;
-      terms.position_iae = f.terms.position_iae.a;
-      terms.yaw_itae = f.terms.yaw_itae.a;
-      terms.yaw_ise = f.terms.yaw_ise.a;
-      terms.yaw_iae = f.terms.yaw_iae.a;
-      terms.effort = f.terms.effort.a;
-      terms.saturation = f.terms.saturation;
-      terms.max_tilt_deg = f.terms.max_tilt_deg.a;
-      take_values(f.status, terms, f.final_position_error_m.a);
+      take_values(f.status, lane_terms(f.terms, 0), f.final_position_error_m.a);  // real parts
       const Jet J = weighted_cost(f.terms, options_.weights);
       out.grad.assign(n, 0.0);
       if (!f.status.failed)

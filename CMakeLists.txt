@@ -39,6 +39,13 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 add_compile_options(-fno-math-errno)
 if(QUADTUNE_NATIVE)
   add_compile_options(-march=native)
+  # GCC 12's AVX-512 intrinsics pass a deliberately undefined merge operand (`__m512d __Y = __Y`),
+  # which -Wuninitialized reports wherever Eigen's or the lanes' AVX-512 code is inlined: about
+  # 800 false warnings a native build (GCC bug 105593). The portable build, which CI runs, keeps
+  # both warnings.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-uninitialized -Wno-maybe-uninitialized)
+  endif()
 endif()
 # GCC's generic x86-64 tuning zeroes a fixed-size block of more than 128 bytes with `rep stosq`,
 # which takes tens of cycles to start. Every ceres::Jet<double, 18> that an Eigen state

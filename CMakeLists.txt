@@ -125,13 +125,6 @@ if(QUADTUNE_BUILD_TESTS)
       set_tests_properties(mpi-${mode} PROPERTIES RESOURCE_LOCK mpi TIMEOUT 900)
     endforeach()
   endif()
-  # The tools linked with their own C++ runtime (tools/CMakeLists.txt) must not load a second,
-  # shared one through a library: ldd lists no libstdc++ for them.
-  foreach(tool IN LISTS QUADTUNE_STATIC_CXX_RUNTIME_TOOLS)
-    add_test(NAME tools-one-cxx-runtime-${tool}
-             COMMAND sh -c "l=$(ldd \"$1\") && ! printf '%s\\n' \"$l\" | grep libstdc++" sh
-                     $<TARGET_FILE:${tool}>)
-  endforeach()
   # The installed package builds a consumer project (not under the sanitizers: the consumer
   # would need their runtime).
   if(NOT QUADTUNE_SANITIZE)

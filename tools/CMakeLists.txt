@@ -27,16 +27,19 @@ target_link_libraries(quadtune-report PRIVATE quadtune-tool-support)
 # quadtune-sim, quadtune-linearize and quadtune-report load no C++ shared library but libstdc++
 # itself (ldd: libm, libgomp, libc). Linking the C++ runtime into them spares its loading and
 # relocation at every start: quadtune-sim's default run against the hand-written loop's process
-# 1.33 -> 1.18 (issue 15, README Benchmarks). Not for the tools that use Ceres: glog's shared
-# library brings the shared libstdc++, and a process would then hold two copies of it (the tests
-# `tools-one-cxx-runtime-*` check these three load none). Not under the sanitizers, whose runtimes
+# 1.25 -> 1.18 (issue 15, README Benchmarks). Not for the tools that use Ceres: glog's shared
+# library brings the shared libstdc++, and a process would then hold two copies of it; a test
+# per tool fails if ldd lists one for these three. Not under the sanitizers, whose runtimes
 # expect the shared one.
 include(CheckLinkerFlag)
 check_linker_flag(CXX "-static-libstdc++" QUADTUNE_HAS_STATIC_LIBSTDCXX)
 if(QUADTUNE_HAS_STATIC_LIBSTDCXX AND NOT QUADTUNE_SANITIZE AND NOT QUADTUNE_FUZZ)
-  set(QUADTUNE_STATIC_CXX_RUNTIME_TOOLS quadtune-sim quadtune-linearize quadtune-report)
-  foreach(tool IN LISTS QUADTUNE_STATIC_CXX_RUNTIME_TOOLS)
+  foreach(tool quadtune-sim quadtune-linearize quadtune-report)
     target_link_options(${tool} PRIVATE -static-libstdc++ -static-libgcc)
+    if(QUADTUNE_BUILD_TESTS)
+      add_test(NAME tools-one-cxx-runtime-${tool} COMMAND ldd $<TARGET_FILE:${tool}>)
+      set_tests_properties(tools-one-cxx-runtime-${tool} PROPERTIES
+                           FAIL_REGULAR_EXPRESSION "libstdc\\+\\+")
+    endif()
   endforeach()
-  set(QUADTUNE_STATIC_CXX_RUNTIME_TOOLS ${QUADTUNE_STATIC_CXX_RUNTIME_TOOLS} PARENT_SCOPE)
 endif()

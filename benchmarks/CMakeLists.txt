@@ -9,6 +9,8 @@ if(QUADTUNE_BUILD_BENCHMARKS)
   add_executable(quadtune-benchmarks closed_loop_benchmark.cpp handwritten_baseline.cpp
                                      linear_benchmark.cpp)
   target_link_libraries(quadtune-benchmarks PRIVATE quadtune benchmark::benchmark)
+  # kernel_gradient/ flies the internal gradient-flight interface (lib/src/tune/gradient_flight.hpp).
+  target_include_directories(quadtune-benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
   # The hand-written loop as a whole process: the yardstick for quadtune-sim's whole run.
   add_executable(quadtune-handwritten handwritten_main.cpp handwritten_baseline.cpp)
   add_executable(quadtune-tune-benchmark tune_benchmark.cpp)

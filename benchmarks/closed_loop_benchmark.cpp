@@ -8,6 +8,8 @@
 //   cost/<Controller>_<scenario>      the tuner's flight: cost terms only (the Handwritten work)
 //   gradient/<Controller>_<scenario>  the same flight in ceres::Jet over all the law's gains
 //                  (counter jet_width: the law's gains rounded up to the SIMD width)
+//   kernel_gradient/<Controller>_<scenario>_<kernel>  the tuner's gradient flight in each
+//                  gradient kernel (portable, x86-64-v3, x86-64-v4)
 //
 // Counters: steps_per_s (integration steps per second of wall time) and mission_ms.
 #include <benchmark/benchmark.h>
@@ -21,6 +23,7 @@
 #include "quadtune/sim/ensemble_flight.hpp"
 #include "quadtune/sim/flight.hpp"
 #include "quadtune/sim/mission.hpp"
+#include "tune/gradient_flight.hpp"
 
 using namespace quadtune;
 
@@ -155,6 +158,43 @@ BENCHMARK_CAPTURE(gradient, Backstepping_aerodrome, ControllerKind::kBacksteppin
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(gradient, Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw")
     ->Unit(benchmark::kMillisecond);
+
+// The tuner's gradient flight (tune/gradient_flight.hpp: the cost flight in the law's Jet, all
+// its gains free, with the constraint quantities) in one gradient kernel (gradient_kernels.hpp):
+// kernel_gradient/<Law>_<scenario>/<kernel>, portable = the build's own Jets (the gradient/
+// figures above plus the quantities); x86-64-v3 (AVX2) and x86-64-v4 (AVX-512) are skipped on a
+// processor without them. kernel_gradient / cost of the same law is what a portable build's
+// tuner pays for a gradient on this processor.
+static void kernel_gradient(benchmark::State& state, ControllerKind kind, const char* scenario,
+                            const char* isa) {
+  Mission m;
+  m.controller.kind = kind;
+  m.scenario = *builtin_scenario(scenario);
+  const CostWeights w;
+  EveryGainFree f(m, nullptr, w);
+  long steps = 0;
+  for (auto _ : state) {
+    if (!fly_gradient_case_with(isa, f.request, f.result)) {
+      state.SkipWithError("this processor does not run the kernel");
+      return;
+    }
+    benchmark::DoNotOptimize(f.grad.data());
+    steps += f.result.status.steps;
+  }
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["gains"] = static_cast<double>(f.values.size());
+}
+#define QUADTUNE_KERNEL_GRADIENT(Law, kind, scenario)                              \
+  BENCHMARK_CAPTURE(kernel_gradient, Law##_portable, kind, scenario, "portable")   \
+      ->Unit(benchmark::kMillisecond);                                             \
+  BENCHMARK_CAPTURE(kernel_gradient, Law##_x86_64_v3, kind, scenario, "x86-64-v3") \
+      ->Unit(benchmark::kMillisecond);                                             \
+  BENCHMARK_CAPTURE(kernel_gradient, Law##_x86_64_v4, kind, scenario, "x86-64-v4") \
+      ->Unit(benchmark::kMillisecond)
+QUADTUNE_KERNEL_GRADIENT(Pid_aerodrome, ControllerKind::kPid, "aerodrome");
+QUADTUNE_KERNEL_GRADIENT(Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome");
+QUADTUNE_KERNEL_GRADIENT(Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw");
 
 // The same flight for kLaneWidth plants at once in SIMD lanes (sim/ensemble_flight.hpp): one
 // iteration flies kLaneWidth missions (masses 0.486 kg + 2 % per lane), so missions_per_s

@@ -3,6 +3,11 @@ include(Catch)
 file(GLOB QUADTUNE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(quadtune-tests main.cpp ${QUADTUNE_TESTS})
 target_link_libraries(quadtune-tests PRIVATE quadtune Catch2::Catch2)
+# The internal gradient-flight interface (lib/src/tune/gradient_flight.hpp) for the kernel test.
+target_include_directories(quadtune-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+if(QUADTUNE_GRADIENT_KERNELS)
+  target_compile_definitions(quadtune-tests PRIVATE QUADTUNE_GRADIENT_KERNELS)
+endif()
 target_compile_definitions(quadtune-tests PRIVATE
   QUADTUNE_SIM_BINARY="$<TARGET_FILE:quadtune-sim>"
   QUADTUNE_TUNE_BINARY="$<TARGET_FILE:quadtune-tune>"

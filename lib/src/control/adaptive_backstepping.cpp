@@ -296,9 +296,11 @@ std::vector<T> AdaptiveBacksteppingT<T>::loop_state_rate() const {
   return v;
 }
 
-template class AdaptiveBacksteppingT<double>;
 template class AdaptiveBacksteppingT<GradientJet<AdaptiveBacksteppingT>>;
+#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jet alone
+template class AdaptiveBacksteppingT<double>;
 template class AdaptiveBacksteppingT<ClosedLoopJet>;
 template class AdaptiveBacksteppingT<EnsembleScalar>;
+#endif
 
 }  // namespace quadtune

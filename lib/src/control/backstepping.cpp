@@ -198,10 +198,12 @@ std::vector<T> BacksteppingT<T>::loop_state_rate() const {
   return {f.begin(), f.end()};
 }
 
+template class BacksteppingT<GradientJet<BacksteppingT>>;
+#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jet alone
 template struct BacksteppingGainsT<double>;
 template class BacksteppingT<double>;
-template class BacksteppingT<GradientJet<BacksteppingT>>;
 template class BacksteppingT<ClosedLoopJet>;
 template class BacksteppingT<EnsembleScalar>;
+#endif
 
 }  // namespace quadtune

@@ -149,9 +149,11 @@ QuadInput<T> CascadePidT<T>::control_law(const QuadState<T>& s, double dt, const
   return this->drive_rotors(s);
 }
 
-template class CascadePidT<double>;
 template class CascadePidT<GradientJet<CascadePidT>>;
+#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jet alone
+template class CascadePidT<double>;
 template class CascadePidT<ClosedLoopJet>;
 template class CascadePidT<EnsembleScalar>;
+#endif
 
 }  // namespace quadtune

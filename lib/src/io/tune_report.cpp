@@ -3,6 +3,7 @@
 #include "quadtune/io/linearize_report.hpp"
 #include "quadtune/io/sim_report.hpp"
 #include "quadtune/io/tune_config.hpp"
+#include "quadtune/tune/gradient_kernels.hpp"
 
 namespace quadtune {
 namespace {
@@ -116,6 +117,10 @@ ojson tune_report(const TuneOutcome& o) {
       {"gradient", !uses_gradient       ? "none"
                    : p.exact_gradient() ? "jet"
                                         : "central-difference"},
+      // The kernel the Jets flew in on this process's processor (gradient_kernels.hpp; every
+      // kernel gives the same bits), null without Jet gradients.
+      {"gradient_kernel",
+       uses_gradient && p.exact_gradient() ? ojson(gradient_kernel_isa()) : ojson(nullptr)},
       {"free", free},
       {"objective",
        {{"weights",

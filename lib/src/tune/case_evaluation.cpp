@@ -12,6 +12,7 @@
 #include <type_traits>
 
 #include "case_flight.hpp"
+#include "gradient_flight.hpp"
 #include "quadtune/autodiff.hpp"
 #include "quadtune/sim/ensemble_mission.hpp"
 
@@ -52,39 +53,30 @@ GainProblem::CaseOutput GainProblem::fly(size_t i, const double* z, bool derivat
   const bool jet = law_of(m.controller.kind, ScenarioKind::kQuadrotor).jet_gradient;
   if (jet && derivatives) {
     // Flown in the Jet of the law's own gradient (one derivative per gain of the law,
-    // autodiff.hpp): every gain a Jet, the free ones carrying the derivative direction dg/dz.
-    return with_gradient_jet(m.controller.kind, [&]<typename Jet>(std::type_identity<Jet>) {
-      if (n > static_cast<size_t>(Jet::DIMENSION))
-        throw std::logic_error("GainProblem: more free gains than the law's gradient Jet holds");
-      std::vector<Jet> gj(g.size());
-      for (size_t k = 0; k < gj.size(); ++k) gj[k] = Jet(g.specs()[k].value);
-      for (size_t j = 0; j < n; ++j) {
-        const GainSpec& s = gains_.specs()[free_[j]];
-        const double dg_dz = square_root_ ? 2.0 * std::clamp(z[j], 0.0, 1.0) : 1.0;
-        gj[free_[j]].v[j] = dg_dz * (s.upper - s.lower);
-      }
-      const CaseFlight<Jet> f = fly_case<Jet>(m, gj, layout);
-      take_values(f.status, lane_terms(f.terms, 0), f.final_position_error_m.a);  // real parts
-      const Jet J = weighted_cost(f.terms, options_.weights);
-      out.grad.assign(n, 0.0);
-      if (!f.status.failed)
-        for (size_t j = 0; j < n; ++j) out.grad[j] = J.v[j];
-      const auto q = flight_quantities(f);
-      out.q_grad.assign(kQuantities * n, 0.0);
-      for (int k = 0; k < kQuantities; ++k) {
-        out.q[k] = q[k].a;
-        for (size_t j = 0; j < n; ++j) out.q_grad[k * n + j] = q[k].v[j];
-      }
-      if (layout) {
-        out.r.resize(f.residuals.size());
-        out.r_jac.assign(f.residuals.size() * n, 0.0);
-        for (size_t k = 0; k < f.residuals.size(); ++k) {
-          out.r[k] = f.residuals[k].a;
-          for (size_t j = 0; j < n; ++j) out.r_jac[k * n + j] = f.residuals[k].v[j];
-        }
-      }
-      return out;
-    });
+    // autodiff.hpp), in the widest kernel this processor runs (gradient_kernels.cpp).
+    std::vector<double> values(g.size()), dgain_dz(n);
+    for (size_t k = 0; k < values.size(); ++k) values[k] = g.specs()[k].value;
+    for (size_t j = 0; j < n; ++j) {
+      const GainSpec& s = gains_.specs()[free_[j]];
+      dgain_dz[j] = (square_root_ ? 2.0 * std::clamp(z[j], 0.0, 1.0) : 1.0) * (s.upper - s.lower);
+    }
+    const size_t residuals_n = layout ? static_cast<size_t>(layout->rows * layout->per_row) : 0;
+    out.grad.assign(n, 0.0);
+    out.q_grad.assign(kQuantities * n, 0.0);
+    out.r.assign(residuals_n, 0.0);
+    out.r_jac.assign(residuals_n * n, 0.0);
+    const GradientFlightRequest rq{&m,           values.data(),    values.size(),
+                                   free_.data(), dgain_dz.data(),  n,
+                                   layout,       &options_.weights};
+    GradientFlightResult f;
+    f.cost_gradient = out.grad.data();
+    f.quantities = out.q.data();
+    f.quantity_gradients = out.q_grad.data();
+    f.residuals = out.r.data();
+    f.residual_jacobian = out.r_jac.data();
+    fly_gradient_case(rq, f);
+    take_values(f.status, f.terms, f.final_position_error_m);
+    return out;
   }
   std::vector<double> gd(g.size());
   for (size_t k = 0; k < gd.size(); ++k) gd[k] = g.specs()[k].value;

@@ -1,7 +1,8 @@
 // The tune report (DESIGN "tune"): schema quadtune.tune/1.
 //   {"schema", "controller", "law", "scenarios": [{"name", "weight"}], "optimizer", "seed",
 //    "threads", "evaluations", "elapsed_s", "termination": {"reason", "message"},
-//    "gradient": "jet" | "central-difference" | "none", "free": [names],
+//    "gradient": "jet" | "central-difference" | "none",
+//    "gradient_kernel": "portable" | "x86-64-v3" | "x86-64-v4" | null, "free": [names],
 //    "objective": {"weights", "robust", "plants": [descriptions]},
 //    "initial": {"gains", "cost", "metrics"}, "best": {"gains", "cost", "metrics", "margins",
 //    "robust": {"scenario_mean", "scenario_worst", "cases": [...]}},

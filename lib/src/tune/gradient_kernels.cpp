@@ -1,0 +1,91 @@
+// Which kernel flies a gradient (quadtune/tune/gradient_kernels.hpp): the portable build's own
+// Jets, or one of the wider kernels of lib/gradient_module/ when the build has them
+// (QUADTUNE_GRADIENT_KERNELS) and the processor has their instructions.
+#include "quadtune/tune/gradient_kernels.hpp"
+
+#include "gradient_flight.hpp"
+
+#ifdef QUADTUNE_GRADIENT_KERNELS
+extern "C" int quadtune_fly_gradient_x86_64_v3(const quadtune::GradientFlightRequest*,
+                                               quadtune::GradientFlightResult*,
+                                               std::uint64_t) noexcept;
+extern "C" int quadtune_fly_gradient_x86_64_v4(const quadtune::GradientFlightRequest*,
+                                               quadtune::GradientFlightResult*,
+                                               std::uint64_t) noexcept;
+#endif
+
+namespace quadtune {
+namespace {
+
+using KernelEntry = int (*)(const GradientFlightRequest*, GradientFlightResult*,
+                            std::uint64_t) noexcept;
+
+struct Kernel {
+  const char* isa;
+  KernelEntry fly;  // nullptr: the portable kernel
+};
+
+// The kernels this processor runs, fastest first (__builtin_cpu_supports checks the operating
+// system's support of the wider registers too, XCR0), each kept only if it was built from the
+// same interface layout.
+std::vector<Kernel> detect_kernels() {
+  std::vector<Kernel> k;
+#ifdef QUADTUNE_GRADIENT_KERNELS
+  __builtin_cpu_init();
+  const std::uint64_t layout = gradient_interface_layout();
+  if (__builtin_cpu_supports("x86-64-v4") &&
+      quadtune_fly_gradient_x86_64_v4(nullptr, nullptr, layout) == 0)
+    k.push_back({"x86-64-v4", &quadtune_fly_gradient_x86_64_v4});
+  if (__builtin_cpu_supports("x86-64-v3") &&
+      quadtune_fly_gradient_x86_64_v3(nullptr, nullptr, layout) == 0)
+    k.push_back({"x86-64-v3", &quadtune_fly_gradient_x86_64_v3});
+#endif
+  k.push_back({"portable", nullptr});
+  return k;
+}
+
+const std::vector<Kernel>& kernels() {
+  static const std::vector<Kernel> k = detect_kernels();
+  return k;
+}
+
+// True when `k` flew the request; a wider kernel that refuses it (another interface layout) or
+// throws leaves it to the portable one.
+bool fly_in(const Kernel& k, const GradientFlightRequest& rq, GradientFlightResult& out) {
+  if (!k.fly) {
+    fly_gradient_case_portable(rq, out);
+    return true;
+  }
+  return k.fly(&rq, &out, gradient_interface_layout()) == 0;
+}
+
+}  // namespace
+
+std::vector<std::string> gradient_kernel_isas() {
+  std::vector<std::string> out;
+  for (const Kernel& k : kernels()) out.emplace_back(k.isa);
+  return out;
+}
+
+std::string gradient_kernel_isa() {
+  return kernels().front().isa;
+}
+
+void fly_gradient_case_portable(const GradientFlightRequest& rq, GradientFlightResult& out) {
+  with_gradient_jet(rq.mission->controller.kind, [&]<typename Jet>(std::type_identity<Jet>) {
+    fly_gradient_case_in<Jet>(rq, out);
+  });
+}
+
+void fly_gradient_case(const GradientFlightRequest& rq, GradientFlightResult& out) {
+  if (!fly_in(kernels().front(), rq, out)) fly_gradient_case_portable(rq, out);
+}
+
+bool fly_gradient_case_with(std::string_view isa, const GradientFlightRequest& rq,
+                            GradientFlightResult& out) {
+  for (const Kernel& k : kernels())
+    if (isa == k.isa) return fly_in(k, rq, out);
+  return false;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,95 @@
+// The gradient kernels (issue 15; quadtune/tune/gradient_kernels.hpp): each kernel this
+// processor runs flies the tuner's gradient flight of every quadrotor law to the same bits as
+// the portable one — the value, the gradient of J, the constraint quantities and their
+// gradients, the residuals and their Jacobian. Oracle: the portable kernel, the build's own
+// Jets, which tests/tune_gain_test.cpp checks against central differences.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "quadtune/reference/scenario.hpp"
+#include "quadtune/tune/gradient_kernels.hpp"
+#include "tune/gradient_flight.hpp"
+
+using namespace quadtune;
+
+namespace {
+
+// The case flown in kernel `isa` with every gain free and residuals every 50 steps.
+std::unique_ptr<EveryGainFree> fly_with(const std::string& isa, const Mission& m,
+                                        const ResidualLayout& layout) {
+  static const CostWeights w;
+  auto f = std::make_unique<EveryGainFree>(m, &layout, w);
+  REQUIRE(fly_gradient_case_with(isa, f->request, f->result));
+  return f;
+}
+
+// Bit for bit (a NaN equal to the same NaN).
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (std::bit_cast<std::uint64_t>(a[k]) != std::bit_cast<std::uint64_t>(b[k])) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("Every gradient kernel flies every law to the portable kernel's bits",
+          "[tune][autodiff]") {
+  const std::vector<std::string> isas = gradient_kernel_isas();
+  REQUIRE(!isas.empty());
+  CHECK(isas.back() == "portable");
+  CHECK(gradient_kernel_isa() == isas.front());
+#ifdef QUADTUNE_GRADIENT_KERNELS
+  // A kernel is offered exactly when the processor has its instructions.
+  __builtin_cpu_init();
+  CHECK((std::find(isas.begin(), isas.end(), "x86-64-v3") != isas.end()) ==
+        static_cast<bool>(__builtin_cpu_supports("x86-64-v3")));
+  CHECK((std::find(isas.begin(), isas.end(), "x86-64-v4") != isas.end()) ==
+        static_cast<bool>(__builtin_cpu_supports("x86-64-v4")));
+#endif
+  struct Case {
+    ControllerKind kind;
+    const char* scenario;
+  };
+  for (const Case c :
+       {Case{ControllerKind::kPid, "aerodrome"}, Case{ControllerKind::kBackstepping, "aerodrome"},
+        Case{ControllerKind::kAdaptive, "adaptive-yaw"}}) {
+    Mission m;
+    m.controller.kind = c.kind;
+    m.scenario = *builtin_scenario(c.scenario);
+    m.scenario.duration_s = 10.0;  // the climb and the first turns of each
+    ResidualLayout layout;
+    layout.rows = 200;  // every 50 steps of 10 s at 1 kHz
+    layout.per_row = 4;
+    layout.position_scale = 1.0;
+    layout.yaw_scale = 1.0;
+    const auto portable_flight = fly_with("portable", m, layout);
+    const EveryGainFree& portable = *portable_flight;
+    INFO(c.scenario << ", law " << static_cast<int>(c.kind));
+    CHECK(!portable.result.status.failed);
+    CHECK(std::any_of(portable.grad.begin(), portable.grad.end(),  // derivatives were carried
+                      [](double d) { return d != 0.0; }));
+    for (const std::string& isa : isas) {
+      INFO("kernel " << isa);
+      const auto flight = fly_with(isa, m, layout);
+      const EveryGainFree& k = *flight;
+      CHECK(k.result.status.steps == portable.result.status.steps);
+      CHECK(k.result.status.failed == portable.result.status.failed);
+      CHECK(std::bit_cast<std::uint64_t>(k.result.terms.position_itae) ==
+            std::bit_cast<std::uint64_t>(portable.result.terms.position_itae));
+      CHECK(std::bit_cast<std::uint64_t>(k.result.final_position_error_m) ==
+            std::bit_cast<std::uint64_t>(portable.result.final_position_error_m));
+      CHECK(same_bits(k.grad, portable.grad));
+      CHECK(same_bits(k.q, portable.q));
+      CHECK(same_bits(k.q_grad, portable.q_grad));
+      CHECK(same_bits(k.r, portable.r));
+      CHECK(same_bits(k.r_jac, portable.r_jac));
+    }
+  }
+}

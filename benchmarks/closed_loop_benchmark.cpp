@@ -166,12 +166,12 @@ BENCHMARK_CAPTURE(gradient, Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "a
 // processor without them. kernel_gradient / cost of the same law is what a portable build's
 // tuner pays for a gradient on this processor.
 static void kernel_gradient(benchmark::State& state, ControllerKind kind, const char* scenario,
-                            const char* isa) {
+                            const char* isa, std::size_t free_gains = SIZE_MAX) {
   Mission m;
   m.controller.kind = kind;
   m.scenario = *builtin_scenario(scenario);
   const CostWeights w;
-  EveryGainFree f(m, nullptr, w);
+  LeadingGainsFree f(m, nullptr, w, free_gains);
   long steps = 0;
   for (auto _ : state) {
     if (!fly_gradient_case_with(isa, f.request, f.result)) {
@@ -184,6 +184,7 @@ static void kernel_gradient(benchmark::State& state, ControllerKind kind, const 
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["gains"] = static_cast<double>(f.values.size());
+  state.counters["free"] = static_cast<double>(f.free.size());
 }
 #define QUADTUNE_KERNEL_GRADIENT(Law, kind, scenario)                              \
   BENCHMARK_CAPTURE(kernel_gradient, Law##_portable, kind, scenario, "portable")   \
@@ -195,6 +196,16 @@ static void kernel_gradient(benchmark::State& state, ControllerKind kind, const 
 QUADTUNE_KERNEL_GRADIENT(Pid_aerodrome, ControllerKind::kPid, "aerodrome");
 QUADTUNE_KERNEL_GRADIENT(Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome");
 QUADTUNE_KERNEL_GRADIENT(Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw");
+// One loop's gains (x.kp, x.ki, x.kd) free, as `--free x.kp x.ki x.kd` tunes them: FewGainsJet.
+BENCHMARK_CAPTURE(kernel_gradient, Pid_aerodrome_3free_portable, ControllerKind::kPid, "aerodrome",
+                  "portable", 3)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(kernel_gradient, Pid_aerodrome_3free_x86_64_v3, ControllerKind::kPid, "aerodrome",
+                  "x86-64-v3", 3)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(kernel_gradient, Pid_aerodrome_3free_x86_64_v4, ControllerKind::kPid, "aerodrome",
+                  "x86-64-v4", 3)
+    ->Unit(benchmark::kMillisecond);
 
 // The same flight for kLaneWidth plants at once in SIMD lanes (sim/ensemble_flight.hpp): one
 // iteration flies kLaneWidth missions (masses 0.486 kg + 2 % per lane), so missions_per_s

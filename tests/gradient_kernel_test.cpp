@@ -20,11 +20,13 @@ using namespace quadtune;
 
 namespace {
 
-// The case flown in kernel `isa` with every gain free and residuals every 50 steps.
-std::unique_ptr<EveryGainFree> fly_with(const std::string& isa, const Mission& m,
-                                        const ResidualLayout& layout) {
+// The case flown in kernel `isa` with the first `free` gains free (all by default) and residuals
+// every 50 steps.
+std::unique_ptr<LeadingGainsFree> fly_with(const std::string& isa, const Mission& m,
+                                           const ResidualLayout& layout,
+                                           std::size_t free = SIZE_MAX) {
   static const CostWeights w;
-  auto f = std::make_unique<EveryGainFree>(m, &layout, w);
+  auto f = std::make_unique<LeadingGainsFree>(m, &layout, w, free);
   REQUIRE(fly_gradient_case_with(isa, f->request, f->result));
   return f;
 }
@@ -70,7 +72,7 @@ TEST_CASE("Every gradient kernel flies every law to the portable kernel's bits",
     layout.position_scale = 1.0;
     layout.yaw_scale = 1.0;
     const auto portable_flight = fly_with("portable", m, layout);
-    const EveryGainFree& portable = *portable_flight;
+    const LeadingGainsFree& portable = *portable_flight;
     INFO(c.scenario << ", law " << static_cast<int>(c.kind));
     CHECK(!portable.result.status.failed);
     CHECK(std::any_of(portable.grad.begin(), portable.grad.end(),  // derivatives were carried
@@ -78,7 +80,7 @@ TEST_CASE("Every gradient kernel flies every law to the portable kernel's bits",
     for (const std::string& isa : isas) {
       INFO("kernel " << isa);
       const auto flight = fly_with(isa, m, layout);
-      const EveryGainFree& k = *flight;
+      const LeadingGainsFree& k = *flight;
       CHECK(k.result.status.steps == portable.result.status.steps);
       CHECK(k.result.status.failed == portable.result.status.failed);
       CHECK(std::bit_cast<std::uint64_t>(k.result.terms.position_itae) ==
@@ -90,6 +92,45 @@ TEST_CASE("Every gradient kernel flies every law to the portable kernel's bits",
       CHECK(same_bits(k.q_grad, portable.q_grad));
       CHECK(same_bits(k.r, portable.r));
       CHECK(same_bits(k.r_jac, portable.r_jac));
+    }
+  }
+}
+
+// A gradient of three free gains is flown in FewGainsJet (4 derivatives; 8 with AVX-512) rather
+// than the law's 12 to 18: its derivatives have the bits of the same ones in the full flight,
+// in every kernel (each derivative takes the same operations in a Jet of any width). Oracle: the
+// portable full-width flight, itself checked against central differences (tune_gain_test.cpp).
+TEST_CASE("A gradient of a few free gains equals the full flight's, bit for bit",
+          "[tune][autodiff]") {
+  for (const ControllerKind kind :
+       {ControllerKind::kPid, ControllerKind::kBackstepping, ControllerKind::kAdaptive}) {
+    Mission m;
+    m.controller.kind = kind;
+    m.scenario =
+        *builtin_scenario(kind == ControllerKind::kAdaptive ? "adaptive-yaw" : "aerodrome");
+    m.scenario.duration_s = 10.0;
+    ResidualLayout layout;
+    layout.rows = 200;
+    layout.position_scale = 1.0;
+    layout.yaw_scale = 1.0;
+    const auto full = fly_with("portable", m, layout);
+    const std::size_t N = full->free.size(), n = 3, rows = full->r.size();
+    REQUIRE(N >= 12);
+    for (const std::string& isa : gradient_kernel_isas()) {
+      INFO("law " << static_cast<int>(kind) << ", kernel " << isa);
+      const auto few = fly_with(isa, m, layout, n);
+      REQUIRE(few->free.size() == n);
+      CHECK(same_bits(few->r, full->r));
+      CHECK(same_bits(few->q, full->q));
+      std::vector<double> grad, q_grad, r_jac;  // the full flight's columns of the n gains
+      for (std::size_t j = 0; j < n; ++j) grad.push_back(full->grad[j]);
+      for (int k = 0; k < kQuantities; ++k)
+        for (std::size_t j = 0; j < n; ++j) q_grad.push_back(full->q_grad[k * N + j]);
+      for (std::size_t k = 0; k < rows; ++k)
+        for (std::size_t j = 0; j < n; ++j) r_jac.push_back(full->r_jac[k * N + j]);
+      CHECK(same_bits(few->grad, grad));
+      CHECK(same_bits(few->q_grad, q_grad));
+      CHECK(same_bits(few->r_jac, r_jac));
     }
   }
 }

@@ -24,6 +24,13 @@ using GainJetOf = ceres::Jet<double, (Gains + kLaneWidth - 1) / kLaneWidth * kLa
 template <template <typename> class Law>
 using GradientJet = GainJetOf<Law<double>::kGains>;
 
+// The Jet a gradient of at most its width in free gains is flown in, for every law — one loop's
+// kp, ki and kd, say (`--free`): 4 derivatives rounded up to the SIMD width (portable and AVX2 4,
+// AVX-512 8), where the law's GradientJet would carry 12 to 18 for nothing. Each derivative
+// takes the same operations in a Jet of any width, so it has the same bits in either
+// (tests/gradient_kernel_test.cpp).
+using FewGainsJet = GainJetOf<4>;
+
 // Derivatives with respect to the closed loop of plant and law: 16 states, the law's
 // continuous-time loop states (PID 6 integrators, backstepping 4 filter states, adaptive
 // backstepping 12 filter and compensator states) and up to 4 signals injected where loops are

@@ -297,7 +297,8 @@ std::vector<T> AdaptiveBacksteppingT<T>::loop_state_rate() const {
 }
 
 template class AdaptiveBacksteppingT<GradientJet<AdaptiveBacksteppingT>>;
-#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jet alone
+template class AdaptiveBacksteppingT<FewGainsJet>;
+#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jets alone
 template class AdaptiveBacksteppingT<double>;
 template class AdaptiveBacksteppingT<ClosedLoopJet>;
 template class AdaptiveBacksteppingT<EnsembleScalar>;

@@ -199,7 +199,8 @@ std::vector<T> BacksteppingT<T>::loop_state_rate() const {
 }
 
 template class BacksteppingT<GradientJet<BacksteppingT>>;
-#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jet alone
+template class BacksteppingT<FewGainsJet>;
+#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jets alone
 template struct BacksteppingGainsT<double>;
 template class BacksteppingT<double>;
 template class BacksteppingT<ClosedLoopJet>;

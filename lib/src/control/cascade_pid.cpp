@@ -150,7 +150,8 @@ QuadInput<T> CascadePidT<T>::control_law(const QuadState<T>& s, double dt, const
 }
 
 template class CascadePidT<GradientJet<CascadePidT>>;
-#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jet alone
+template class CascadePidT<FewGainsJet>;
+#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jets alone
 template class CascadePidT<double>;
 template class CascadePidT<ClosedLoopJet>;
 template class CascadePidT<EnsembleScalar>;

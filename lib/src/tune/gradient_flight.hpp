@@ -4,6 +4,7 @@
 // portable build (gradient_kernels.cpp picks the kernel at run time).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -54,8 +55,9 @@ inline std::uint64_t gradient_interface_layout() {
   return h;
 }
 
-// Flies the request in Jet (the law's GradientJet of the build it is compiled in): every gain a
-// Jet, the free ones carrying the derivative direction dg/dz.
+// Flies the request in Jet (FewGainsJet or the law's GradientJet, as with_gradient_jet picks for
+// the free gains, of the build it is compiled in): every gain a Jet, the free ones carrying the
+// derivative direction dg/dz.
 template <typename Jet>
 void fly_gradient_case_in(const GradientFlightRequest& rq, GradientFlightResult& out) {
   const std::size_t n = rq.free_count;
@@ -85,47 +87,46 @@ void fly_gradient_case_in(const GradientFlightRequest& rq, GradientFlightResult&
     }
 }
 
-// A mission's gradient flight with every gain free at its value (dg/dz = 1), and the storage
-// its result is written to (prefilled with -1): the tests' and the benchmarks' flight, where
-// the tuner's comes from its variables (GainProblem::fly).
-struct EveryGainFree {
+// A mission's gradient flight at its gains with the first `free_count` of them free (all by
+// default; dg/dz = 1), and the storage its result is written to (prefilled with -1): the tests'
+// and the benchmarks' flight, where the tuner's comes from its variables (GainProblem::fly).
+struct LeadingGainsFree {
   std::vector<double> values, dgain_dz;
   std::vector<std::size_t> free;
   std::vector<double> grad, q, q_grad, r, r_jac;
   GradientFlightRequest request;
   GradientFlightResult result;
 
-  EveryGainFree(const Mission& m, const ResidualLayout* layout, const CostWeights& weights) {
+  LeadingGainsFree(const Mission& m, const ResidualLayout* layout, const CostWeights& weights,
+                   std::size_t free_count = SIZE_MAX) {
     const NamedGains g = mission_gains(m);
-    const std::size_t n = g.size();
+    const std::size_t n = std::min(free_count, g.size());
     const std::size_t rows = layout ? static_cast<std::size_t>(layout->rows * layout->per_row) : 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      values.push_back(g.specs()[k].value);
-      free.push_back(k);
-    }
+    for (std::size_t k = 0; k < g.size(); ++k) values.push_back(g.specs()[k].value);
+    for (std::size_t k = 0; k < n; ++k) free.push_back(k);
     dgain_dz.assign(n, 1.0);
     grad.assign(n, -1.0);
     q.assign(kQuantities, -1.0);
     q_grad.assign(kQuantities * n, -1.0);
     r.assign(rows, -1.0);
     r_jac.assign(rows * n, -1.0);
-    request = {&m, values.data(), n, free.data(), dgain_dz.data(), n, layout, &weights};
+    request = {&m, values.data(), values.size(), free.data(), dgain_dz.data(), n, layout, &weights};
     result.cost_gradient = grad.data();
     result.quantities = q.data();
     result.quantity_gradients = q_grad.data();
     result.residuals = r.data();
     result.residual_jacobian = r_jac.data();
   }
-  EveryGainFree(const EveryGainFree&) = delete;  // request and result point into it
-  EveryGainFree& operator=(const EveryGainFree&) = delete;
+  LeadingGainsFree(const LeadingGainsFree&) = delete;  // request and result point into it
+  LeadingGainsFree& operator=(const LeadingGainsFree&) = delete;
 };
 
 // The gradient flight in this build's own Jets (gradient_kernels.cpp).
 void fly_gradient_case_portable(const GradientFlightRequest& rq, GradientFlightResult& out);
 
-// The gradient flight in the fastest kernel this processor runs (gradient_kernels.cpp): a
-// kernel module's when one is installed beside the library and the processor has its
-// instructions, otherwise fly_gradient_case_portable. Every kernel gives the same bits (tested).
+// The gradient flight in the fastest kernel this processor runs (gradient_kernels.cpp): a wider
+// kernel's (lib/gradient_module/) when the build has it and the processor has its instructions,
+// otherwise fly_gradient_case_portable. Every kernel gives the same bits (tested).
 void fly_gradient_case(const GradientFlightRequest& rq, GradientFlightResult& out);
 
 // The same in the kernel named (gradient_kernel_isas()); false when it is not available here.

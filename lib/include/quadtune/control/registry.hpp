@@ -115,13 +115,15 @@ decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams
 }
 
 // Whether Law has an instance in scalar T (its .cpp's explicit instances): double, the ensemble
-// lanes and ClosedLoopJet for every law, a gradient's Jet only for the law it is sized for.
+// lanes, ClosedLoopJet and FewGainsJet for every law, a gradient's Jet only for the law it is
+// sized for.
 template <typename T>
 inline constexpr bool kIsGradientJet =
     std::is_same_v<T, GradientJet<CascadePidT>> || std::is_same_v<T, GradientJet<BacksteppingT>> ||
     std::is_same_v<T, GradientJet<AdaptiveBacksteppingT>>;
 template <template <typename> class Law, typename T>
 inline constexpr bool kLawBuiltFor = !kIsGradientJet<T> || std::is_same_v<T, GradientJet<Law>>;
+static_assert(!kIsGradientJet<FewGainsJet>, "FewGainsJet must not be a law's own gradient Jet");
 
 // The same for any scalar T: `gains` are the law's gains in its default_gains() order (all of
 // them), as T — with T = GradientJet<Law> they carry the derivative directions of a gradient.
@@ -167,6 +169,15 @@ decltype(auto) with_gradient_jet(ControllerKind kind, F&& f) {
   if (kind == ControllerKind::kBackstepping)
     return f(std::type_identity<GradientJet<BacksteppingT>>{});
   return f(std::type_identity<GradientJet<AdaptiveBacksteppingT>>{});
+}
+
+// The same for a gradient with respect to `free_gains` of the law's gains: FewGainsJet when
+// they fit in it, otherwise the law's GradientJet.
+template <typename F>
+decltype(auto) with_gradient_jet(ControllerKind kind, std::size_t free_gains, F&& f) {
+  if (free_gains <= static_cast<std::size_t>(FewGainsJet::DIMENSION))
+    return f(std::type_identity<FewGainsJet>{});
+  return with_gradient_jet(kind, std::forward<F>(f));
 }
 
 // Builds the ensemble instance (issue 15: plants in SIMD lanes, sim/ensemble_flight.hpp) of c's

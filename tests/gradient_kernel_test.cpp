@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -37,6 +38,20 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   for (std::size_t k = 0; k < a.size(); ++k)
     if (std::bit_cast<std::uint64_t>(a[k]) != std::bit_cast<std::uint64_t>(b[k])) return false;
   return true;
+}
+
+// Bit for bit without FMA contraction; to 1e-9 relative (of the larger, or absolute below 1e-9)
+// with it.
+bool same_or_near(const std::vector<double>& a, const std::vector<double>& b) {
+#ifdef __FMA__
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (!(std::abs(a[k] - b[k]) <= 1e-9 * std::max({1.0, std::abs(a[k]), std::abs(b[k])})))
+      return false;
+  return true;
+#else
+  return same_bits(a, b);
+#endif
 }
 
 }  // namespace
@@ -100,6 +115,9 @@ TEST_CASE("Every gradient kernel flies every law to the portable kernel's bits",
 // than the law's 12 to 18: its derivatives have the bits of the same ones in the full flight,
 // in every kernel (each derivative takes the same operations in a Jet of any width). Oracle: the
 // portable full-width flight, itself checked against central differences (tune_gain_test.cpp).
+// A build that contracts multiply-adds into FMAs (native, __FMA__) contracts them differently
+// at different widths: there the derivatives agree to 1e-9 relative (measured: 3.8e-16 for J's
+// gradient, 3e-12 for the smallest residual derivatives), not bit for bit.
 TEST_CASE("A gradient of a few free gains equals the full flight's, bit for bit",
           "[tune][autodiff]") {
   for (const ControllerKind kind :
@@ -128,9 +146,9 @@ TEST_CASE("A gradient of a few free gains equals the full flight's, bit for bit"
         for (std::size_t j = 0; j < n; ++j) q_grad.push_back(full->q_grad[k * N + j]);
       for (std::size_t k = 0; k < rows; ++k)
         for (std::size_t j = 0; j < n; ++j) r_jac.push_back(full->r_jac[k * N + j]);
-      CHECK(same_bits(few->grad, grad));
-      CHECK(same_bits(few->q_grad, q_grad));
-      CHECK(same_bits(few->r_jac, r_jac));
+      CHECK(same_or_near(few->grad, grad));
+      CHECK(same_or_near(few->q_grad, q_grad));
+      CHECK(same_or_near(few->r_jac, r_jac));
     }
   }
 }

@@ -27,7 +27,9 @@ using GradientJet = GainJetOf<Law<double>::kGains>;
 // The Jet a gradient of at most its width in free gains is flown in, for every law — one loop's
 // kp, ki and kd, say (`--free`): 4 derivatives rounded up to the SIMD width (portable and AVX2 4,
 // AVX-512 8), where the law's GradientJet would carry 12 to 18 for nothing. Each derivative
-// takes the same operations in a Jet of any width, so it has the same bits in either
+// takes the same operations in a Jet of any width, so it has the same bits in either where
+// multiply-adds are not contracted into FMAs (the portable build and its gradient kernels); a
+// native build with FMA contracts differently at different widths, last bits apart
 // (tests/gradient_kernel_test.cpp).
 using FewGainsJet = GainJetOf<4>;
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace quadtune::bench {
@@ -17,9 +18,21 @@ constexpr double b = 280.19, b0 = 189.63, b1 = 6.0612, b2 = 0.0122, Vmax = 12.0;
 // compiler may not turn x / m into x * (1 / m) itself (the rounding differs).
 constexpr double inv_m = 1.0 / m, inv_Ix = 1.0 / Ix, inv_Iy = 1.0 / Iy, inv_Iz = 1.0 / Iz;
 
-void f(const double* s, const double* V, double* ds) {
-  const double sp = std::sin(s[6]), cp = std::cos(s[6]), st = std::sin(s[7]), ct = std::cos(s[7]);
-  const double ss = std::sin(s[8]), cs = std::cos(s[8]);
+// The sines and cosines of roll, pitch and yaw: each RK4 stage needs them, and the controller
+// needs those of the step's own state, which are the first stage's (computed once for both).
+struct Trig {
+  double sp, cp, st, ct, ss, cs;
+  explicit Trig(const double* s)
+      : sp(std::sin(s[6])),
+        cp(std::cos(s[6])),
+        st(std::sin(s[7])),
+        ct(std::cos(s[7])),
+        ss(std::sin(s[8])),
+        cs(std::cos(s[8])) {}
+};
+
+void f(const double* s, const double* V, const Trig& tr, double* ds) {
+  const double sp = tr.sp, cp = tr.cp, st = tr.st, ct = tr.ct, ss = tr.ss, cs = tr.cs;
   const double sec = 1.0 / ct, tt = st * sec;
   double w[4], w2[4];
   for (int i = 0; i < 4; ++i) {
@@ -60,11 +73,17 @@ double handwritten_aerodrome() {
   for (int i = 0; i < 4; ++i) s[12 + i] = std::sqrt(m * g / (4 * Kp));
   double iz = 0.0, ise = 0.0, itae = 0.0, min_cos_tilt = 1.0;
   double xp = 0.0, yp = 0.0, zp = 0.0;  // the reference of the previous step
+  // ψd is piecewise constant: its sine and cosine are taken when it changes.
+  double psid_prev = std::numeric_limits<double>::quiet_NaN(), spd = 0.0, cpd = 1.0;
   for (int k = 0; k < 50000; ++k) {
     const double t = k * dt;
     const double xd = step_ref(t, 5, 20, 0, 5, -7), yd = step_ref(t, 15, 35, 0, 5, -7);
     const double zd = t < 40 ? 5.0 : 0.0, psid = std::fmod(t, 25.0) < 12.5 ? pi / 8 : 0.0;
-    const double spd = std::sin(psid), cpd = std::cos(psid);
+    if (psid != psid_prev) {
+      spd = std::sin(psid);
+      cpd = std::cos(psid);
+      psid_prev = psid;
+    }
     double ux = 0.07 * (xd - s[0]) - 0.5 * s[3], uy = 0.1 * (yd - s[1]) - 0.7 * s[4];
     const double n2 = ux * ux + uy * uy;
     if (n2 > nmax * nmax) {  // the tilt limit: scale the horizontal command back
@@ -72,10 +91,12 @@ double handwritten_aerodrome() {
       ux *= k_n;
       uy *= k_n;
     }
-    const double phid = std::asin(ux * spd - uy * cpd);
-    const double thd = std::asin((ux * cpd + uy * spd) / std::cos(phid));
+    const double sin_phid = ux * spd - uy * cpd;  // |.| <= sin 35° after the tilt limit
+    const double phid = std::asin(sin_phid);
+    const double thd = std::asin((ux * cpd + uy * spd) / std::sqrt(1.0 - sin_phid * sin_phid));
     iz += (zd - s[2]) * dt;
-    const double sp = std::sin(s[6]), cp = std::cos(s[6]), st = std::sin(s[7]), ct = std::cos(s[7]);
+    const Trig tr(s);
+    const double sp = tr.sp, cp = tr.cp, st = tr.st, ct = tr.ct;
     if (k > 0) {
       // The metrics the missions keep too, of the state the previous step reached (time t):
       // ISE and ITAE of the position error, the peak tilt as the smallest cos φ cos θ (its
@@ -102,13 +123,13 @@ double handwritten_aerodrome() {
       V[i] = std::clamp((50 * (wd - w) + b0 + b1 * w + b2 * w * w) * (1 / b), 0.0, Vmax);
     }
     double k1[16], k2[16], k3[16], k4[16], tmp[16];
-    f(s, V, k1);
+    f(s, V, tr, k1);
     for (int i = 0; i < 16; ++i) tmp[i] = s[i] + 0.5 * dt * k1[i];
-    f(tmp, V, k2);
+    f(tmp, V, Trig(tmp), k2);
     for (int i = 0; i < 16; ++i) tmp[i] = s[i] + 0.5 * dt * k2[i];
-    f(tmp, V, k3);
+    f(tmp, V, Trig(tmp), k3);
     for (int i = 0; i < 16; ++i) tmp[i] = s[i] + dt * k3[i];
-    f(tmp, V, k4);
+    f(tmp, V, Trig(tmp), k4);
     for (int i = 0; i < 16; ++i) s[i] += dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
   }
   // The last sample (the loop took each step's at its start, after the previous step).

@@ -43,9 +43,10 @@ if(QUADTUNE_GRADIENT_KERNELS)
                                              -ffp-contract=off -fno-gnu-unique)
     target_compile_definitions(${kernel} PRIVATE QUADTUNE_GRADIENT_MODULE
                                                  QUADTUNE_GRADIENT_ENTRY=quadtune_fly_gradient_x86_64_${level})
-    if(QUADTUNE_MVEC_LIBRARY AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-      target_compile_definitions(${kernel} PRIVATE QUADTUNE_LIBMVEC)
-    endif()
+    # The library's public definitions (QUADTUNE_LIBMVEC, ...): the kernels see the headers as
+    # every user of the library does.
+    target_compile_definitions(${kernel}
+                               PRIVATE $<TARGET_PROPERTY:quadtune,INTERFACE_COMPILE_DEFINITIONS>)
     if(CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
       target_compile_options(${kernel} PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)
     endif()

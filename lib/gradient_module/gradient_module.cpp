@@ -22,9 +22,7 @@ extern "C" int QUADTUNE_GRADIENT_ENTRY(const quadtune::GradientFlightRequest* rq
   if (interface_layout != gradient_interface_layout()) return 1;
   if (!rq || !out) return 0;
   try {
-    with_gradient_jet(
-        rq->mission->controller.kind, rq->free_count,
-        [&]<typename Jet>(std::type_identity<Jet>) { fly_gradient_case_in<Jet>(*rq, *out); });
+    fly_gradient_case_in_law_jet(*rq, *out);
     return 0;
   } catch (...) {
     return 2;

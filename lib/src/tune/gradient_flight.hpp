@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <span>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "case_flight.hpp"
@@ -85,6 +86,16 @@ void fly_gradient_case_in(const GradientFlightRequest& rq, GradientFlightResult&
       for (std::size_t j = 0; j < n; ++j)
         out.residual_jacobian[k * n + j] = f.residuals[k].v[static_cast<int>(j)];
     }
+}
+
+// The flight in the Jet that with_gradient_jet picks for the law and the free-gain count: what
+// the portable path and each kernel's entry fly (every symbol of a kernel object is local but
+// its entry, so its copy of this and of everything it calls stays its own).
+inline void fly_gradient_case_in_law_jet(const GradientFlightRequest& rq,
+                                         GradientFlightResult& out) {
+  with_gradient_jet(
+      rq.mission->controller.kind, rq.free_count,
+      [&]<typename Jet>(std::type_identity<Jet>) { fly_gradient_case_in<Jet>(rq, out); });
 }
 
 // A mission's gradient flight at its gains with the first `free_count` of them free (all by

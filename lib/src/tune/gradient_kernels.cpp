@@ -72,9 +72,7 @@ std::string gradient_kernel_isa() {
 }
 
 void fly_gradient_case_portable(const GradientFlightRequest& rq, GradientFlightResult& out) {
-  with_gradient_jet(
-      rq.mission->controller.kind, rq.free_count,
-      [&]<typename Jet>(std::type_identity<Jet>) { fly_gradient_case_in<Jet>(rq, out); });
+  fly_gradient_case_in_law_jet(rq, out);
 }
 
 void fly_gradient_case(const GradientFlightRequest& rq, GradientFlightResult& out) {

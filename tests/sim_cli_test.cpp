@@ -59,7 +59,8 @@ TEST_CASE("quadtune-sim flies the embedded default and writes the sim JSON", "[c
   const std::string csv = read_text(dir / "traj.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 5002);
   CHECK(csv.rfind("t,x,y,z,", 0) == 0);
-  CHECK_FALSE(fs::exists(dir / "sim.json.tmp-0"));
+  for (const auto& entry : fs::directory_iterator(dir))  // no temporary left (files.cpp: .qt-*)
+    CHECK(entry.path().filename().string().rfind(".qt-", 0) != 0);
 }
 
 TEST_CASE("quadtune-sim takes gains from a gains file and a tune report", "[cli][sim]") {
@@ -209,8 +210,8 @@ TEST_CASE("quadtune-sim writes neither output when one cannot be written", "[cli
   CHECK(r.exit_code == 2);
   CHECK(r.err.find("no-such-dir/t.csv: cannot open for writing") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "o.json"));
-  for (const auto& entry : fs::directory_iterator(dir))
-    CHECK(entry.path().filename().string().find(".tmp-") == std::string::npos);
+  for (const auto& entry : fs::directory_iterator(dir))  // files.cpp names temporaries .qt-*
+    CHECK(entry.path().filename().string().rfind(".qt-", 0) != 0);
 }
 
 TEST_CASE("quadtune-sim --help prints the usage and exits 0", "[cli][sim]") {

@@ -167,8 +167,52 @@ std::string temporary_for(const std::string& path) {
   return (p.parent_path() / name).string();
 }
 
-std::string stage(const std::string& path, const std::string& content, int* slot) {
-  const std::string tmp = temporary_for(path);
+// Where an output's bytes go. rename(2) replaces whatever sits at its target, so staging is for
+// regular files only: a symbolic link is followed hop by hop and its final target replaced (the
+// link stays, as a shell's `>` would write through it); a path that names something else (a
+// device such as /dev/null, a FIFO) or whose links pass through /proc (/dev/stdout, /dev/fd/N:
+// an open descriptor of this process, perhaps a file opened for appending) is written in place.
+struct OutputTarget {
+  std::string path;  // the file to replace, or to write in place
+  bool in_place = false;
+};
+
+OutputTarget output_target(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p = fs::absolute(path, ec);
+  if (ec) return {path, false};
+  constexpr int kMaxHops = 40;  // as the kernel's own limit on a chain of links
+  for (int hop = 0; hop <= kMaxHops; ++hop) {
+    const fs::path dir = fs::weakly_canonical(p.parent_path(), ec);
+    if (ec) return {path, false};  // staging reports the unusable directory
+    const std::string d = dir.string();
+    if (d == "/proc" || d.rfind("/proc/", 0) == 0) return {path, true};
+    p = dir / p.filename();
+    const fs::file_status link = fs::symlink_status(p, ec);
+    if (ec || !fs::exists(link)) return {p.string(), false};  // a new file
+    if (fs::is_regular_file(link)) return {p.string(), false};
+    if (!fs::is_symlink(link)) return {path, true};  // a device, FIFO or socket
+    const fs::path next = fs::read_symlink(p, ec);
+    if (ec) return {path, true};
+    p = next.is_absolute() ? next : dir / next;
+  }
+  return {path, true};  // a loop of links: opening it reports the error
+}
+
+// Writes the whole of `content` to `path` as it is (a device or descriptor: nothing to stage).
+void write_in_place(const std::string& path, const std::string& content) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw InputError(path + ": cannot open for writing");
+  out << content;
+  out.flush();
+  if (!out) throw InputError(path + ": write failed (disk full?)");
+}
+
+// Stages `content` for `target` (messages name `path`, the name the user gave).
+std::string stage(const std::string& path, const std::string& target, const std::string& content,
+                  int* slot) {
+  const std::string tmp = temporary_for(target);
   *slot = track_temporary(tmp);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -219,13 +263,21 @@ void AtomicOutputs::add(const std::string& path, const std::string& content) {
 }
 
 void AtomicOutputs::commit() {
+  std::vector<std::pair<std::string, const std::string*>> in_place;
   for (const auto& [path, content] : pending_) {
+    const OutputTarget target = output_target(path);
+    if (target.in_place) {
+      in_place.emplace_back(target.path, &content);
+      continue;
+    }
     int slot = -1;
-    const std::string tmp = stage(path, content, &slot);
-    staged_.push_back({path, tmp, slot});
+    const std::string tmp = stage(path, target.path, content, &slot);
+    staged_.push_back({path, target.path, tmp, slot});
   }
+  // Every file is staged: now the outputs that cannot be staged, then the renames.
+  for (const auto& [path, content] : in_place) write_in_place(path, *content);
   for (const Staged& s : staged_) {
-    if (std::rename(s.tmp.c_str(), s.path.c_str()) != 0)
+    if (std::rename(s.tmp.c_str(), s.target.c_str()) != 0)
       throw InputError(s.path + ": cannot rename the staged file into place");
     untrack_temporary(s.slot);
   }

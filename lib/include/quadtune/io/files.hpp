@@ -31,14 +31,16 @@ void remove_staged_outputs() noexcept;
 int track_temporary(const std::string& path);
 void untrack_temporary(int slot);
 
-// Writes `content` to `path` via a temporary in the same directory and rename(2). Throws InputError
-// when the path cannot be written.
+// Writes `content` to `path` via a temporary in the same directory and rename(2) (as
+// AtomicOutputs does for one file). Throws InputError when the path cannot be written.
 void write_file_atomic(const std::string& path, const std::string& content);
 
 // Several outputs that appear together or not at all: every file is staged to its temporary
 // first, and only when all are staged are they renamed into place. Temporaries left by a
 // failure are removed. add() refuses a path named twice (e.g. --out and --trajectory the same
-// file) and a directory, before anything is written.
+// file) and a directory, before anything is written. A symbolic link is written through (its
+// target replaced, the link kept); a device, FIFO or descriptor (/dev/null, /dev/stdout) cannot
+// be staged and is written in place, after every regular file is staged.
 class AtomicOutputs {
  public:
   void add(const std::string& path, const std::string& content);
@@ -47,8 +49,8 @@ class AtomicOutputs {
 
  private:
   struct Staged {
-    std::string path, tmp;
-    int slot = -1;  // in the table remove_staged_outputs() reads
+    std::string path, target, tmp;  // as given, the file it replaces, the temporary
+    int slot = -1;                  // in the table remove_staged_outputs() reads
   };
   std::vector<std::pair<std::string, std::string>> pending_;
   std::vector<Staged> staged_;

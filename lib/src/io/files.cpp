@@ -171,7 +171,8 @@ std::string temporary_for(const std::string& path) {
 // regular files only: a symbolic link is followed hop by hop and its final target replaced (the
 // link stays, as a shell's `>` would write through it); a path that names something else (a
 // device such as /dev/null, a FIFO) or whose links pass through /proc (/dev/stdout, /dev/fd/N:
-// an open descriptor of this process, perhaps a file opened for appending) is written in place.
+// an open descriptor of this process, perhaps a file opened for appending) is written in place
+// (write_whole: a device or descriptor has nothing to stage).
 struct OutputTarget {
   std::string path;  // the file to replace, or to write in place
   bool in_place = false;
@@ -200,13 +201,13 @@ OutputTarget output_target(const std::string& path) {
   return {path, true};  // a loop of links: opening it reports the error
 }
 
-// Writes the whole of `content` to `path` as it is (a device or descriptor: nothing to stage).
-void write_in_place(const std::string& path, const std::string& content) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path + ": cannot open for writing");
+// Writes the whole of `content` to `file`; errors name `shown`, the path the user gave.
+void write_whole(const std::string& file, const std::string& shown, const std::string& content) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) throw InputError(shown + ": cannot open for writing");
   out << content;
   out.flush();
-  if (!out) throw InputError(path + ": write failed (disk full?)");
+  if (!out) throw InputError(shown + ": write failed (disk full?)");
 }
 
 // Stages `content` for `target` (messages name `path`, the name the user gave).
@@ -214,19 +215,12 @@ std::string stage(const std::string& path, const std::string& target, const std:
                   int* slot) {
   const std::string tmp = temporary_for(target);
   *slot = track_temporary(tmp);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      untrack_temporary(*slot);
-      throw InputError(path + ": cannot open for writing");
-    }
-    out << content;
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      untrack_temporary(*slot);
-      throw InputError(path + ": write failed (disk full?)");
-    }
+  try {
+    write_whole(tmp, path, content);
+  } catch (...) {
+    std::remove(tmp.c_str());  // nothing there if it could not be opened
+    untrack_temporary(*slot);
+    throw;
   }
   return tmp;
 }
@@ -275,7 +269,7 @@ void AtomicOutputs::commit() {
     staged_.push_back({path, target.path, tmp, slot});
   }
   // Every file is staged: now the outputs that cannot be staged, then the renames.
-  for (const auto& [path, content] : in_place) write_in_place(path, *content);
+  for (const auto& [path, content] : in_place) write_whole(path, path, *content);
   for (const Staged& s : staged_) {
     if (std::rename(s.tmp.c_str(), s.target.c_str()) != 0)
       throw InputError(s.path + ": cannot rename the staged file into place");

@@ -90,3 +90,20 @@ TEST_CASE("quadtune-sim writes its report through a link to its own standard out
   CHECK(j["failed"] == false);
   expect_no_temporaries(dir);
 }
+
+TEST_CASE("quadtune-sim exits 2 when a device output refuses the bytes and writes nothing else",
+          "[cli][sim]") {
+  // --out /dev/full (written in place, after every regular output is staged) fails with ENOSPC:
+  // exit 2, one message naming it, and the staged trajectory is not renamed into place.
+  REQUIRE(fs::is_character_file("/dev/full"));
+  const ScratchDir scratch("sim-dev-full");
+  const fs::path& dir = scratch.path();
+  const CommandResult r =
+      run_command(QUADTUNE_SIM_BINARY, "--out /dev/full --trajectory t.csv", dir);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("/dev/full: write failed") != std::string::npos);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(dir / "t.csv"));
+  CHECK(fs::is_character_file("/dev/full"));
+  expect_no_temporaries(dir);
+}

@@ -104,22 +104,45 @@ struct QuadrotorPlantT {
     return EulerTrig<T>(s[idx::phi], s[idx::theta], s[idx::psi]);
   }
 
+  // What the rotors make of input u while it is held (zero-order hold): the driver's clamp to
+  // [0, Vmax], the motor efficiency and b V − β0 of (2.37), the same for every stage of an
+  // integrator step, so RK4 takes them once a step (rk4.hpp) rather than once a stage.
+  template <typename T>
+  struct HeldInput {
+    QuadInput<T> u;  // as commanded (ideal rotors: the rotor speeds [rad/s])
+    RotorVector<T> drive =
+        RotorVector<T>::Zero();  // b η clamp(V, 0, Vmax) − β0 per rotor [rad/s^2]
+  };
+  template <typename T>
+  HeldInput<T> hold(const QuadInput<T>& u) const {
+    HeldInput<T> h{u};
+    if (ideal_rotors) return h;
+    // The motor driver cannot apply more than [0, Vmax] whatever it is asked (SPEC §2).
+    for (int i = 0; i < 4; ++i)
+      h.drive[i] = rotor_drive_term(
+          params.motor, T(motor_efficiency[i] * clamp_value(u[i], 0.0, params.motor.max_voltage)));
+    return h;
+  }
+
   // dx/dt at time t [s] for input u (voltages [V], or rotor speeds [rad/s] with ideal rotors);
   // `trig`: the attitude's trigonometry at s (attitude_trig) if the caller has it.
   template <typename T, typename... Trig>
   QuadState<T> derivative(double t, const QuadState<T>& s, const QuadInput<T>& u,
                           const Trig&... trig) const {
+    return derivative(t, s, hold(u), trig...);
+  }
+  // The same for a held input (hold(u)).
+  template <typename T, typename... Trig>
+  QuadState<T> derivative(double t, const QuadState<T>& s, const HeldInput<T>& held,
+                          const Trig&... trig) const {
     static_assert(sizeof...(Trig) <= 1);
-    if (ideal_rotors) return rigid_body_derivative<T>(params, P(mass.at(t)), s, u, trig...);
+    if (ideal_rotors) return rigid_body_derivative<T>(params, P(mass.at(t)), s, held.u, trig...);
     RotorVector<T> omega;
     for (int i = 0; i < 4; ++i)
       omega[i] = select(s[idx::w1 + i] < T(0.0), T(0.0), T(s[idx::w1 + i]));
     QuadState<T> ds = rigid_body_derivative<T>(params, P(mass.at(t)), s, omega, trig...);
-    // The motor driver cannot apply more than [0, Vmax] whatever it is asked (SPEC §2).
     for (int i = 0; i < 4; ++i)
-      ds[idx::w1 + i] = rotor_acceleration(
-          params.motor, omega[i],
-          motor_efficiency[i] * clamp_value(u[i], 0.0, params.motor.max_voltage));
+      ds[idx::w1 + i] = rotor_acceleration_from_drive(params.motor, omega[i], held.drive[i]);
     return ds;
   }
 

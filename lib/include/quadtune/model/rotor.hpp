@@ -8,12 +8,26 @@
 
 namespace quadtune {
 
+// The part of (2.37) the voltage sets, b V − β0 [rad/s^2]: constant while the input is held, so an
+// integrator step computes it once for all its stages (QuadrotorPlantT::hold).
+template <typename T, typename P>
+T rotor_drive_term(const MotorParamsT<P>& m, const T& voltage) {
+  return m.b * voltage - m.beta0;
+}
+
+// Rotor acceleration [rad/s^2] at speed omega [rad/s] given drive = b V − β0 (rotor_drive_term):
+// the same operations in the same order as the expression in full, so the same bits.
+template <typename T, typename P>
+T rotor_acceleration_from_drive(const MotorParamsT<P>& m, const T& omega, const T& drive) {
+  const T acc = drive - m.beta1 * omega - m.beta2 * omega * omega;
+  return select(omega <= T(0.0) && acc < T(0.0), T(0.0), acc);  // cannot spin backwards
+}
+
 // Rotor acceleration [rad/s^2] at speed omega [rad/s] and voltage [V]. The voltage is taken as
 // given (the caller clamps it to [0, Vmax]).
 template <typename T, typename P>
 T rotor_acceleration(const MotorParamsT<P>& m, const T& omega, const T& voltage) {
-  const T acc = m.b * voltage - m.beta0 - m.beta1 * omega - m.beta2 * omega * omega;
-  return select(omega <= T(0.0) && acc < T(0.0), T(0.0), acc);  // cannot spin backwards
+  return rotor_acceleration_from_drive(m, omega, T(rotor_drive_term(m, voltage)));
 }
 
 // Voltage [V] that holds the rotor at speed omega (steady state of 2.37), unclamped.

@@ -5,15 +5,25 @@
 
 namespace quadtune {
 
+// What `plant` makes of input u for as long as it is held: plant.hold(u) if the plant has it
+// (the quadrotor: the rotor drive, QuadrotorPlantT::hold), else u.
+template <typename Plant, typename Input>
+auto held_input(const Plant& plant, const Input& u) {
+  if constexpr (requires { plant.hold(u); })
+    return plant.hold(u);
+  else
+    return u;
+}
+
 // One RK4 step of dx/dt = plant.derivative(t, x, u) from t to t + dt with u constant.
 // `at_x`: what the caller already computed from x for the plant (the first stage's
 // plant.derivative(t, x, u, at_x...); closed_loop.hpp), none by default.
 template <typename Plant, typename State, typename Input, typename... AtX>
 QUADTUNE_FLATTEN State rk4_step(const Plant& plant, double t, const State& x, const Input& u,
                                 double dt, const AtX&... at_x) {
-  // The held input as a local the stages share: the caller's may alias memory a call in a
-  // stage (sincos) could write, so each stage would reload it and redo what it computes from it.
-  const Input held = u;
+  // The held input as a local the stages share, and what the plant computes from it once (the
+  // caller's u may alias memory a call in a stage (sincos) could write: a stage would reload it).
+  const auto held = held_input(plant, u);
   const State k1 = plant.derivative(t, x, held, at_x...);
   const State k2 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k1), held);
   const State k3 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k2), held);

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "quadtune/scalar.hpp"
+#include "quadtune/sim/held_input.hpp"
 
 namespace quadtune {
 
@@ -42,26 +43,28 @@ AdaptiveStats dormand_prince(const Plant& plant, double t0, double t1, State& x,
   // Error coefficients: 5th-order weights minus 4th-order weights.
   constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
                    e6 = 22.0 / 525, e7 = -1.0 / 40;
+  // The held input as the seven stages see it, computed once (the quadrotor: its rotor drive).
+  const auto held = held_input(plant, u);
   AdaptiveStats stats;
   double t = t0;
   double h = std::min(opt.initial_step_s, t1 - t0);
-  State k1 = plant.derivative(t, x, u);
+  State k1 = plant.derivative(t, x, held);
   while (t < t1) {
     if (stats.accepted + stats.rejected > opt.max_steps || h < opt.min_step_s) {
       stats.ok = false;
       return stats;
     }
     if (t + h > t1) h = t1 - t;
-    const State k2 = plant.derivative(t + c2 * h, State(x + h * (a21 * k1)), u);
-    const State k3 = plant.derivative(t + c3 * h, State(x + h * (a31 * k1 + a32 * k2)), u);
+    const State k2 = plant.derivative(t + c2 * h, State(x + h * (a21 * k1)), held);
+    const State k3 = plant.derivative(t + c3 * h, State(x + h * (a31 * k1 + a32 * k2)), held);
     const State k4 =
-        plant.derivative(t + c4 * h, State(x + h * (a41 * k1 + a42 * k2 + a43 * k3)), u);
-    const State k5 =
-        plant.derivative(t + c5 * h, State(x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4)), u);
+        plant.derivative(t + c4 * h, State(x + h * (a41 * k1 + a42 * k2 + a43 * k3)), held);
+    const State k5 = plant.derivative(
+        t + c5 * h, State(x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4)), held);
     const State k6 = plant.derivative(
-        t + h, State(x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5)), u);
+        t + h, State(x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5)), held);
     const State x_new = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
-    const State k7 = plant.derivative(t + h, x_new, u);
+    const State k7 = plant.derivative(t + h, x_new, held);
     const State err = h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
     double norm = 0.0;  // RMS of the scaled error (Hairer's norm), on the values
     for (int i = 0; i < x.size(); ++i) {

@@ -2,18 +2,9 @@
 #pragma once
 
 #include "quadtune/flatten.hpp"
+#include "quadtune/sim/held_input.hpp"
 
 namespace quadtune {
-
-// What `plant` makes of input u for as long as it is held: plant.hold(u) if the plant has it
-// (the quadrotor: the rotor drive, QuadrotorPlantT::hold), else u.
-template <typename Plant, typename Input>
-auto held_input(const Plant& plant, const Input& u) {
-  if constexpr (requires { plant.hold(u); })
-    return plant.hold(u);
-  else
-    return u;
-}
 
 // One RK4 step of dx/dt = plant.derivative(t, x, u) from t to t + dt with u constant.
 // `at_x`: what the caller already computed from x for the plant (the first stage's

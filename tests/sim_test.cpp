@@ -1,15 +1,19 @@
 // Integrator accuracy against the adaptive oracle, and the thesis PID on the thesis scenarios.
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "quadtune/control/attitude_command.hpp"
 #include "quadtune/control/cascade_pid.hpp"
 #include "quadtune/control/registry.hpp"
 #include "quadtune/model/trim.hpp"
 #include "quadtune/sim/closed_loop.hpp"
+#include "quadtune/sim/flight.hpp"
 #include "quadtune/sim/mission.hpp"
 
 using namespace quadtune;
@@ -58,6 +62,78 @@ TEST_CASE("The thesis PID flies aerodrome and ends near the reference", "[sim][p
   CHECK(run.metrics.max_tilt_rad < 35.0 * M_PI / 180.0);  // the tilt limit holds
   // Every piecewise step of x, y, z and the 4 yaw pulse edges is measured: 2 + 2 + 1 + 3 = 8.
   CHECK(run.metrics.steps.size() == 8);
+}
+
+namespace {
+
+// SPEC §6's step metrics by their definition, from a step's samples (t, y, dt) in its segment:
+// frac = (y − from) / (to − from) at every sample; the 10 % and 90 % times are frac's first
+// crossings, the overshoot its largest excess over 1 [%], the settling time runs to the end of
+// the last sample outside the 2 % band, unless the segment ends outside it.
+struct StepByDefinition {
+  double overshoot_pct = 0.0, rise_time_s = -1.0, settling_time_s = -1.0, steady_state_error = 0.0;
+};
+StepByDefinition step_by_definition(const StepMetrics& step,
+                                    const std::vector<std::array<double, 3>>& samples) {
+  StepByDefinition d;
+  const double h = step.to - step.from, band = 0.02 * std::abs(h);
+  double t10 = -1.0, t90 = -1.0, last_outside = 0.0;
+  bool outside = true;
+  for (const auto& [t, y, dt] : samples) {
+    if (h == 0.0) break;
+    const double frac = (y - step.from) / h;
+    if (t10 < 0.0 && frac >= 0.1) t10 = t;
+    if (t90 < 0.0 && frac >= 0.9) t90 = t;
+    d.overshoot_pct = std::max(d.overshoot_pct, 100.0 * (frac - 1.0));
+    outside = std::abs(y - step.to) > band;
+    if (outside) last_outside = t + dt;
+    d.steady_state_error = y - step.to;
+  }
+  d.rise_time_s = t10 >= 0.0 && t90 >= 0.0 ? t90 - t10 : -1.0;
+  d.settling_time_s = outside ? -1.0 : last_outside - step.time_s;
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("A mission's step metrics equal their definition on every sample of the flight",
+          "[sim][metrics]") {
+  // The accumulator hands a sample only to the steps whose segment holds it (the set chosen again
+  // at step times and segment ends only), and a step takes its quotient only at a new extreme of
+  // the output; the oracle evaluates the definition on every sample of every step's segment.
+  // Bit for bit: the same operations on the same samples. aerodrome: steps up and down on x, y, z
+  // and yaw pulse edges (8 steps), with overshoot; adaptive-yaw: 15-20 m steps that saturate.
+  int compared = 0;
+  for (const char* name : {"aerodrome", "adaptive-yaw", "helix-climb"}) {
+    const Scenario s = *builtin_scenario(name);
+    const VehicleParams v = thesis_vehicle();
+    const QuadrotorPlant plant = make_plant(v, s);
+    CascadePid pid(v, s.reference, CascadePid::default_gains());
+    MissionAccumulatorT<double> acc = mission_accumulator<double>(plant, s, true);
+    QuadState<double> x;
+    std::vector<std::pair<std::array<double, 2>, QuadState<double>>> flown;  // (t, dt), state
+    const RunStatus st = fly(plant, pid, s, SimulationOptions{}, acc, x,
+                             [&](double t, const QuadState<double>& state, const auto&, double dt) {
+                               flown.push_back({{t, dt}, state});
+                             });
+    REQUIRE_FALSE(st.failed);
+    const QuadrotorMetrics m = acc.metrics();
+    for (const StepMetrics& step : m.steps) {
+      const int row = step.axis == "psi" ? idx::psi : idx::x + (step.axis[0] - 'x');
+      std::vector<std::array<double, 3>> samples;
+      for (const auto& [time, state] : flown)
+        if (time[0] >= step.time_s && time[0] < step.segment_end_s)
+          samples.push_back({time[0], state[row], time[1]});
+      const StepByDefinition d = step_by_definition(step, samples);
+      INFO(name << " " << step.axis << " step at " << step.time_s << " s");
+      CHECK(step.overshoot_pct == d.overshoot_pct);
+      CHECK(step.rise_time_s() == d.rise_time_s);
+      CHECK(step.settling_time_s() == d.settling_time_s);
+      CHECK(step.steady_state_error == d.steady_state_error);
+      ++compared;
+    }
+  }
+  CHECK(compared >= 10);
 }
 
 TEST_CASE("The thesis PID flies helix and ends near the reference", "[sim][pid]") {

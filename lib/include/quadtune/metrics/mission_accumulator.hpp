@@ -195,8 +195,8 @@ class MissionAccumulatorT {
         m_.steps.push_back(s);
         axis_steps_[a].push_back(m_.steps.size() - 1);
       }
-      advance_step(a, 0.0);
     }
+    select_steps(0.0);
   }
 
   // Moves axis a's cursor past the steps whose segment ended by t: the step being measured is
@@ -206,20 +206,39 @@ class MissionAccumulatorT {
     const std::vector<size_t>& list = axis_steps_[a];
     while (k < list.size() && t >= m_.steps[list[k]].segment_end_s) ++k;
     step_[a] = k < list.size() ? static_cast<long>(list[k]) : -1;
-    step_end_s_[a] = k < list.size() ? m_.steps[list[k]].segment_end_s : kNever;
+  }
+
+  // The steps that take the sample at t — each axis's step being measured, once t reached its
+  // time — and the next time that set changes: a measured step's segment end, or the time of a
+  // step not reached yet.
+  void select_steps(double t) {
+    measured_count_ = 0;
+    next_step_change_s_ = kNever;
+    for (int a = 0; a < 4; ++a) {
+      advance_step(a, t);
+      if (step_[a] < 0) continue;
+      const StepMetrics& s = m_.steps[static_cast<size_t>(step_[a])];
+      if (t >= s.time_s) {
+        measured_[measured_count_] = {static_cast<size_t>(step_[a]),
+                                      a == 3 ? idx::psi : idx::x + a};
+        ++measured_count_;
+        next_step_change_s_ = std::min(next_step_change_s_, s.segment_end_s);
+      } else {
+        next_step_change_s_ = std::min(next_step_change_s_, s.time_s);
+      }
+    }
   }
 
   void add_spec(double t, const QuadState<double>& x, const double* e, bool allocation_limited,
                 double dt) {
     for (int a = 0; a < 3; ++a)
       if (m_.axis_tracked[a]) m_.axis[a].add(t, e[a], dt);
-    // Only the step whose segment contains t can take the sample; steps of an axis are in order
-    // (the cursor moves when t reaches the end of its step's segment).
-    for (int a = 0; a < 4; ++a) {
-      if (t >= step_end_s_[a]) advance_step(a, t);
-      if (step_[a] >= 0)
-        m_.steps[static_cast<size_t>(step_[a])].add(t, x[a == 3 ? idx::psi : idx::x + a], dt);
-    }
+    // Only a step whose segment [time_s, segment_end_s) holds t takes the sample, at most one
+    // an axis (an axis's steps are in order); the set changes at a step's time or a segment's
+    // end, and is chosen again only then (times only grow).
+    if (t >= next_step_change_s_) select_steps(t);
+    for (int k = 0; k < measured_count_; ++k)
+      m_.steps[measured_[k].step].add_in_segment(t, x[measured_[k].row], dt);
     for (int i = 0; i < 4; ++i) {
       const double dw = x[idx::w1 + i] - hover_speed_;
       m_.effort_speed += dw * dw * dt;
@@ -265,10 +284,18 @@ class MissionAccumulatorT {
   QuadrotorMetrics m_;                             // the spec-only parts
   std::array<std::vector<size_t>, 4> axis_steps_;  // per axis x y z ψ: indices into m_.steps
   std::array<size_t, 4> cursor_{0, 0, 0, 0};       // per axis: position in axis_steps_
-  // Per axis: the step being measured (index into m_.steps, -1: none) and its segment's end [s].
-  static constexpr double kNever = std::numeric_limits<double>::infinity();
+  // Per axis: the step being measured (index into m_.steps, -1: none).
   std::array<long, 4> step_{-1, -1, -1, -1};
-  std::array<double, 4> step_end_s_{kNever, kNever, kNever, kNever};
+  // The steps taking samples now (indices into m_.steps, with the state row each measures) and
+  // when that set next changes [s]; never for a run without steps.
+  static constexpr double kNever = std::numeric_limits<double>::infinity();
+  struct MeasuredStep {
+    size_t step = 0;
+    int row = 0;
+  };
+  std::array<MeasuredStep, 4> measured_{};
+  int measured_count_ = 0;
+  double next_step_change_s_ = kNever;
 };
 
 }  // namespace quadtune

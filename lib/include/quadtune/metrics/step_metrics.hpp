@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "quadtune/reference/signal.hpp"
@@ -29,22 +30,37 @@ struct StepMetrics {
   double t10_ = -1.0, t90_ = -1.0, last_outside_ = 0.0, start_value_ = 0.0;
   bool started_ = false, outside_at_end_ = true;
   double height_ = 0.0, band_ = 0.0;  // to − from and the 2 % band, taken at the first sample
+  double extreme_ = 0.0;              // the output furthest in the step's direction so far
 
   // Feed the output y at time t (only t in [time_s, segment_end_s) counts).
   void add(double t, double y, double dt) {
     if (t < time_s || t >= segment_end_s) return;
+    add_in_segment(t, y, dt);
+  }
+
+  // The same for a t the caller knows is in [time_s, segment_end_s) (mission_accumulator.hpp).
+  void add_in_segment(double t, double y, double dt) {
     if (!started_) {
       started_ = true;
       start_value_ = y;
       height_ = to - from;
       band_ = 0.02 * std::abs(height_);
+      constexpr double kInfinity = std::numeric_limits<double>::infinity();
+      extreme_ = height_ > 0.0 ? -kInfinity : kInfinity;
     }
     const double h = height_;
     if (h == 0.0) return;
-    const double frac = (y - from) / h;  // 0 before the step, 1 on target
-    if (t10_ < 0.0 && frac >= 0.1) t10_ = t;
-    if (t90_ < 0.0 && frac >= 0.9) t90_ = t;
-    overshoot_pct = std::max(overshoot_pct, 100.0 * (frac - 1.0));
+    // frac = (y − from) / h is monotone in y (rounding keeps the order of y − from and of its
+    // quotient by h), so the 10 % and 90 % crossings and the overshoot, which depend on frac's
+    // first crossing and its maximum, can change only at a sample beyond every earlier one in the
+    // step's direction: only there is the quotient taken. The figures are those of every sample.
+    if (h > 0.0 ? y > extreme_ : y < extreme_) {
+      extreme_ = y;
+      const double frac = (y - from) / h;  // 0 before the step, 1 on target
+      if (t10_ < 0.0 && frac >= 0.1) t10_ = t;
+      if (t90_ < 0.0 && frac >= 0.9) t90_ = t;
+      overshoot_pct = std::max(overshoot_pct, 100.0 * (frac - 1.0));
+    }
     const bool outside = std::abs(y - to) > band_;
     if (outside) last_outside_ = t + dt;
     outside_at_end_ = outside;

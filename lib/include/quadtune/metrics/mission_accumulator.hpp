@@ -13,12 +13,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <numbers>
 #include <type_traits>
 #include <vector>
 
 #include "quadtune/metrics/quadrotor_metrics.hpp"
+#include "quadtune/metrics/step_schedule.hpp"
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/reference/scenario.hpp"
 #include "quadtune/scalar.hpp"
@@ -76,7 +76,8 @@ class MissionAccumulatorT {
         spec_(spec_metrics && std::is_same_v<T, double>) {
     m_.inputs_are_voltages = inputs_are_voltages;
     if (ref_.attitude_mode) m_.axis_tracked = {false, false, true};
-    if (spec_) add_steps(scenario);
+    if constexpr (std::is_same_v<T, double>)
+      if (spec_) add_steps(scenario);
   }
 
   // One sample at time t over the step dt, given the references at t (sample_references: the
@@ -193,38 +194,7 @@ class MissionAccumulatorT {
         s.to = events[k].to;
         s.segment_end_s = k + 1 < events.size() ? events[k + 1].time_s : scenario.duration_s;
         m_.steps.push_back(s);
-        axis_steps_[a].push_back(m_.steps.size() - 1);
-      }
-    }
-    select_steps(0.0);
-  }
-
-  // Moves axis a's cursor past the steps whose segment ended by t: the step being measured is
-  // the first whose segment_end_s is after t (none once they all ended).
-  void advance_step(int a, double t) {
-    size_t& k = cursor_[a];
-    const std::vector<size_t>& list = axis_steps_[a];
-    while (k < list.size() && t >= m_.steps[list[k]].segment_end_s) ++k;
-    step_[a] = k < list.size() ? static_cast<long>(list[k]) : -1;
-  }
-
-  // The steps that take the sample at t — each axis's step being measured, once t reached its
-  // time — and the next time that set changes: a measured step's segment end, or the time of a
-  // step not reached yet.
-  void select_steps(double t) {
-    measured_count_ = 0;
-    next_step_change_s_ = kNever;
-    for (int a = 0; a < 4; ++a) {
-      advance_step(a, t);
-      if (step_[a] < 0) continue;
-      const StepMetrics& s = m_.steps[static_cast<size_t>(step_[a])];
-      if (t >= s.time_s) {
-        measured_[measured_count_] = {static_cast<size_t>(step_[a]),
-                                      a == 3 ? idx::psi : idx::x + a};
-        ++measured_count_;
-        next_step_change_s_ = std::min(next_step_change_s_, s.segment_end_s);
-      } else {
-        next_step_change_s_ = std::min(next_step_change_s_, s.time_s);
+        schedule_.add(a, m_.steps.size() - 1);
       }
     }
   }
@@ -233,12 +203,8 @@ class MissionAccumulatorT {
                 double dt) {
     for (int a = 0; a < 3; ++a)
       if (m_.axis_tracked[a]) m_.axis[a].add(t, e[a], dt);
-    // Only a step whose segment [time_s, segment_end_s) holds t takes the sample, at most one
-    // an axis (an axis's steps are in order); the set changes at a step's time or a segment's
-    // end, and is chosen again only then (times only grow).
-    if (t >= next_step_change_s_) select_steps(t);
-    for (int k = 0; k < measured_count_; ++k)
-      m_.steps[measured_[k].step].add_in_segment(t, x[measured_[k].row], dt);
+    for (const StepSchedule::Measured& s : schedule_.at(t, m_.steps))
+      m_.steps[s.step].add_in_segment(t, x[s.row], dt);
     for (int i = 0; i < 4; ++i) {
       const double dw = x[idx::w1 + i] - hover_speed_;
       m_.effort_speed += dw * dw * dt;
@@ -281,21 +247,12 @@ class MissionAccumulatorT {
   R min_cos_ = 1.0, max_tilt_bound_ = 0.0;
   T min_cos_tilt_ = T(1.0);
   T last_error_ = T(0.0);
-  QuadrotorMetrics m_;                             // the spec-only parts
-  std::array<std::vector<size_t>, 4> axis_steps_;  // per axis x y z ψ: indices into m_.steps
-  std::array<size_t, 4> cursor_{0, 0, 0, 0};       // per axis: position in axis_steps_
-  // Per axis: the step being measured (index into m_.steps, -1: none).
-  std::array<long, 4> step_{-1, -1, -1, -1};
-  // The steps taking samples now (indices into m_.steps, with the state row each measures) and
-  // when that set next changes [s]; never for a run without steps.
-  static constexpr double kNever = std::numeric_limits<double>::infinity();
-  struct MeasuredStep {
-    size_t step = 0;
-    int row = 0;
-  };
-  std::array<MeasuredStep, 4> measured_{};
-  int measured_count_ = 0;
-  double next_step_change_s_ = kNever;
+  QuadrotorMetrics m_;  // the spec-only parts
+  // The steps that take each sample: a double run's (the only one with spec metrics); nothing in
+  // the other scalars' accumulators.
+  struct NoSchedule {};
+  [[no_unique_address]] std::conditional_t<std::is_same_v<T, double>, StepSchedule, NoSchedule>
+      schedule_;
 };
 
 }  // namespace quadtune

@@ -113,6 +113,14 @@ int main(int argc, char** argv) {
                             "quadtune-bench: the comparison");
     omp_set_num_threads(threads);
     tools::install_signal_policy(&g_interrupted);
+    // The start line comes once every rank's handlers are in: a SIGINT from then on interrupts
+    // every rank (none dies of it), and what each flew so far is kept.
+    ranks.synchronize();
+    if (ranks.root())
+      std::fprintf(stderr,
+                   "quadtune-bench: %zu controller(s) x %zu scenario(s) x %d plant(s), %d rank(s) "
+                   "x %d thread(s)\n",
+                   o.entries.size(), o.scenarios.size(), samples + 1, ranks.size(), threads);
     tools::ProgressLine line(progress && ranks.root());
     const auto t0 = std::chrono::steady_clock::now();
     auto on_flight = [&](int done, int total) {

@@ -67,6 +67,14 @@ class Ranks {
     return rank_ == 0;
   }
 
+  // Returns on every rank once all have called it: after it, what each did before it (say,
+  // install its signal handlers) is done on every rank.
+  void synchronize() const {
+#ifdef QUADTUNE_MPI
+    if (size_ > 1) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+  }
+
   // True on every rank when `mine` is true on any (all ranks must call it).
   bool any(bool mine) const {
 #ifdef QUADTUNE_MPI

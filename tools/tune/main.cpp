@@ -105,6 +105,9 @@ int main(int argc, char** argv) {
 
     omp_set_num_threads(threads);
     tools::install_signal_policy(&g_interrupted);
+    // Every rank's handlers are in before rank 0's start line says the run is under way (a
+    // SIGINT from then on interrupts every rank, none dies of it).
+    ranks.synchronize();
     // Under MPI rank 0 optimizes and the other ranks fly their share of every evaluation until
     // it releases them (after run_tune, or when `tuning` goes out of scope on rank 0).
     if (ranks.size() > 1) tuning.distribute(&exchange);

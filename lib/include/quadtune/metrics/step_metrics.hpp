@@ -27,7 +27,7 @@ struct StepMetrics {
   double settling_time_s() const { return outside_at_end_ ? -1.0 : last_outside_ - time_s; }
 
   // Internal accumulators.
-  double t10_ = -1.0, t90_ = -1.0, last_outside_ = 0.0, start_value_ = 0.0;
+  double t10_ = -1.0, t90_ = -1.0, last_outside_ = 0.0;
   bool started_ = false, outside_at_end_ = true;
   double height_ = 0.0, band_ = 0.0;  // to − from and the 2 % band, taken at the first sample
   double extreme_ = 0.0;              // the output furthest in the step's direction so far
@@ -42,7 +42,6 @@ struct StepMetrics {
   void add_in_segment(double t, double y, double dt) {
     if (!started_) {
       started_ = true;
-      start_value_ = y;
       height_ = to - from;
       band_ = 0.02 * std::abs(height_);
       constexpr double kInfinity = std::numeric_limits<double>::infinity();

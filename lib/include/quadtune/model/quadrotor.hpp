@@ -106,7 +106,8 @@ struct QuadrotorPlantT {
 
   // What the rotors make of input u while it is held (zero-order hold): the driver's clamp to
   // [0, Vmax], the motor efficiency and b V − β0 of (2.37), the same for every stage of an
-  // integrator step, so RK4 takes them once a step (rk4.hpp) rather than once a stage.
+  // integrator step, so the integrators take them once a step (sim/held_input.hpp: RK4 and the
+  // Dormand–Prince oracle) rather than once a stage.
   template <typename T>
   struct HeldInput {
     QuadInput<T> u;  // as commanded (ideal rotors: the rotor speeds [rad/s])

@@ -35,6 +35,11 @@ void f(const double* s, const double* V, const Trig& tr, double* ds) {
   const double sp = tr.sp, cp = tr.cp, st = tr.st, ct = tr.ct, ss = tr.ss, cs = tr.cs;
   const double sec = 1.0 / ct, tt = st * sec;
   double w[4], w2[4];
+  // Both rotor loops unrolled (the pragmas) rather than left to GCC's loop vectorizer: the
+  // native build read a stage's four rotor rows, stored one by one, as one 256-bit load (a
+  // failed store-to-load forward), and the second loop ran behind a run-time alias check. The
+  // whole loop took 11.7 ms native and 10.7 portable that way, 10.0 and 10.4 unrolled (issue 15).
+#pragma GCC unroll 4
   for (int i = 0; i < 4; ++i) {
     w[i] = std::max(s[12 + i], 0.0);
     w2[i] = w[i] * w[i];
@@ -53,6 +58,7 @@ void f(const double* s, const double* V, const Trig& tr, double* ds) {
   ds[9] = ((Iy - Iz) * q * r - Kfa[0] * p * std::abs(p) - Jr * Ob * q + d * U2) * inv_Ix;
   ds[10] = ((Iz - Ix) * p * r - Kfa[1] * q * std::abs(q) + Jr * Ob * p + d * U3) * inv_Iy;
   ds[11] = ((Ix - Iy) * p * q - Kfa[2] * r * std::abs(r) + U4) * inv_Iz;
+#pragma GCC unroll 4
   for (int i = 0; i < 4; ++i) {
     const double a = b * V[i] - b0 - b1 * w[i] - b2 * w2[i];
     ds[12 + i] = (w[i] <= 0.0 && a < 0.0) ? 0.0 : a;

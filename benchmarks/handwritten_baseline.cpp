@@ -18,10 +18,37 @@ constexpr double b = 280.19, b0 = 189.63, b1 = 6.0612, b2 = 0.0122, Vmax = 12.0;
 // compiler may not turn x / m into x * (1 / m) itself (the rounding differs).
 constexpr double inv_m = 1.0 / m, inv_Ix = 1.0 / Ix, inv_Iy = 1.0 / Iy, inv_Iz = 1.0 / Iz;
 
-// The sines and cosines of roll, pitch and yaw: each RK4 stage needs them, and the controller
-// needs those of the step's own state, which are the first stage's (computed once for both).
+// sin(a + d), cos(a + d) from s = sin a, c = cos a: for a small step (|d| <= 1/16) the
+// angle-addition formulas with the Taylor series of sin d and cos d − 1 to d⁹ and d¹⁰, as the
+// library steps an RK4 stage's attitude from its step's (scalar.hpp sin_cos_after_step), else
+// libm. Inlined: a call for each of the 9 a step cost 0.3 ms of the 9 (one guard a stage instead
+// of one an angle, 1 ms).
+[[gnu::always_inline]] inline void sin_cos_after_step(double a, double s, double c, double d,
+                                                      double& so, double& co) {
+  if (!(std::abs(d) <= 1.0 / 16.0)) {
+    so = std::sin(a);
+    co = std::cos(a);
+    return;
+  }
+  const double d2 = d * d;
+  const double sd =
+      d * (1 + d2 * (-1 / 6.0 + d2 * (1 / 120.0 + d2 * (-1 / 5040.0 + d2 * (1 / 362880.0)))));
+  const double cm1 =
+      d2 * (-0.5 + d2 * (1 / 24.0 + d2 * (-1 / 720.0 + d2 * (1 / 40320.0 - d2 * (1 / 3628800.0)))));
+  so = s + (s * cm1 + c * sd);
+  co = c + (c * cm1 - s * sd);
+}
+
+// The sines and cosines of roll, pitch and yaw: the controller and the first RK4 stage take
+// those of the step's own state (computed once for both), the other stages step them by the
+// stage's h·η̇ (sin_cos_after_step).
 struct Trig {
   double sp, cp, st, ct, ss, cs;
+  Trig(const Trig& at, const double* stage, const double* k, double h) {
+    sin_cos_after_step(stage[6], at.sp, at.cp, h * k[6], sp, cp);
+    sin_cos_after_step(stage[7], at.st, at.ct, h * k[7], st, ct);
+    sin_cos_after_step(stage[8], at.ss, at.cs, h * k[8], ss, cs);
+  }
   explicit Trig(const double* s)
       : sp(std::sin(s[6])),
         cp(std::cos(s[6])),
@@ -131,11 +158,11 @@ double handwritten_aerodrome() {
     double k1[16], k2[16], k3[16], k4[16], tmp[16];
     f(s, V, tr, k1);
     for (int i = 0; i < 16; ++i) tmp[i] = s[i] + 0.5 * dt * k1[i];
-    f(tmp, V, Trig(tmp), k2);
+    f(tmp, V, Trig(tr, tmp, k1, 0.5 * dt), k2);
     for (int i = 0; i < 16; ++i) tmp[i] = s[i] + 0.5 * dt * k2[i];
-    f(tmp, V, Trig(tmp), k3);
+    f(tmp, V, Trig(tr, tmp, k2, 0.5 * dt), k3);
     for (int i = 0; i < 16; ++i) tmp[i] = s[i] + dt * k3[i];
-    f(tmp, V, Trig(tmp), k4);
+    f(tmp, V, Trig(tr, tmp, k3, dt), k4);
     for (int i = 0; i < 16; ++i) s[i] += dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
   }
   // The last sample (the loop took each step's at its start, after the previous step).

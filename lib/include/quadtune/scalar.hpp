@@ -137,6 +137,45 @@ void sin_cos(const ceres::Jet<T, N>& x, ceres::Jet<T, N>& s, ceres::Jet<T, N>& c
   c.v = -sa * x.v;
 }
 
+// sin(a + d) and cos(a + d) from s0 = sin a and c0 = cos a: the angle-addition formulas with
+// sin d and cos d − 1 from their Taylor series to d⁹ and d¹⁰. For |d| <= kMaxAngleStepRad the
+// next terms are below 3e-20 relative, so the result is within a few ulp of libm's sine and
+// cosine of a + d (tests/kinematics_test.cpp), for about thirty flops where a sincos call takes
+// 10–20 ns. An RK4 stage's attitude lies such a step d = h·η̇ from the step's own (rk4.hpp,
+// EulerTrig's stepping constructor, which takes sin_cos for larger steps).
+// R: double, or an ensemble's lanes.
+inline constexpr double kMaxAngleStepRad = 1.0 / 16.0;
+template <typename R>
+void sin_cos_after_step(const R& s0, const R& c0, const R& d, R& s, R& c) {
+  const R d2 = d * d;
+  const R sin_d =
+      d *
+      (1.0 + d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0 + d2 * (1.0 / 362880.0)))));
+  const R cos_d_minus_1 =
+      d2 * (-0.5 + d2 * (1.0 / 24.0 +
+                         d2 * (-1.0 / 720.0 + d2 * (1.0 / 40320.0 + d2 * (-1.0 / 3628800.0)))));
+  s = s0 + (s0 * cos_d_minus_1 + c0 * sin_d);
+  c = c0 + (c0 * cos_d_minus_1 - s0 * sin_d);
+}
+// For a Jet angle a + d: the real parts as for a double, the derivative parts as sin_cos(Jet)
+// makes them (of the angle's).
+template <typename T, int N>
+void sin_cos_after_step(const ceres::Jet<T, N>& angle, const ceres::Jet<T, N>& s0,
+                        const ceres::Jet<T, N>& c0, const ceres::Jet<T, N>& d, ceres::Jet<T, N>& s,
+                        ceres::Jet<T, N>& c) {
+  T sa, ca;
+  sin_cos_after_step(s0.a, c0.a, d.a, sa, ca);
+  s.a = sa;
+  s.v = ca * angle.v;
+  c.a = ca;
+  c.v = -sa * angle.v;
+}
+// The same call for a double or lanes (the angle itself is not needed).
+template <typename R>
+void sin_cos_after_step(const R&, const R& s0, const R& c0, const R& d, R& s, R& c) {
+  sin_cos_after_step(s0, c0, d, s, c);
+}
+
 inline double sign_of(double x) {
   return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
 }

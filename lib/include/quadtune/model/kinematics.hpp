@@ -23,6 +23,28 @@ struct EulerTrig {
   EulerTrig(const T& phi, const T& theta, const T& psi) : EulerTrig(phi, theta) {
     sin_cos(psi, spsi, cpsi);
   }
+  // The trigonometry at angles (φ, θ, ψ) that lie the steps (dφ, dθ, dψ) from those of `at`
+  // (an RK4 stage's attitude, from its step's): sin_cos_after_step (scalar.hpp) when every step
+  // is at most kMaxAngleStepRad, else (in those lanes of an ensemble) sin_cos of the angles.
+  EulerTrig(const EulerTrig& at, const T& phi, const T& theta, const T& psi, const T& dphi,
+            const T& dtheta, const T& dpsi) {
+    using std::max;
+    sin_cos_after_step(phi, at.sphi, at.cphi, dphi, sphi, cphi);
+    sin_cos_after_step(theta, at.sth, at.cth, dtheta, sth, cth);
+    sin_cos_after_step(psi, at.spsi, at.cpsi, dpsi, spsi, cpsi);
+    using R = PrimalOf<T>;
+    const R largest =
+        max(max(abs_value(primal(dphi)), abs_value(primal(dtheta))), abs_value(primal(dpsi)));
+    const auto small = largest <= R(kMaxAngleStepRad);  // (a NaN step gives NaN either way)
+    if (all_lanes(small)) return;
+    const EulerTrig exact(phi, theta, psi);
+    sphi = select(small, sphi, exact.sphi);
+    cphi = select(small, cphi, exact.cphi);
+    sth = select(small, sth, exact.sth);
+    cth = select(small, cth, exact.cth);
+    spsi = select(small, spsi, exact.spsi);
+    cpsi = select(small, cpsi, exact.cpsi);
+  }
   // Third column of R = Rz(ψ) Ry(θ) Rx(φ): the thrust direction (2.24 / 2.39).
   Eigen::Matrix<T, 3, 1> thrust_direction() const {
     return {cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi, cphi * cth};

@@ -104,6 +104,15 @@ struct QuadrotorPlantT {
     return EulerTrig<T>(s[idx::phi], s[idx::theta], s[idx::psi]);
   }
 
+  // The attitude's trigonometry at an integrator stage x + h k, from `at_x`, that of x: its
+  // angles lie h η̇ from x's, a small step (EulerTrig's stepping constructor).
+  template <typename T>
+  static EulerTrig<T> stage_trig(const EulerTrig<T>& at_x, const QuadState<T>& stage,
+                                 const QuadState<T>& k, double h) {
+    return EulerTrig<T>(at_x, stage[idx::phi], stage[idx::theta], stage[idx::psi],
+                        T(h * k[idx::phi]), T(h * k[idx::theta]), T(h * k[idx::psi]));
+  }
+
   // What the rotors make of input u while it is held (zero-order hold): the driver's clamp to
   // [0, Vmax], the motor efficiency and b V − β0 of (2.37), the same for every stage of an
   // integrator step, so the integrators take them once a step (sim/held_input.hpp: RK4 and the

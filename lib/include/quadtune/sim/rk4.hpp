@@ -16,6 +16,20 @@ QUADTUNE_FLATTEN State rk4_step(const Plant& plant, double t, const State& x, co
   // caller's u may alias memory a call in a stage (sincos) could write: a stage would reload it).
   const auto held = held_input(plant, u);
   const State k1 = plant.derivative(t, x, held, at_x...);
+  if constexpr (sizeof...(AtX) == 1 && requires { plant.stage_trig(at_x..., x, k1, dt); }) {
+    // A plant that shares its trigonometry at x steps it to each stage: the quadrotor's attitude
+    // lies h η̇ from x's, and angle-addition series replace the stages' nine sincos (issue 15;
+    // QuadrotorPlantT::stage_trig; tests/kinematics_test.cpp holds it to the path below).
+    const State x2 = x + (0.5 * dt) * k1;
+    const State k2 =
+        plant.derivative(t + 0.5 * dt, x2, held, plant.stage_trig(at_x..., x2, k1, 0.5 * dt));
+    const State x3 = x + (0.5 * dt) * k2;
+    const State k3 =
+        plant.derivative(t + 0.5 * dt, x3, held, plant.stage_trig(at_x..., x3, k2, 0.5 * dt));
+    const State x4 = x + dt * k3;
+    const State k4 = plant.derivative(t + dt, x4, held, plant.stage_trig(at_x..., x4, k3, dt));
+    return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
   const State k2 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k1), held);
   const State k3 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k2), held);
   const State k4 = plant.derivative(t + dt, State(x + dt * k3), held);

@@ -46,7 +46,10 @@ static void PlantOnly(benchmark::State& state) {
   long steps = 0;
   for (auto _ : state) {
     QuadState<double> x = trim.state;
-    for (int k = 0; k < 50'000; ++k) x = rk4_step(plant, k * 1e-3, x, u, 1e-3);
+    // As the closed loop steps it: the attitude's trigonometry at x taken once a step and
+    // stepped to the other stages (rk4.hpp), 3 sincos a step rather than 12.
+    for (int k = 0; k < 50'000; ++k)
+      x = rk4_step(plant, k * 1e-3, x, u, 1e-3, QuadrotorPlant::attitude_trig(x));
     benchmark::DoNotOptimize(x);
     steps += 50'000;
   }

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <type_traits>
 
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/model/mass_profile.hpp"
@@ -147,9 +148,17 @@ struct QuadrotorPlantT {
                           const Trig&... trig) const {
     static_assert(sizeof...(Trig) <= 1);
     if (ideal_rotors) return rigid_body_derivative<T>(params, P(mass.at(t)), s, held.u, trig...);
+    // The rotor speeds, floored at 0: select(ω < 0, 0, ω), which is std::max(ω, 0).
     RotorVector<T> omega;
-    for (int i = 0; i < 4; ++i)
-      omega[i] = select(s[idx::w1 + i] < T(0.0), T(0.0), T(s[idx::w1 + i]));
+    if constexpr (std::is_same_v<T, double>) {
+      // One vector max for a double (Eigen's cwiseMax is std::max lane by lane, NaN and −0
+      // included), stored whole: four scalar stores that the derivative then reads back as one
+      // vector cannot be forwarded from the store buffer, which stalled every stage natively.
+      omega = s.template tail<4>().cwiseMax(0.0);
+    } else {
+      for (int i = 0; i < 4; ++i)
+        omega[i] = select(s[idx::w1 + i] < T(0.0), T(0.0), T(s[idx::w1 + i]));
+    }
     QuadState<T> ds = rigid_body_derivative<T>(params, P(mass.at(t)), s, omega, trig...);
     for (int i = 0; i < 4; ++i)
       ds[idx::w1 + i] = rotor_acceleration_from_drive(params.motor, omega[i], held.drive[i]);

@@ -147,10 +147,15 @@ struct QuadrotorPlantT {
   QuadState<T> derivative(double t, const QuadState<T>& s, const HeldInput<T>& held,
                           const Trig&... trig) const {
     static_assert(sizeof...(Trig) <= 1);
-    if (ideal_rotors) return rigid_body_derivative<T>(params, P(mass.at(t)), s, held.u, trig...);
-    // The rotor speeds, floored at 0: select(ω < 0, 0, ω), which is std::max(ω, 0).
+    // One named result for every path, so that it is built in the caller's state (NRVO): with a
+    // second return of another object, the compiler built it aside and copied it out, and the
+    // copy's wide load of rows 8–15 could not be forwarded from the narrower stores that had just
+    // written them (issue 15).
     RotorVector<T> omega;
-    if constexpr (std::is_same_v<T, double>) {
+    if (ideal_rotors) {
+      omega = held.u;  // the commanded rotor speeds, taken at once
+    } else if constexpr (std::is_same_v<T, double>) {
+      // The rotor speeds, floored at 0: select(ω < 0, 0, ω), which is std::max(ω, 0).
       // One vector max for a double (Eigen's cwiseMax is std::max lane by lane, NaN and −0
       // included), stored whole: four scalar stores that the derivative then reads back as one
       // vector cannot be forwarded from the store buffer, which stalled every stage natively.
@@ -160,8 +165,9 @@ struct QuadrotorPlantT {
         omega[i] = select(s[idx::w1 + i] < T(0.0), T(0.0), T(s[idx::w1 + i]));
     }
     QuadState<T> ds = rigid_body_derivative<T>(params, P(mass.at(t)), s, omega, trig...);
-    for (int i = 0; i < 4; ++i)
-      ds[idx::w1 + i] = rotor_acceleration_from_drive(params.motor, omega[i], held.drive[i]);
+    if (!ideal_rotors)  // ideal rotors have no dynamics: their rows stay 0
+      for (int i = 0; i < 4; ++i)
+        ds[idx::w1 + i] = rotor_acceleration_from_drive(params.motor, omega[i], held.drive[i]);
     return ds;
   }
 

@@ -9,6 +9,9 @@
 
 #include <array>
 #include <type_traits>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/model/mass_profile.hpp"
@@ -18,6 +21,24 @@
 #include "quadtune/scalar.hpp"
 
 namespace quadtune {
+
+namespace detail {
+// Rows 8–15 of a double state written again as one 512-bit store, in an AVX-512 build (else
+// nothing). The compiler assembles a derivative's rows 8–11 and 12–15 in two 256-bit registers
+// and stores them apart, but Eigen reads the state in 512-bit packets (an RK4 stage's x + h k),
+// and a load that spans two stores cannot be forwarded from the store buffer: every stage
+// stalled on it (issue 15). Written whole from the two registers, it is forwarded; the compiler
+// then drops the two narrower stores. The same values, so the same bits.
+inline void store_upper_rows_whole(QuadState<double>& s) {
+#if defined(__AVX512F__)
+  double* upper = s.data() + 8;
+  _mm512_storeu_pd(upper, _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(upper)),
+                                             _mm256_loadu_pd(upper + 4), 1));
+#else
+  (void)s;
+#endif
+}
+}  // namespace detail
 
 // State derivative of the rigid body plus rotors for rotor speeds `omega` [rad/s] and mass [kg].
 // The rotor-speed rows are left zero: the caller fills them (rotor model or ideal rotors).
@@ -168,6 +189,7 @@ struct QuadrotorPlantT {
     if (!ideal_rotors)  // ideal rotors have no dynamics: their rows stay 0
       for (int i = 0; i < 4; ++i)
         ds[idx::w1 + i] = rotor_acceleration_from_drive(params.motor, omega[i], held.drive[i]);
+    if constexpr (std::is_same_v<T, double>) detail::store_upper_rows_whole(ds);
     return ds;
   }
 

@@ -62,11 +62,20 @@ endif()
 # default-constructs zeroes its 144 bytes of derivatives, so the portable PID gradient spent
 # about a third of its time there (issue 15). Vector stores up to 2 KiB instead: the portable
 # gradient/Pid_aerodrome 371 -> 225 ms (README, Benchmarks). Only how memory is cleared changes.
+# Copies likewise: a native build tuned for AMD Zen 1 (-march=native picks -mtune=znver1) copied
+# each Jet's 160 bytes of derivatives with a call to memcpy, 20 % of the native PID gradient's
+# time on such a processor; vector moves up to 2 KiB instead (README, Benchmarks). Only how
+# memory is copied changes.
 include(CheckCXXCompilerFlag)
 set(QUADTUNE_MEMSET_STRATEGY "-mmemset-strategy=vector_loop:2048:noalign,libcall:-1:noalign")
 check_cxx_compiler_flag("${QUADTUNE_MEMSET_STRATEGY}" QUADTUNE_HAS_MEMSET_STRATEGY)
 if(QUADTUNE_HAS_MEMSET_STRATEGY)
   add_compile_options("${QUADTUNE_MEMSET_STRATEGY}")
+endif()
+set(QUADTUNE_MEMCPY_STRATEGY "-mmemcpy-strategy=vector_loop:2048:noalign,libcall:-1:noalign")
+check_cxx_compiler_flag("${QUADTUNE_MEMCPY_STRATEGY}" QUADTUNE_HAS_MEMCPY_STRATEGY)
+if(QUADTUNE_HAS_MEMCPY_STRATEGY)
+  add_compile_options("${QUADTUNE_MEMCPY_STRATEGY}")
 endif()
 if(QUADTUNE_FUZZ)
   # Coverage instrumentation for libFuzzer everywhere; the targets link -fsanitize=fuzzer.

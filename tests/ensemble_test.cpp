@@ -27,7 +27,9 @@ bool close(double a, double b, double rel = 1e-9) {
 }
 
 // kLaneWidth plants around the scenario's plant: heavier, asymmetric inertia, more drag, a weak
-// motor; the last lane's rotor 1 is at 40 %, so it rolls over and fails (attitude limit).
+// motor; the last lane's rotor 1 is at 30 %, so it rolls over and fails (attitude limit). (At
+// 40 % adaptive backstepping held the four-lane build's last plant through the 12 s of
+// aerodrome.)
 std::vector<QuadrotorPlant> sampled_plants(const Scenario& s) {
   std::vector<QuadrotorPlant> plants;
   for (int i = 0; i < kLaneWidth; ++i) {
@@ -42,7 +44,7 @@ std::vector<QuadrotorPlant> sampled_plants(const Scenario& s) {
     p.params.Ix *= 1.0 + 0.1 * (i % 3);
     p.params.Kfdx *= 1.0 + 2.0 * (i % 2);
     p.motor_efficiency[i % 4] = 1.0 - 0.03 * i;
-    if (i == kLaneWidth - 1) p.motor_efficiency[0] = 0.4;
+    if (i == kLaneWidth - 1) p.motor_efficiency[0] = 0.3;
     plants.push_back(p);
   }
   return plants;

@@ -117,7 +117,9 @@ TEST_CASE("Every gradient kernel flies every law to the portable kernel's bits",
 // portable full-width flight, itself checked against central differences (tune_gain_test.cpp).
 // A build that contracts multiply-adds into FMAs (native, __FMA__) contracts them differently
 // at different widths: there the derivatives agree to 1e-9 relative (measured: 3.8e-16 for J's
-// gradient, 3e-12 for the smallest residual derivatives), not bit for bit.
+// gradient, 3e-12 for the smallest residual derivatives), not bit for bit, and so may the values
+// (an AVX2 native build on an AMD Zen 1: the residuals and constraint quantities of the PID
+// flight; bit-equal in the AVX-512 native build).
 TEST_CASE("A gradient of a few free gains equals the full flight's, bit for bit",
           "[tune][autodiff]") {
   for (const ControllerKind kind :
@@ -138,8 +140,8 @@ TEST_CASE("A gradient of a few free gains equals the full flight's, bit for bit"
       INFO("law " << static_cast<int>(kind) << ", kernel " << isa);
       const auto few = fly_with(isa, m, layout, n);
       REQUIRE(few->free.size() == n);
-      CHECK(same_bits(few->r, full->r));
-      CHECK(same_bits(few->q, full->q));
+      CHECK(same_or_near(few->r, full->r));
+      CHECK(same_or_near(few->q, full->q));
       std::vector<double> grad, q_grad, r_jac;  // the full flight's columns of the n gains
       for (std::size_t j = 0; j < n; ++j) grad.push_back(full->grad[j]);
       for (int k = 0; k < kQuantities; ++k)

@@ -16,9 +16,10 @@ const std::string kSim = QUADTUNE_SIM_BINARY;
 // limits; validation on helix-climb and adaptive-altitude) exactly as a user gets it, with the
 // default budget of 1000 evaluations (about 32 s here; a shortened budget of 600 passed in the
 // portable build but ended 0.2 % short on adaptive-yaw in the native one, whose FMA changes the
-// optimizer's path). Table 3.3 is the start.
+// optimizer's path). Table 3.3 is the start. [long]: the sanitizer preset runs the same default
+// pipeline on a small budget instead (the next test).
 TEST_CASE("quadtune-tune by default gives gains no worse than Table 3.3 on every thesis scenario",
-          "[cli][tune]") {
+          "[cli][tune][long]") {
   const ScratchDir scratch("tune-default");
   const fs::path& dir = scratch.path();
   const CommandResult r = run_command(kTune, "", dir);  // report on stdout
@@ -89,6 +90,41 @@ TEST_CASE("quadtune-tune by default gives gains no worse than Table 3.3 on every
   CHECK(j["evaluations"] == j["history"].size());
   // The tune report is a --gains for quadtune-sim, which flies aerodrome as the report says.
   write_text(dir / "t.json", r.out);
+  const CommandResult s = run_command(kSim, "--gains t.json --out a.json", dir);
+  REQUIRE(s.exit_code == 0);
+  const auto a = nlohmann::json::parse(read_text(dir / "a.json"));
+  CHECK(a["metrics"]["position"]["itae"].get<double>() ==
+        Approx(j["best"]["metrics"]["aerodrome"]["metrics"]["position"]["itae"].get<double>())
+            .epsilon(1e-12));
+}
+
+// The default pipeline (three training scenarios, AUGLAG with the 13 default limits, validation
+// on two more, the margins of the best gains) on a budget of 12 evaluations: what the long
+// default run above covers, in a few seconds under the sanitizers. Table 3.3 itself misses some
+// margin limits, so the run may end infeasible; its report must still be whole and true.
+TEST_CASE("quadtune-tune's default pipeline on a small budget gives a whole, true report",
+          "[cli][tune]") {
+  const ScratchDir scratch("tune-default-short");
+  const fs::path& dir = scratch.path();
+  const CommandResult r = run_command(kTune, "--max-evals 12 --out t.json", dir);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(read_text(dir / "t.json"));
+  CHECK(j["optimizer"] == "nlopt:AUGLAG");
+  REQUIRE(j["scenarios"].size() == 3);
+  CHECK(j["initial"]["cost"] == 1.0);  // normalised by the start
+  CHECK(j["best"]["cost"].get<double>() <= 1.0 + 1e-12);
+  // SPEC §4.1 / issue 2: Table 3.3 on aerodrome has ITAE 6150 m s².
+  CHECK(j["initial"]["metrics"]["aerodrome"]["metrics"]["position"]["itae"].get<double>() ==
+        Approx(6150.0).epsilon(2e-3));
+  CHECK(j["evaluations"].get<int>() <= 12);
+  CHECK(j["evaluations"] == j["history"].size());
+  CHECK(j["termination"]["reason"] == "max-evaluations");
+  REQUIRE(j["validation"].size() == 2);
+  CHECK(j["validation"][0]["scenario"] == "helix-climb");
+  CHECK(j["validation"][1]["scenario"] == "adaptive-altitude");
+  CHECK(j["constraints"].size() == 13);
+  CHECK(j["best"]["margins"]["loops"].size() == 6);
+  // The reported best gains fly aerodrome in quadtune-sim as the report says.
   const CommandResult s = run_command(kSim, "--gains t.json --out a.json", dir);
   REQUIRE(s.exit_code == 0);
   const auto a = nlohmann::json::parse(read_text(dir / "a.json"));

@@ -260,6 +260,35 @@ TEST_CASE("Lane arithmetic is double arithmetic lane by lane", "[ensemble]") {
   }
 }
 
+TEST_CASE("Lane sines and cosines are libm's to 4 ulp, at once or apart", "[ensemble]") {
+  // sin_cos of lanes is one libmvec sincos call (with libmvec), sin and cos two others: each
+  // within 4 ulp of libm's (the glibc manual's bound for libmvec), and a NaN or an infinity
+  // gives NaN as libm does (checked as 4 ε relative, at most twice 4 ulp). Arguments from 1e-300
+  // to 1e5 rad, ±0 and both signs.
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> v = {0.0, -0.0, 1e-300, 1e-8,  0.3, -0.7, 1.5707963267948966,
+                                 3.0, -3.2, 10.0,   -42.5, 1e3, 1e5,  nan,
+                                 inf, -inf};
+  auto within_4ulp = [](double a, double b) {
+    if (std::isnan(b)) return std::isnan(a);
+    return std::abs(a - b) <= 4.0 * std::numeric_limits<double>::epsilon() * std::abs(b);
+  };
+  for (size_t first = 0; first < v.size(); first += kLaneWidth) {
+    EnsembleScalar x;
+    for (int i = 0; i < kLaneWidth; ++i) x.set(i, v[(first + i) % v.size()]);
+    EnsembleScalar s, c;
+    sin_cos(x, s, c);
+    const EnsembleScalar s_apart = sin(x), c_apart = cos(x);
+    for (int i = 0; i < kLaneWidth; ++i) {
+      INFO("x = " << x[i]);
+      CHECK(within_4ulp(s[i], std::sin(x[i])));
+      CHECK(within_4ulp(c[i], std::cos(x[i])));
+      CHECK(within_4ulp(s_apart[i], std::sin(x[i])));
+      CHECK(within_4ulp(c_apart[i], std::cos(x[i])));
+    }
+  }
+}
+
 TEST_CASE("The helpers of a double and of lanes keep the branches' values at NaN, ±0 and ±inf",
           "[ensemble]") {
   // abs_value, clamp_value, max and min are single instructions for a double and for lanes

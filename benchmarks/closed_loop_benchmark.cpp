@@ -10,6 +10,10 @@
 //                  (counter jet_width: the law's gains rounded up to the SIMD width)
 //   kernel_gradient/<Controller>_<scenario>_<kernel>  the tuner's gradient flight in each
 //                  gradient kernel (portable, x86-64-v3, x86-64-v4)
+//   ensemble/<Controller>_<scenario>  kLaneWidth plants in the build's own SIMD lanes
+//   ensemble_kernel/<Controller>_<scenario>_<kernel>  as many plants as an ensemble kernel's
+//                  lanes in it (portable 2, x86-64-v3 4, x86-64-v4 8): what quadtune-bench and
+//                  robust tuning fly
 //
 // Counters: steps_per_s (integration steps per second of wall time) and mission_ms.
 #include <benchmark/benchmark.h>
@@ -21,6 +25,7 @@
 #include "quadtune/control/registry.hpp"
 #include "quadtune/model/trim.hpp"
 #include "quadtune/sim/ensemble_flight.hpp"
+#include "quadtune/sim/ensemble_mission.hpp"
 #include "quadtune/sim/flight.hpp"
 #include "quadtune/sim/mission.hpp"
 #include "tune/gradient_flight.hpp"
@@ -241,5 +246,44 @@ BENCHMARK_CAPTURE(ensemble, Backstepping_aerodrome, ControllerKind::kBacksteppin
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(ensemble, Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw")
     ->Unit(benchmark::kMillisecond);
+
+// The same missions through an ensemble kernel (sim/ensemble_mission.hpp: the path of
+// quadtune-bench and robust tuning), as many as its lanes; skipped on a processor without it.
+// missions_per_s against cost/<Law>_<scenario>'s is what a portable build gains on one core.
+static void ensemble_kernel(benchmark::State& state, ControllerKind kind, const char* scenario,
+                            const char* isa) {
+  const int lanes = ensemble_lanes(isa);
+  if (lanes == 0) {
+    state.SkipWithError("this processor does not run the kernel");
+    return;
+  }
+  std::vector<Mission> missions(static_cast<size_t>(lanes));
+  for (int i = 0; i < lanes; ++i) {
+    Mission& m = missions[static_cast<size_t>(i)];
+    m.controller.kind = kind;
+    m.scenario = *builtin_scenario(scenario);
+    m.scenario.plant.mass_scale = 1.0 + 0.02 * i;  // as ensemble/ above
+  }
+  const NamedGains g = mission_gains(missions[0]);
+  long flown = 0;
+  for (auto _ : state) {
+    const std::vector<LaneFlight> f = fly_in_lanes_with(isa, missions, g);
+    benchmark::DoNotOptimize(f[0].terms.position_itae);
+    flown += lanes;
+  }
+  state.counters["missions_per_s"] =
+      benchmark::Counter(static_cast<double>(flown), benchmark::Counter::kIsRate);
+  state.counters["lanes"] = lanes;
+}
+#define QUADTUNE_ENSEMBLE_KERNEL(Law, kind, scenario)                              \
+  BENCHMARK_CAPTURE(ensemble_kernel, Law##_portable, kind, scenario, "portable")   \
+      ->Unit(benchmark::kMillisecond);                                             \
+  BENCHMARK_CAPTURE(ensemble_kernel, Law##_x86_64_v3, kind, scenario, "x86-64-v3") \
+      ->Unit(benchmark::kMillisecond);                                             \
+  BENCHMARK_CAPTURE(ensemble_kernel, Law##_x86_64_v4, kind, scenario, "x86-64-v4") \
+      ->Unit(benchmark::kMillisecond)
+QUADTUNE_ENSEMBLE_KERNEL(Pid_aerodrome, ControllerKind::kPid, "aerodrome");
+QUADTUNE_ENSEMBLE_KERNEL(Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome");
+QUADTUNE_ENSEMBLE_KERNEL(Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw");
 
 BENCHMARK_MAIN();

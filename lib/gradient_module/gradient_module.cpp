@@ -1,11 +1,12 @@
-// The gradient flight compiled for one wider instruction set (issue 15): this file and the three
-// quadrotor laws' gradient instantiations, built with -march=x86-64-v3 (AVX2, FMA) or
-// -march=x86-64-v4 (AVX-512) and -ffp-contract=off, so that each operation rounds as in the
-// portable build and only the packet width changes (Eigen: 4 or 8 doubles a register against
-// SSE2's 2). lib/CMakeLists.txt links them into one relocatable object and makes every symbol
-// but the entry below local: the Eigen, Ceres and standard-library code inlined here, compiled
-// for that instruction set, can then never stand in for the portable build's copy of the same
-// function. gradient_kernels.cpp calls the entry only on a processor that has the instructions.
+// The gradient flight compiled for one wider instruction set (issue 15): this file, the ensemble
+// flight (ensemble_entry.cpp) and the three quadrotor laws' gradient and ensemble instantiations,
+// built with -march=x86-64-v3 (AVX2, FMA) or -march=x86-64-v4 (AVX-512) and -ffp-contract=off,
+// so that each operation rounds as in the portable build and only the packet width changes
+// (Eigen: 4 or 8 doubles a register against SSE2's 2). lib/CMakeLists.txt links them into one
+// relocatable object and makes every symbol but the two entries local: the Eigen, Ceres and
+// standard-library code inlined here, compiled for that instruction set, can then never stand in
+// for the portable build's copy of the same function. gradient_kernels.cpp calls the entry below
+// only on a processor that has the instructions.
 #include "../src/tune/gradient_flight.hpp"
 
 #ifndef QUADTUNE_GRADIENT_ENTRY

@@ -298,10 +298,11 @@ std::vector<T> AdaptiveBacksteppingT<T>::loop_state_rate() const {
 
 template class AdaptiveBacksteppingT<GradientJet<AdaptiveBacksteppingT>>;
 template class AdaptiveBacksteppingT<FewGainsJet>;
-#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jets alone
+template class AdaptiveBacksteppingT<EnsembleScalar>;  // of kLaneWidth lanes, 4 or 8 in
+                                                       // lib/gradient_module/
+#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jets and ensembles alone
 template class AdaptiveBacksteppingT<double>;
 template class AdaptiveBacksteppingT<ClosedLoopJet>;
-template class AdaptiveBacksteppingT<EnsembleScalar>;
 #endif
 
 }  // namespace quadtune

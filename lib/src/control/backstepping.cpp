@@ -200,11 +200,12 @@ std::vector<T> BacksteppingT<T>::loop_state_rate() const {
 
 template class BacksteppingT<GradientJet<BacksteppingT>>;
 template class BacksteppingT<FewGainsJet>;
-#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jets alone
+template class BacksteppingT<EnsembleScalar>;  // of kLaneWidth lanes, 4 or 8 in
+                                               // lib/gradient_module/
+#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jets and ensembles alone
 template struct BacksteppingGainsT<double>;
 template class BacksteppingT<double>;
 template class BacksteppingT<ClosedLoopJet>;
-template class BacksteppingT<EnsembleScalar>;
 #endif
 
 }  // namespace quadtune

@@ -151,10 +151,10 @@ QuadInput<T> CascadePidT<T>::control_law(const QuadState<T>& s, double dt, const
 
 template class CascadePidT<GradientJet<CascadePidT>>;
 template class CascadePidT<FewGainsJet>;
-#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jets alone
+template class CascadePidT<EnsembleScalar>;  // of kLaneWidth lanes, 4 or 8 in lib/gradient_module/
+#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jets and ensembles alone
 template class CascadePidT<double>;
 template class CascadePidT<ClosedLoopJet>;
-template class CascadePidT<EnsembleScalar>;
 #endif
 
 }  // namespace quadtune

@@ -95,14 +95,13 @@ bool GainProblem::flies_ensembles(bool derivatives, bool residuals) const {
 
 void GainProblem::fly_ensemble_group(size_t i, size_t count, const double* z,
                                      CaseOutput* out) const {
-  const EnsembleFlight f = fly_in_lanes(std::span<const Mission>(&cases_[i], count), gains_at(z));
-  const CostTerms<EnsembleScalar> terms = f.acc.terms();
+  const std::vector<LaneFlight> lanes =
+      fly_in_lanes(std::span<const Mission>(&cases_[i], count), gains_at(z));
   for (size_t p = 0; p < count; ++p) {
-    const int lane = static_cast<int>(p);
     CaseFlight<double> one;
-    one.status = f.status[p];
-    one.terms = lane_terms(terms, lane);
-    one.final_position_error_m = lane_value(f.acc.last_position_error(), lane);
+    one.status = lanes[p].status;
+    one.terms = lanes[p].terms;
+    one.final_position_error_m = lanes[p].final_position_error_m;
     const size_t c = i + p;
     out[p].result =
         case_result(c / plants_.size(), c % plants_.size(), one.status, one.terms,
@@ -120,7 +119,7 @@ std::vector<GainProblem::CaseOutput> GainProblem::fly_share(
   for (size_t k = 0; k < total; ++k)
     if (!owner || (*owner)[k] == rank) mine.push_back(k);
   if (flies_ensembles(derivatives, residuals)) {
-    // Groups of up to kLaneWidth plants of one point and scenario (ensemble_group_of: a rank
+    // Groups of up to kEnsembleGroup plants of one point and scenario (ensemble_group_of: a rank
     // owns whole groups), so that results depend on neither threads nor ranks.
     std::vector<std::pair<size_t, size_t>> groups;  // first flight, count
     for (size_t k : mine) {

@@ -81,19 +81,21 @@ struct CellAccumulator {
   }
 };
 
-// The flights of a block are flown in groups: up to kLaneWidth consecutive plants of one entry
-// and scenario share an ensemble flight (sim/ensemble_flight.hpp) when the law has an ensemble
-// instance and the integrator is RK4; otherwise, and for a group of one plant, each flies alone.
-// Groups are fixed by the plant order, so results depend neither on threads nor on ranks.
+// The flights of a block are flown in groups: up to kEnsembleGroup consecutive plants of one
+// entry and scenario share an ensemble flight (sim/ensemble_mission.hpp: as many ensembles as the
+// processor's kernel needs) when the law has an ensemble instance and the integrator is RK4;
+// otherwise, and for a group of one plant, each flies alone. Groups are fixed by the plant order
+// and the same on every processor, so results depend neither on threads nor on ranks.
 struct FlightGroup {
   size_t entry, scenario, first, count;  // plants first … first + count − 1 of the block
 };
 
 FlightGroup group_of(size_t g, size_t S, size_t Pb) {
-  const size_t per_cell = (Pb + kLaneWidth - 1) / kLaneWidth;
+  constexpr size_t G = kEnsembleGroup;
+  const size_t per_cell = (Pb + G - 1) / G;
   const size_t cell = g / per_cell, k = g % per_cell;
-  const size_t first = k * kLaneWidth;
-  return {cell / S, cell % S, first, std::min<size_t>(kLaneWidth, Pb - first)};
+  const size_t first = k * G;
+  return {cell / S, cell % S, first, std::min<size_t>(G, Pb - first)};
 }
 
 // The mission of entry e on scenario s perturbed by `plant`.
@@ -125,11 +127,11 @@ void fly_group(const ComparisonOptions& o, const std::vector<PlantSample>& plant
       runs[base + p] = label(reduce(run_mission(missions[p])), p);
     return;
   }
-  const EnsembleFlight f = fly_in_lanes(missions, mission_gains(missions[0]));
+  const std::vector<LaneFlight> lanes = fly_in_lanes(missions, mission_gains(missions[0]));
   for (size_t p = 0; p < g.count; ++p) {
     QuadrotorRun run;
-    run.status = f.status[p];
-    run.metrics = f.acc.metrics(static_cast<int>(p));
+    run.status = lanes[p].status;
+    run.metrics = lanes[p].metrics;
     runs[base + p] = label(reduce(run), p);
   }
 }
@@ -148,7 +150,8 @@ ComparisonResult run_comparison(const ComparisonOptions& o,
   const size_t P = sampler.size();
   // This process's share of every block: flight groups g ≡ rank (mod size).
   auto share = [&](size_t n) { return n > rank ? (n - rank + size - 1) / size : 0; };
-  auto groups = [&](size_t Pb) { return E * S * ((Pb + kLaneWidth - 1) / kLaneWidth); };
+  constexpr size_t G = kEnsembleGroup;
+  auto groups = [&](size_t Pb) { return E * S * ((Pb + G - 1) / G); };
   size_t mine_total = 0;  // flights
   for (size_t first = 0; first < P; first += kComparisonBlock) {
     const size_t Pb = std::min(kComparisonBlock, P - first);

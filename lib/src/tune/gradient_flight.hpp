@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "../kernel_layout.hpp"
 #include "case_flight.hpp"
 #include "quadtune/autodiff.hpp"
 
@@ -44,16 +45,11 @@ struct GradientFlightResult {
 // A number that differs when the layout of what crosses the interface differs (a build of other
 // headers, or of another alignment): a kernel whose number is not the library's is not used.
 inline std::uint64_t gradient_interface_layout() {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the sizes and alignments
-  for (std::size_t v :
-       {sizeof(Mission), alignof(Mission), sizeof(Scenario), alignof(Scenario),
-        sizeof(VehicleParams), sizeof(ControllerConfig), sizeof(SimulationOptions),
-        sizeof(ResidualLayout), sizeof(CostWeights), sizeof(CostTerms<double>), sizeof(RunStatus),
-        sizeof(GradientFlightRequest), sizeof(GradientFlightResult), std::size_t{kQuantities}}) {
-    h ^= v;
-    h *= 1099511628211ull;
-  }
-  return h;
+  return layout_hash({sizeof(Mission), alignof(Mission), sizeof(Scenario), alignof(Scenario),
+                      sizeof(VehicleParams), sizeof(ControllerConfig), sizeof(SimulationOptions),
+                      sizeof(ResidualLayout), sizeof(CostWeights), sizeof(CostTerms<double>),
+                      sizeof(RunStatus), sizeof(GradientFlightRequest),
+                      sizeof(GradientFlightResult), std::size_t{kQuantities}});
 }
 
 // Flies the request in Jet (FewGainsJet or the law's GradientJet, as with_gradient_jet picks for

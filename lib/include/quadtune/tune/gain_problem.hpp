@@ -30,7 +30,7 @@
 #include <utility>
 #include <vector>
 
-#include "quadtune/lanes.hpp"
+#include "quadtune/sim/ensemble_mission.hpp"
 #include "quadtune/sim/mission.hpp"
 #include "quadtune/tune/cost_terms.hpp"
 #include "quadtune/tune/flight_exchange.hpp"
@@ -163,16 +163,17 @@ class GainProblem : public TuningProblem {
   };
   CaseOutput fly(size_t i, const double* z, bool derivatives, bool residuals) const;
   // Cases i … i + count − 1 (plants of one scenario) at z in one ensemble flight, in double
-  // without residuals; count <= kLaneWidth and the law has an ensemble instance.
+  // without residuals; count <= kEnsembleGroup and the law has an ensemble instance.
   void fly_ensemble_group(size_t i, size_t count, const double* z, CaseOutput* out) const;
   // True when the cases at a point fly in ensemble groups (ensemble_group_of).
   bool flies_ensembles(bool derivatives, bool residuals) const;
   // The ensemble group of flight k of an evaluation: its point, scenario and block of
-  // kLaneWidth plants, numbered in flight order.
+  // kEnsembleGroup plants, numbered in flight order.
   size_t ensemble_group_of(size_t k) const {
-    const size_t P = plants_.size(), blocks = (P + kLaneWidth - 1) / kLaneWidth;
+    constexpr size_t G = kEnsembleGroup;
+    const size_t P = plants_.size(), blocks = (P + G - 1) / G;
     const size_t c = k % cases_.size();
-    return (k / cases_.size() * (cases_.size() / P) + c / P) * blocks + (c % P) / kLaneWidth;
+    return (k / cases_.size() * (cases_.size() / P) + c / P) * blocks + (c % P) / G;
   }
   // Every case at every point, in parallel (point-major); derivatives only on the Jet path.
   // Distributed: rank 0 hands the job to every rank and gathers their parts.

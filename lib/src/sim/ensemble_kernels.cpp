@@ -1,0 +1,118 @@
+// Which kernel flies an ensemble (quadtune/sim/ensemble_mission.hpp): the build's own lanes, or
+// one of the wider kernels of lib/gradient_module/ when the build has them
+// (QUADTUNE_GRADIENT_KERNELS) and the processor has their instructions.
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "ensemble_request.hpp"
+
+#ifdef QUADTUNE_GRADIENT_KERNELS
+extern "C" int quadtune_fly_ensemble_x86_64_v3(const quadtune::EnsembleFlightRequest*,
+                                               std::uint64_t) noexcept;
+extern "C" int quadtune_fly_ensemble_x86_64_v4(const quadtune::EnsembleFlightRequest*,
+                                               std::uint64_t) noexcept;
+#endif
+
+namespace quadtune {
+namespace {
+
+using KernelEntry = int (*)(const EnsembleFlightRequest*, std::uint64_t) noexcept;
+
+struct Kernel {
+  const char* isa;
+  int lanes;
+  KernelEntry fly;  // nullptr: the build's own lanes
+};
+
+// The kernels this processor runs, widest first (__builtin_cpu_supports checks the operating
+// system's support of the wider registers too), each kept only if it was built from the same
+// interface layout.
+std::vector<Kernel> detect_kernels() {
+  std::vector<Kernel> k;
+#ifdef QUADTUNE_GRADIENT_KERNELS
+  __builtin_cpu_init();
+  const std::uint64_t layout = ensemble_interface_layout();
+  // x86-64-v4 is AVX-512 (8 doubles a register), v3 AVX2 (4); a null request checks the layout.
+  if (__builtin_cpu_supports("x86-64-v4") && quadtune_fly_ensemble_x86_64_v4(nullptr, layout) == 0)
+    k.push_back({"x86-64-v4", 8, &quadtune_fly_ensemble_x86_64_v4});
+  if (__builtin_cpu_supports("x86-64-v3") && quadtune_fly_ensemble_x86_64_v3(nullptr, layout) == 0)
+    k.push_back({"x86-64-v3", 4, &quadtune_fly_ensemble_x86_64_v3});
+#endif
+  k.push_back({"portable", kLaneWidth, nullptr});
+  return k;
+}
+
+const std::vector<Kernel>& kernels() {
+  static const std::vector<Kernel> k = detect_kernels();
+  return k;
+}
+
+const Kernel* find_kernel(std::string_view isa) {
+  for (const Kernel& k : kernels())
+    if (isa == k.isa) return &k;
+  return nullptr;
+}
+
+// Flies the missions in `k`, as many ensembles as its lanes need; a wider kernel that refuses
+// (another layout) or throws leaves them to the build's own lanes, which throw the same error
+// where it can be reported.
+std::vector<LaneFlight> fly_in(const Kernel& k, std::span<const Mission> missions,
+                               const NamedGains& gains) {
+  if (missions.empty() || missions.size() > static_cast<size_t>(kEnsembleGroup))
+    throw std::invalid_argument("fly_in_lanes: 1 to " + std::to_string(kEnsembleGroup) +
+                                " missions");
+  std::vector<LaneFlight> out(missions.size());
+  auto in_groups_of = [&](size_t lanes, auto&& fly) {
+    for (size_t first = 0; first < missions.size(); first += lanes) {
+      const size_t n = std::min(lanes, missions.size() - first);
+      if (!fly(EnsembleFlightRequest{missions.data() + first, n, &gains, out.data() + first}))
+        return false;
+    }
+    return true;
+  };
+  if (k.fly && in_groups_of(static_cast<size_t>(k.lanes), [&](const EnsembleFlightRequest& rq) {
+        return k.fly(&rq, ensemble_interface_layout()) == 0;
+      }))
+    return out;
+  in_groups_of(static_cast<size_t>(kLaneWidth), [](const EnsembleFlightRequest& rq) {
+    fly_ensemble_request(rq);
+    return true;
+  });
+  return out;
+}
+
+}  // namespace
+
+bool flies_in_lanes(const Mission& m, size_t count) {
+  return count > 1 && m.scenario.kind == ScenarioKind::kQuadrotor &&
+         m.simulation.integrator == Integrator::kRk4;
+}
+
+std::vector<std::string> ensemble_kernel_isas() {
+  std::vector<std::string> out;
+  for (const Kernel& k : kernels()) out.emplace_back(k.isa);
+  return out;
+}
+
+int ensemble_lanes(std::string_view isa) {
+  const Kernel* k = find_kernel(isa);
+  return k ? k->lanes : 0;
+}
+
+int ensemble_lanes() {
+  return kernels().front().lanes;
+}
+
+std::vector<LaneFlight> fly_in_lanes(std::span<const Mission> missions, const NamedGains& gains) {
+  return fly_in(kernels().front(), missions, gains);
+}
+
+std::vector<LaneFlight> fly_in_lanes_with(std::string_view isa, std::span<const Mission> missions,
+                                          const NamedGains& gains) {
+  const Kernel* k = find_kernel(isa);
+  if (!k) throw std::invalid_argument("fly_in_lanes_with: no ensemble kernel " + std::string(isa));
+  return fly_in(*k, missions, gains);
+}
+
+}  // namespace quadtune

@@ -194,16 +194,19 @@ static void kernel_gradient(benchmark::State& state, ControllerKind kind, const 
   state.counters["gains"] = static_cast<double>(f.values.size());
   state.counters["free"] = static_cast<double>(f.free.size());
 }
-#define QUADTUNE_KERNEL_GRADIENT(Law, kind, scenario)                              \
-  BENCHMARK_CAPTURE(kernel_gradient, Law##_portable, kind, scenario, "portable")   \
-      ->Unit(benchmark::kMillisecond);                                             \
-  BENCHMARK_CAPTURE(kernel_gradient, Law##_x86_64_v3, kind, scenario, "x86-64-v3") \
-      ->Unit(benchmark::kMillisecond);                                             \
-  BENCHMARK_CAPTURE(kernel_gradient, Law##_x86_64_v4, kind, scenario, "x86-64-v4") \
+// benchmark/<Law>_<kernel> for each kernel: portable, x86-64-v3 and x86-64-v4.
+#define QUADTUNE_PER_KERNEL(benchmark_fn, Law, kind, scenario)                  \
+  BENCHMARK_CAPTURE(benchmark_fn, Law##_portable, kind, scenario, "portable")   \
+      ->Unit(benchmark::kMillisecond);                                          \
+  BENCHMARK_CAPTURE(benchmark_fn, Law##_x86_64_v3, kind, scenario, "x86-64-v3") \
+      ->Unit(benchmark::kMillisecond);                                          \
+  BENCHMARK_CAPTURE(benchmark_fn, Law##_x86_64_v4, kind, scenario, "x86-64-v4") \
       ->Unit(benchmark::kMillisecond)
-QUADTUNE_KERNEL_GRADIENT(Pid_aerodrome, ControllerKind::kPid, "aerodrome");
-QUADTUNE_KERNEL_GRADIENT(Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome");
-QUADTUNE_KERNEL_GRADIENT(Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw");
+QUADTUNE_PER_KERNEL(kernel_gradient, Pid_aerodrome, ControllerKind::kPid, "aerodrome");
+QUADTUNE_PER_KERNEL(kernel_gradient, Backstepping_aerodrome, ControllerKind::kBackstepping,
+                    "aerodrome");
+QUADTUNE_PER_KERNEL(kernel_gradient, Adaptive_adaptive_yaw, ControllerKind::kAdaptive,
+                    "adaptive-yaw");
 // One loop's gains (x.kp, x.ki, x.kd) free, as `--free x.kp x.ki x.kd` tunes them: FewGainsJet.
 BENCHMARK_CAPTURE(kernel_gradient, Pid_aerodrome_3free_portable, ControllerKind::kPid, "aerodrome",
                   "portable", 3)
@@ -275,15 +278,10 @@ static void ensemble_kernel(benchmark::State& state, ControllerKind kind, const 
       benchmark::Counter(static_cast<double>(flown), benchmark::Counter::kIsRate);
   state.counters["lanes"] = lanes;
 }
-#define QUADTUNE_ENSEMBLE_KERNEL(Law, kind, scenario)                              \
-  BENCHMARK_CAPTURE(ensemble_kernel, Law##_portable, kind, scenario, "portable")   \
-      ->Unit(benchmark::kMillisecond);                                             \
-  BENCHMARK_CAPTURE(ensemble_kernel, Law##_x86_64_v3, kind, scenario, "x86-64-v3") \
-      ->Unit(benchmark::kMillisecond);                                             \
-  BENCHMARK_CAPTURE(ensemble_kernel, Law##_x86_64_v4, kind, scenario, "x86-64-v4") \
-      ->Unit(benchmark::kMillisecond)
-QUADTUNE_ENSEMBLE_KERNEL(Pid_aerodrome, ControllerKind::kPid, "aerodrome");
-QUADTUNE_ENSEMBLE_KERNEL(Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome");
-QUADTUNE_ENSEMBLE_KERNEL(Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw");
+QUADTUNE_PER_KERNEL(ensemble_kernel, Pid_aerodrome, ControllerKind::kPid, "aerodrome");
+QUADTUNE_PER_KERNEL(ensemble_kernel, Backstepping_aerodrome, ControllerKind::kBackstepping,
+                    "aerodrome");
+QUADTUNE_PER_KERNEL(ensemble_kernel, Adaptive_adaptive_yaw, ControllerKind::kAdaptive,
+                    "adaptive-yaw");
 
 BENCHMARK_MAIN();

@@ -54,31 +54,29 @@ const Kernel* find_kernel(std::string_view isa) {
   return nullptr;
 }
 
-// Flies the missions in `k`, as many ensembles as its lanes need; a wider kernel that refuses
-// (another layout) or throws leaves them to the build's own lanes, which throw the same error
-// where it can be reported.
+// Flies rq in the build's own lanes, kLaneWidth missions an ensemble.
+void fly_in_own_lanes(const EnsembleFlightRequest& rq) {
+  for (size_t first = 0; first < rq.count; first += kLaneWidth)
+    fly_ensemble_request({rq.missions + first, std::min<size_t>(kLaneWidth, rq.count - first),
+                          rq.gains, rq.lanes + first});
+}
+
+// Flies the missions in `k`, k.lanes an ensemble; what a wider kernel refuses (another layout)
+// or throws on goes to the build's own lanes, which throw the same error where it can be
+// reported.
 std::vector<LaneFlight> fly_in(const Kernel& k, std::span<const Mission> missions,
                                const NamedGains& gains) {
   if (missions.empty() || missions.size() > static_cast<size_t>(kEnsembleGroup))
     throw std::invalid_argument("fly_in_lanes: 1 to " + std::to_string(kEnsembleGroup) +
                                 " missions");
   std::vector<LaneFlight> out(missions.size());
-  auto in_groups_of = [&](size_t lanes, auto&& fly) {
-    for (size_t first = 0; first < missions.size(); first += lanes) {
-      const size_t n = std::min(lanes, missions.size() - first);
-      if (!fly(EnsembleFlightRequest{missions.data() + first, n, &gains, out.data() + first}))
-        return false;
-    }
-    return true;
-  };
-  if (k.fly && in_groups_of(static_cast<size_t>(k.lanes), [&](const EnsembleFlightRequest& rq) {
-        return k.fly(&rq, ensemble_interface_layout()) == 0;
-      }))
-    return out;
-  in_groups_of(static_cast<size_t>(kLaneWidth), [](const EnsembleFlightRequest& rq) {
-    fly_ensemble_request(rq);
-    return true;
-  });
+  const size_t lanes = static_cast<size_t>(k.lanes);
+  for (size_t first = 0; first < missions.size(); first += lanes) {
+    const EnsembleFlightRequest rq{missions.data() + first,
+                                   std::min(lanes, missions.size() - first), &gains,
+                                   out.data() + first};
+    if (!k.fly || k.fly(&rq, ensemble_interface_layout()) != 0) fly_in_own_lanes(rq);
+  }
   return out;
 }
 

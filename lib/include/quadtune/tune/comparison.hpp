@@ -83,10 +83,10 @@ struct ComparisonResult {
 
 // The processes a batch is spread over: one by default. tools/common/mpi_batch.hpp gives MPI
 // ranks: each flies the flight groups g ≡ rank (mod size) of every block (a group: up to
-// kEnsembleGroup plants of one entry and scenario, flown as one ensemble), and `exchange` brings
-// every process's flown runs of the block to rank 0 (runs[i], done[i]) and returns whether any
-// process was interrupted, so that all of them stop after the same block. Only rank 0's result is
-// whole.
+// kEnsembleGroup plants of one entry and scenario, flown as one or more ensembles), and `exchange`
+// brings every process's flown runs of the block to rank 0 (runs[i], done[i]) and returns whether
+// any process was interrupted, so that all of them stop after the same block. Only rank 0's result
+// is whole.
 struct BatchProcesses {
   int rank = 0, size = 1;
   std::function<bool(std::vector<ComparisonRun>& runs, std::vector<char>& done, bool interrupted)>

@@ -35,7 +35,7 @@ using namespace quadtune;
 static void Handwritten(benchmark::State& state) {
   long steps = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(bench::handwritten_aerodrome());
+    benchmark::DoNotOptimize(bench::handwritten_aerodrome().sum());
     steps += 50'000;
   }
   state.counters["steps_per_s"] =

@@ -96,16 +96,36 @@ double step_ref(double t, double t1, double t2, double v0, double v1, double v2)
   return t < t1 ? v0 : (t < t2 ? v1 : v2);
 }
 
+// The prioritized inverse of the allocation (SPEC §4, the library's default): roll and pitch
+// first (at most half the rotor range each way), then the collective within what they leave,
+// yaw last with the headroom left. Returns the four squared rotor speeds in [0, smax].
+void prioritized_mix(double U1, double U2, double U3, double U4, double smax, double* sq) {
+  double c = U1 * (1 / (4 * Kp)), r = U2 * (1 / (2 * Kp)), p = U3 * (1 / (2 * Kp)),
+         y = U4 * (1 / (4 * Cd));
+  r = std::clamp(r, -smax / 2, smax / 2);
+  p = std::clamp(p, -smax / 2, smax / 2);
+  const double rp = std::max(std::abs(r), std::abs(p));
+  c = std::min(std::max(c, rp), smax - rp);
+  const double s1 = c - r, s3 = c + r, s2 = c - p, s4 = c + p;
+  const double up = std::min(smax - std::max(s1, s3), std::min(s2, s4));
+  const double down = std::min(std::min(s1, s3), smax - std::max(s2, s4));
+  y = std::max(std::min(y, up), -down);
+  sq[0] = s1 + y, sq[1] = s2 - y, sq[2] = s3 + y, sq[3] = s4 - y;
+}
+
 }  // namespace
 
-double handwritten_aerodrome() {
+HandwrittenFigures handwritten_aerodrome() {
   const double dt = 1e-3, pi = std::numbers::pi;
-  const double wmax = 318.8, smax = wmax * wmax;
+  // The rotors' top speed, where b Vmax − β0 − β1 ω − β2 ω² = 0 (2.37), and the limits the
+  // PID's outputs are clamped to (SPEC §4): thrust, roll/pitch force and yaw torque at it.
+  const double wmax = (-b1 + std::sqrt(b1 * b1 + 4 * b2 * (b * Vmax - b0))) / (2 * b2);
+  const double smax = wmax * wmax, weight = m * g;
+  const double thrust_max = 4 * Kp * smax, force_max = Kp * smax, yaw_max = 2 * Cd * smax;
   const double nmax = std::sin(35.0 * pi / 180);
   double s[16] = {0};
   for (int i = 0; i < 4; ++i) s[12 + i] = std::sqrt(m * g / (4 * Kp));
   double iz = 0.0, ise = 0.0, itae = 0.0, min_cos_tilt = 1.0;
-  double xp = 0.0, yp = 0.0, zp = 0.0;  // the reference of the previous step
   // ψd is piecewise constant: its sine and cosine are taken when it changes.
   double psid_prev = std::numeric_limits<double>::quiet_NaN(), spd = 0.0, cpd = 1.0;
   for (int k = 0; k < 50000; ++k) {
@@ -117,9 +137,12 @@ double handwritten_aerodrome() {
       cpd = std::cos(psid);
       psid_prev = psid;
     }
-    double ux = 0.07 * (xd - s[0]) - 0.5 * s[3], uy = 0.1 * (yd - s[1]) - 0.7 * s[4];
+    // Outer loop: PD on x and y (Table 3.3 has no integral there), each output clamped to the
+    // tilt limit, then the limit on the thrust vector's tilt.
+    double ux = std::clamp(0.07 * (xd - s[0]) - 0.5 * s[3], -nmax, nmax);
+    double uy = std::clamp(0.1 * (yd - s[1]) - 0.7 * s[4], -nmax, nmax);
     const double n2 = ux * ux + uy * uy;
-    if (n2 > nmax * nmax) {  // the tilt limit: scale the horizontal command back
+    if (n2 > nmax * nmax) {  // scale the horizontal command back along its direction
       const double k_n = nmax / std::sqrt(n2);
       ux *= k_n;
       uy *= k_n;
@@ -127,32 +150,41 @@ double handwritten_aerodrome() {
     const double sin_phid = ux * spd - uy * cpd;  // |.| <= sin 35° after the tilt limit
     const double phid = std::asin(sin_phid);
     const double thd = std::asin((ux * cpd + uy * spd) / std::sqrt(1.0 - sin_phid * sin_phid));
-    iz += (zd - s[2]) * dt;
+    // Altitude PID with conditional integration: the integral holds while the output is past
+    // its limit and the error pushes it further out (SPEC §4, every integrator has anti-windup).
+    const double ez_now = zd - s[2], uz = 18 * ez_now - 12 * s[5];
+    const double iz_trial = iz + ez_now * dt, uz_trial = uz + 8 * iz_trial;
+    if (!((uz_trial > thrust_max - weight && ez_now > 0) || (uz_trial < -weight && ez_now < 0)))
+      iz = iz_trial;
+    const double u1_pid = std::clamp(uz + 8 * iz, -weight, thrust_max - weight);
     const Trig tr(s);
     const double sp = tr.sp, cp = tr.cp, st = tr.st, ct = tr.ct;
-    if (k > 0) {
-      // The metrics the missions keep too, of the state the previous step reached (time t):
-      // ISE and ITAE of the position error, the peak tilt as the smallest cos φ cos θ (its
-      // acos once at the end), from the attitude trigonometry the controller needs anyway.
-      const double ex = xp - s[0], ey = yp - s[1], ez = zp - s[2];
+    {
+      // The metrics the missions keep too, of the step's state against its reference, by the
+      // left rectangle rule (metrics/error_integrals.hpp): ISE and ITAE of the position error,
+      // the peak tilt as the smallest cos φ cos θ (its acos once at the end), from the attitude
+      // trigonometry the controller needs anyway.
+      const double ex = xd - s[0], ey = yd - s[1], ez = zd - s[2];
       const double e2 = ex * ex + ey * ey + ez * ez;
       ise += e2 * dt;
       itae += t * std::sqrt(e2) * dt;
       min_cos_tilt = std::min(min_cos_tilt, cp * ct);
     }
-    xp = xd, yp = yd, zp = zd;
     const double sec = 1.0 / ct;
-    const double U1 = (m * g + 18 * (zd - s[2]) + 8 * iz - 12 * s[5]) / std::max(cp * ct, 0.1);
+    const double U1 = (weight + u1_pid) / std::max(cp * ct, 0.1);
     const double phidot = s[9] + (sp * s[10] + cp * s[11]) * st * sec;
     const double thdot = cp * s[10] - sp * s[11], psidot = (sp * s[10] + cp * s[11]) * sec;
-    const double U2 = 1.0 * (phid - s[6]) - 0.8 * phidot, U3 = 0.5 * (thd - s[7]) - 4.0 * thdot;
-    const double U4 = 1.2 * (psid - s[8]) - 1.2 * psidot;
-    const double c = U1 * (1 / (4 * Kp)), r = U2 * (1 / (2 * Kp)), p = U3 * (1 / (2 * Kp)),
-                 y = U4 * (1 / (4 * Cd));
-    const double sq[4] = {c - r + y, c - p - y, c + r + y, c + p - y};
-    double V[4];
+    // Inner loop: PD on roll, pitch and yaw (the heading error wrapped), clamped to what the
+    // rotors can give at full speed.
+    double epsi = psid - s[8];
+    if (!(epsi > -pi && epsi <= pi)) epsi = std::remainder(epsi, 2 * pi);
+    const double U2 = std::clamp(1.0 * (phid - s[6]) - 0.8 * phidot, -force_max, force_max);
+    const double U3 = std::clamp(0.5 * (thd - s[7]) - 4.0 * thdot, -force_max, force_max);
+    const double U4 = std::clamp(1.2 * epsi - 1.2 * psidot, -yaw_max, yaw_max);
+    double sq[4], V[4];
+    prioritized_mix(U1, U2, U3, U4, smax, sq);
     for (int i = 0; i < 4; ++i) {
-      const double wd = std::sqrt(std::clamp(sq[i], 0.0, smax)), w = std::max(s[12 + i], 0.0);
+      const double wd = std::sqrt(std::max(sq[i], 0.0)), w = std::max(s[12 + i], 0.0);
       V[i] = std::clamp((50 * (wd - w) + b0 + b1 * w + b2 * w * w) * (1 / b), 0.0, Vmax);
     }
     double k1[16], k2[16], k3[16], k4[16], tmp[16];
@@ -165,13 +197,10 @@ double handwritten_aerodrome() {
     f(tmp, V, Trig(tr, tmp, k3, dt), k4);
     for (int i = 0; i < 16; ++i) s[i] += dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
   }
-  // The last sample (the loop took each step's at its start, after the previous step).
-  const double ex = -7 - s[0], ey = -7 - s[1], ez = -s[2];
-  const double e2 = ex * ex + ey * ey + ez * ez;
-  ise += e2 * dt;
-  itae += 50.0 * std::sqrt(e2) * dt;
+  // The final state: its tilt counts, its error covers no time (the rectangle rule's last
+  // sample has width 0).
   min_cos_tilt = std::min(min_cos_tilt, std::cos(s[6]) * std::cos(s[7]));
-  return ise + itae + std::acos(min_cos_tilt);
+  return {ise, itae, std::acos(min_cos_tilt)};
 }
 
 }  // namespace quadtune::bench

@@ -1,17 +1,25 @@
-// A plain hand-written loop of the same model and controller (thesis vehicle, Table 3.3 PID
-// with gravity feed-forward and the tilt limit, per-rotor clamp mixer, voltage clamps, RK4 at
-// 1 ms), with the ISE, ITAE and peak-tilt metrics, written lean (reciprocals of the constants,
-// one secant per evaluation, no hypot, the step's attitude sines and cosines taken once for the
-// controller and RK4's first stage, ψd's only when it changes, cos φd as √(1 − sin² φd):
-// 12 sincos a step, as many as the missions take): no templates, no Eigen, no metrics
-// machinery. It is the yardstick for what the library's abstractions cost (issue 15), not a
-// second implementation.
+// A plain hand-written loop of the library's default PID mission (thesis vehicle, Table 3.3 PID
+// with the tilt-compensated gravity feed-forward, the tilt limit, every output clamped to what
+// the rotors give, conditional-integration anti-windup on the altitude integral, the prioritized
+// mixer, the rotor speed loop and voltage clamps, RK4 at 1 ms: SPEC §4), with the ISE, ITAE and
+// peak-tilt metrics, written lean (reciprocals of the constants, one secant per evaluation, no
+// hypot, the step's attitude sines and cosines taken once for the controller and RK4's first
+// stage, the stages' stepped from them, ψd's only when it changes, cos φd as √(1 − sin² φd), no
+// integrals for the loops Table 3.3 gives none): no templates, no Eigen, no metrics machinery.
+// It is the yardstick for what the library's abstractions cost (issue 15), not a second
+// implementation; tests/handwritten_yardstick_test.cpp holds its figures to `quadtune-sim`'s.
 #pragma once
 
 namespace quadtune::bench {
 
-// Flies `aerodrome` for 50 s at 1 ms and returns ISE + ITAE + peak tilt (so that no work is
-// elided).
-double handwritten_aerodrome();
+struct HandwrittenFigures {
+  double position_ise = 0.0;   // [m² s]
+  double position_itae = 0.0;  // [m s²]
+  double max_tilt_rad = 0.0;   // peak angle of the thrust axis from vertical
+  double sum() const { return position_ise + position_itae + max_tilt_rad; }
+};
+
+// Flies `aerodrome` for 50 s at 1 ms.
+HandwrittenFigures handwritten_aerodrome();
 
 }  // namespace quadtune::bench

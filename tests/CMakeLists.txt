@@ -1,7 +1,10 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 file(GLOB QUADTUNE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(quadtune-tests main.cpp ${QUADTUNE_TESTS})
+# The benchmarks' hand-written loop, held to the library's mission (handwritten_yardstick_test).
+add_executable(quadtune-tests main.cpp ${QUADTUNE_TESTS}
+                              ${PROJECT_SOURCE_DIR}/benchmarks/handwritten_baseline.cpp)
+target_include_directories(quadtune-tests PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
 target_link_libraries(quadtune-tests PRIVATE quadtune Catch2::Catch2)
 # The internal gradient-flight interface (lib/src/tune/gradient_flight.hpp) for the kernel test.
 target_include_directories(quadtune-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)

@@ -1,11 +1,12 @@
 // Throughput of the simulation kernel (printed, never asserted).
 //
-//   Handwritten    a plain loop of the same model and PID (handwritten_baseline.cpp): the
-//                  yardstick for what the abstractions cost
+//   Handwritten    a plain loop of the default PID aerodrome mission (handwritten_baseline.cpp,
+//                  held to run_mission by a test): the yardstick for what the abstractions cost
 //   PlantOnly      open-loop RK4 of the 16-state model at hover voltage: the floor
 //   mission/<Controller>_<scenario>   a whole mission with metrics on (and one with a
 //                  trajectory logged every 10 steps)
-//   cost/<Controller>_<scenario>      the tuner's flight: cost terms only (the Handwritten work)
+//   cost/<Controller>_<scenario>      the tuner's flight: cost terms only (the Handwritten work,
+//                  with IAE, the yaw error's integrals and effort besides)
 //   gradient/<Controller>_<scenario>  the same flight in ceres::Jet over all the law's gains
 //                  (counter jet_width: the law's gains rounded up to the SIMD width)
 //   kernel_gradient/<Controller>_<scenario>_<kernel>  the tuner's gradient flight in each
@@ -109,9 +110,10 @@ BENCHMARK_CAPTURE(mission, RotorAsmc_rotor_asmc, ControllerKind::kAdaptive, "rot
 
 // The tuner's flight of a mission: the cost terms alone (ISE, IAE, ITAE of position and yaw,
 // effort, peak tilt; no SPEC §6 extras), through the one kernel (sim/flight.hpp) and the
-// accumulator the tuner uses. In double (cost/<Law>_<scenario>: the same work as Handwritten)
-// and in the law's GradientJet over all its gains (gradient/<Law>_<scenario>: PID 18, backstepping
-// 12, adaptive backstepping 16; the exact gradient in one mission, no finite differences).
+// accumulator the tuner uses. In double (cost/<Law>_<scenario>: Handwritten's work and a few
+// more integrals) and in the law's GradientJet over all its gains (gradient/<Law>_<scenario>:
+// PID 18, backstepping 12, adaptive backstepping 16; the exact gradient in one mission, no
+// finite differences).
 // gradient / cost of the same law is the multiple a gradient costs.
 template <typename T>
 static void cost_flight(benchmark::State& state, ControllerKind kind, const char* scenario) {

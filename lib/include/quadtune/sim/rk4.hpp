@@ -36,4 +36,32 @@ QUADTUNE_FLATTEN State rk4_step(const Plant& plant, double t, const State& x, co
   return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
+// x advanced by one RK4 step in place: rk4_step's stages and values, with the last combination
+// written into x rather than into a new state copied back (issue 15: 2.0 M of the PID mission's
+// 154.7 M instructions, 1.9 % of its time). A second copy of the stages rather than one shared
+// by both: through a shared body (the combination passed in) the Jet flights' rk4_step got 5–14 %
+// slower, so rk4_step is left as it was (closed_loop.hpp says which flights advance in place).
+template <typename Plant, typename State, typename Input, typename... AtX>
+QUADTUNE_FLATTEN void rk4_advance(const Plant& plant, double t, State& x, const Input& u, double dt,
+                                  const AtX&... at_x) {
+  const auto held = held_input(plant, u);
+  const State k1 = plant.derivative(t, x, held, at_x...);
+  if constexpr (sizeof...(AtX) == 1 && requires { plant.stage_trig(at_x..., x, k1, dt); }) {
+    const State x2 = x + (0.5 * dt) * k1;
+    const State k2 =
+        plant.derivative(t + 0.5 * dt, x2, held, plant.stage_trig(at_x..., x2, k1, 0.5 * dt));
+    const State x3 = x + (0.5 * dt) * k2;
+    const State k3 =
+        plant.derivative(t + 0.5 * dt, x3, held, plant.stage_trig(at_x..., x3, k2, 0.5 * dt));
+    const State x4 = x + dt * k3;
+    const State k4 = plant.derivative(t + dt, x4, held, plant.stage_trig(at_x..., x4, k3, dt));
+    x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  } else {
+    const State k2 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k1), held);
+    const State k3 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k2), held);
+    const State k4 = plant.derivative(t + dt, State(x + dt * k3), held);
+    x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+}
+
 }  // namespace quadtune

@@ -129,9 +129,10 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
       return status;
     }
     if (opt.integrator == Integrator::kRk4) {
-      // In place for a double or an ensemble state (the PID mission 1.9 % faster, the AVX-512
-      // ensemble 2 %); a Jet state keeps the copy (its portable gradient flight was 5 % slower in
-      // place, the AVX2 kernel's 2 %). The same values either way.
+      // In place for a double or an ensemble state (the portable PID mission 1.9 % faster, the
+      // AVX-512 ensemble 2 %); a Jet state keeps the copy (in place its portable gradient flight
+      // measured 5 % slower, the AVX2 kernel's 2 %, within what code placement alone moves them).
+      // The same values either way.
       if constexpr (kAdvanceInPlace)
         std::apply([&](const auto&... s) { rk4_advance(plant, t, x, u, opt.dt_s, s...); }, shared);
       else

@@ -38,9 +38,11 @@ QUADTUNE_FLATTEN State rk4_step(const Plant& plant, double t, const State& x, co
 
 // x advanced by one RK4 step in place: rk4_step's stages and values, with the last combination
 // written into x rather than into a new state copied back (issue 15: 2.0 M of the PID mission's
-// 154.7 M instructions, 1.9 % of its time). A second copy of the stages rather than one shared
-// by both: through a shared body (the combination passed in) the Jet flights' rk4_step got 5–14 %
-// slower, so rk4_step is left as it was (closed_loop.hpp says which flights advance in place).
+// 154.7 M instructions, 1.9 % of its time; tests/kinematics_test.cpp holds it to rk4_step bit
+// for bit). A second copy of the stages rather than one body shared with rk4_step: with the
+// combination passed in, the Jet flights' rk4_step measured 5–14 % slower, though code placement
+// alone moves those flights by as much (docs/benchmarks-history.md), so rk4_step is left as it
+// was; closed_loop.hpp says which flights advance in place.
 template <typename Plant, typename State, typename Input, typename... AtX>
 QUADTUNE_FLATTEN void rk4_advance(const Plant& plant, double t, State& x, const Input& u, double dt,
                                   const AtX&... at_x) {

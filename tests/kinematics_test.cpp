@@ -107,6 +107,19 @@ TEST_CASE("An ensemble steps each lane as a double, and a large-step lane alone 
   }
 }
 
+// The hover trim tumbling: tilted and yawed, with body rates of 2-5 rad/s, so that every RK4
+// stage steps its angles by up to 5 mrad at 1 ms.
+static QuadState<double> tumbling_state(const VehicleParams& v) {
+  QuadState<double> x = hover_trim(v).state;
+  x[idx::phi] = 0.4;
+  x[idx::theta] = -0.3;
+  x[idx::psi] = 2.0;
+  x[idx::p] = 3.0;
+  x[idx::q] = -2.0;
+  x[idx::r] = 5.0;
+  return x;
+}
+
 TEST_CASE("RK4 with stepped stage trigonometry follows RK4 with sin_cos at every stage",
           "[model][trig]") {
   // The oracle: the same RK4 step with the plant's own sincos at every stage (rk4_step without
@@ -115,14 +128,7 @@ TEST_CASE("RK4 with stepped stage trigonometry follows RK4 with sin_cos at every
   // six orders of magnitude below RK4's own truncation error at 1 ms.
   const VehicleParams v = thesis_vehicle();
   const QuadrotorPlant plant = QuadrotorPlant::nominal(v);
-  const HoverTrim trim = hover_trim(v);
-  QuadState<double> x = trim.state;
-  x[idx::phi] = 0.4;
-  x[idx::theta] = -0.3;
-  x[idx::psi] = 2.0;
-  x[idx::p] = 3.0;
-  x[idx::q] = -2.0;
-  x[idx::r] = 5.0;
+  QuadState<double> x = tumbling_state(v);
   QuadState<double> y = x;
   const QuadInput<double> u(6.0, 7.5, 6.2, 7.1);
   const double dt = 1e-3;
@@ -143,13 +149,7 @@ TEST_CASE("RK4 in place gives rk4_step's state to the bit", "[model][trig]") {
   // tumbling state as above, with and without the shared trigonometry, 2 s at 1 ms.
   const VehicleParams v = thesis_vehicle();
   const QuadrotorPlant plant = QuadrotorPlant::nominal(v);
-  QuadState<double> x = hover_trim(v).state;
-  x[idx::phi] = 0.4;
-  x[idx::theta] = -0.3;
-  x[idx::psi] = 2.0;
-  x[idx::p] = 3.0;
-  x[idx::q] = -2.0;
-  x[idx::r] = 5.0;
+  const QuadState<double> x = tumbling_state(v);
   const QuadInput<double> u(6.0, 7.5, 6.2, 7.1);
   const double dt = 1e-3;
   QuadState<double> shared_step = x, shared_advanced = x, plain_step = x, plain_advanced = x;

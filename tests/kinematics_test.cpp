@@ -141,29 +141,3 @@ TEST_CASE("RK4 with stepped stage trigonometry follows RK4 with sin_cos at every
   CHECK(worst < 1e-13);
   CHECK(worst > 0.0);  // the two paths do differ: the test compares two computations
 }
-
-TEST_CASE("RK4 in place gives rk4_step's state to the bit", "[model][trig]") {
-  // rk4_advance (the flights' step for double and ensemble states) against rk4_step (the Jet
-  // flights', and the oracle above): the same stages and the same last combination, written into
-  // x rather than into a new state, so every component must be equal, not close. From the same
-  // tumbling state as above, with and without the shared trigonometry, 2 s at 1 ms.
-  const VehicleParams v = thesis_vehicle();
-  const QuadrotorPlant plant = QuadrotorPlant::nominal(v);
-  const QuadState<double> x = tumbling_state(v);
-  const QuadInput<double> u(6.0, 7.5, 6.2, 7.1);
-  const double dt = 1e-3;
-  QuadState<double> shared_step = x, shared_advanced = x, plain_step = x, plain_advanced = x;
-  int unequal = 0;
-  for (int k = 0; k < 2000; ++k) {
-    shared_step =
-        rk4_step(plant, k * dt, shared_step, u, dt, QuadrotorPlant::attitude_trig(shared_step));
-    rk4_advance(plant, k * dt, shared_advanced, u, dt,
-                QuadrotorPlant::attitude_trig(shared_advanced));
-    plain_step = rk4_step(plant, k * dt, plain_step, u, dt);
-    rk4_advance(plant, k * dt, plain_advanced, u, dt);
-    unequal += (shared_step.array() != shared_advanced.array()).count() +
-               (plain_step.array() != plain_advanced.array()).count();
-  }
-  CHECK(unequal == 0);
-  CHECK(shared_advanced != x);  // it moved
-}

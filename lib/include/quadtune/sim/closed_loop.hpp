@@ -80,9 +80,6 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
   // A scalar state (double, Jet) stops the run when it turns non-finite; an ensemble's observer
   // judges each lane itself (a diverged lane fails alone), and flies RK4 only.
   constexpr bool kScalarState = std::is_same_v<MaskOf<typename State::Scalar>, bool>;
-  // Not a Jet: a double or ensemble state is its own primal.
-  constexpr bool kAdvanceInPlace =
-      std::is_same_v<PrimalOf<typename State::Scalar>, typename State::Scalar>;
   constexpr bool kSharedTrig = requires {
     plant.attitude_trig(x);
   };
@@ -129,15 +126,8 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
       return status;
     }
     if (opt.integrator == Integrator::kRk4) {
-      // In place for a double or an ensemble state (the portable PID mission 1.9 % faster, the
-      // AVX-512 ensemble 2 %); a Jet state keeps the copy (in place its portable gradient flight
-      // measured 5 % slower, the AVX2 kernel's 2 %, within what code placement alone moves them).
-      // The same values either way.
-      if constexpr (kAdvanceInPlace)
-        std::apply([&](const auto&... s) { rk4_advance(plant, t, x, u, opt.dt_s, s...); }, shared);
-      else
-        x = std::apply([&](const auto&... s) { return rk4_step(plant, t, x, u, opt.dt_s, s...); },
-                       shared);
+      // In place (rk4.hpp): the step's result is written into x, not built aside and copied.
+      std::apply([&](const auto&... s) { rk4_advance(plant, t, x, u, opt.dt_s, s...); }, shared);
     } else if constexpr (kScalarState) {
       dormand_prince(plant, t, t + opt.dt_s, x, u, oracle);
     } else {

@@ -6,12 +6,14 @@
 
 namespace quadtune {
 
-// One RK4 step of dx/dt = plant.derivative(t, x, u) from t to t + dt with u constant.
+// x advanced by one classical fourth-order Runge–Kutta step of dx/dt = plant.derivative(t, x, u)
+// from t to t + dt with u held (zero-order hold), in place: x += dt/6 (k1 + 2 k2 + 2 k3 + k4).
 // `at_x`: what the caller already computed from x for the plant (the first stage's
-// plant.derivative(t, x, u, at_x...); closed_loop.hpp), none by default.
+// plant.derivative(t, x, u, at_x...); closed_loop.hpp), none by default. In place rather than
+// into a new state copied back: 2.0 M of the PID mission's 154.7 M instructions (issue 15).
 template <typename Plant, typename State, typename Input, typename... AtX>
-QUADTUNE_FLATTEN State rk4_step(const Plant& plant, double t, const State& x, const Input& u,
-                                double dt, const AtX&... at_x) {
+QUADTUNE_FLATTEN void rk4_advance(const Plant& plant, double t, State& x, const Input& u, double dt,
+                                  const AtX&... at_x) {
   // The held input as a local the stages share, and what the plant computes from it once (the
   // caller's u may alias memory a call in a stage (sincos) could write: a stage would reload it).
   const auto held = held_input(plant, u);
@@ -28,35 +30,6 @@ QUADTUNE_FLATTEN State rk4_step(const Plant& plant, double t, const State& x, co
         plant.derivative(t + 0.5 * dt, x3, held, plant.stage_trig(at_x..., x3, k2, 0.5 * dt));
     const State x4 = x + dt * k3;
     const State k4 = plant.derivative(t + dt, x4, held, plant.stage_trig(at_x..., x4, k3, dt));
-    return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  }
-  const State k2 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k1), held);
-  const State k3 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k2), held);
-  const State k4 = plant.derivative(t + dt, State(x + dt * k3), held);
-  return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-}
-
-// x advanced by one RK4 step in place: rk4_step's stages and values, with the last combination
-// written into x rather than into a new state copied back (issue 15: 2.0 M of the PID mission's
-// 154.7 M instructions, 1.9 % of its time; tests/kinematics_test.cpp holds it to rk4_step bit
-// for bit). A second copy of the stages rather than one body shared with rk4_step: with the
-// combination passed in, the Jet flights' rk4_step measured 5–14 % slower, though code placement
-// alone moves those flights by as much (docs/benchmarks-history.md), so rk4_step is left as it
-// was; closed_loop.hpp says which flights advance in place.
-template <typename Plant, typename State, typename Input, typename... AtX>
-QUADTUNE_FLATTEN void rk4_advance(const Plant& plant, double t, State& x, const Input& u, double dt,
-                                  const AtX&... at_x) {
-  const auto held = held_input(plant, u);
-  const State k1 = plant.derivative(t, x, held, at_x...);
-  if constexpr (sizeof...(AtX) == 1 && requires { plant.stage_trig(at_x..., x, k1, dt); }) {
-    const State x2 = x + (0.5 * dt) * k1;
-    const State k2 =
-        plant.derivative(t + 0.5 * dt, x2, held, plant.stage_trig(at_x..., x2, k1, 0.5 * dt));
-    const State x3 = x + (0.5 * dt) * k2;
-    const State k3 =
-        plant.derivative(t + 0.5 * dt, x3, held, plant.stage_trig(at_x..., x3, k2, 0.5 * dt));
-    const State x4 = x + dt * k3;
-    const State k4 = plant.derivative(t + dt, x4, held, plant.stage_trig(at_x..., x4, k3, dt));
     x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   } else {
     const State k2 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k1), held);
@@ -64,6 +37,15 @@ QUADTUNE_FLATTEN void rk4_advance(const Plant& plant, double t, State& x, const 
     const State k4 = plant.derivative(t + dt, State(x + dt * k3), held);
     x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
+}
+
+// One RK4 step from x: rk4_advance on a copy of x (the Jet flights' step, closed_loop.hpp).
+template <typename Plant, typename State, typename Input, typename... AtX>
+QUADTUNE_FLATTEN State rk4_step(const Plant& plant, double t, const State& x, const Input& u,
+                                double dt, const AtX&... at_x) {
+  State next = x;
+  rk4_advance(plant, t, next, u, dt, at_x...);
+  return next;
 }
 
 }  // namespace quadtune

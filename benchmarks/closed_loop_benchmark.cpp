@@ -2,6 +2,8 @@
 //
 //   Handwritten    a plain loop of the default PID aerodrome mission (handwritten_baseline.cpp,
 //                  held to run_mission by a test): the yardstick for what the abstractions cost
+//   HandwrittenGainsAsData  the same loop with its 18 gains read at run time and an integral
+//                  (anti-windup) on all six loops, as a loop flying a tuner's gains must be
 //   PlantOnly      open-loop RK4 of the 16-state model at hover voltage: the floor
 //   mission/<Controller>_<scenario>   a whole mission with metrics on (and one with a
 //                  trajectory logged every 10 steps)
@@ -43,6 +45,21 @@ static void Handwritten(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 BENCHMARK(Handwritten)->Unit(benchmark::kMillisecond);
+
+// The same loop with its gains as data and an integral on all six loops (handwritten_baseline.hpp):
+// what of the missions' gap to Handwritten is the gains being data rather than constants.
+static void HandwrittenGainsAsData(benchmark::State& state) {
+  bench::HandwrittenGains gains;
+  benchmark::DoNotOptimize(gains);  // data, as a tuner's gains are: not folded into the loop
+  long steps = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(bench::handwritten_aerodrome(gains).sum());
+    steps += 50'000;
+  }
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(HandwrittenGainsAsData)->Unit(benchmark::kMillisecond);
 
 static void PlantOnly(benchmark::State& state) {
   const VehicleParams v = thesis_vehicle();

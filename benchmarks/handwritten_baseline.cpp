@@ -113,9 +113,23 @@ void prioritized_mix(double U1, double U2, double U3, double U4, double smax, do
   sq[0] = s1 + y, sq[1] = s2 - y, sq[2] = s3 + y, sq[3] = s4 - y;
 }
 
-}  // namespace
+// One axis of the gains-as-data loop: PID with conditional integration, as SPEC §4 gives every
+// integrator (the integral holds while the output is past a limit and the error pushes it further
+// out), the output clamped to [lo, hi].
+[[gnu::always_inline]] inline double pid_axis(const HandwrittenPid& g, double& integral, double e,
+                                              double e_rate, double dt, double lo, double hi) {
+  const double unsat = g.kp * e + g.kd * e_rate, trial = integral + e * dt;
+  const double out = unsat + g.ki * trial, push = e * g.ki;
+  if (!((out > hi && push > 0) || (out < lo && push < 0))) integral = trial;
+  return std::clamp(unsat + g.ki * integral, lo, hi);
+}
 
-HandwrittenFigures handwritten_aerodrome() {
+// kGainsAsData = false: Table 3.3's gains written into the code (the yardstick), so the compiler
+// folds them and the five loops without an integral have none. true: the 18 gains read from
+// `gains` and all six loops with their integral, as a loop that a tuner flies with new gains
+// must be.
+template <bool kGainsAsData>
+HandwrittenFigures fly_aerodrome(const HandwrittenGains& gains) {
   const double dt = 1e-3, pi = std::numbers::pi;
   // The rotors' top speed, where b Vmax − β0 − β1 ω − β2 ω² = 0 (2.37), and the limits the
   // PID's outputs are clamped to (SPEC §4): thrust, roll/pitch force and yaw torque at it.
@@ -126,6 +140,7 @@ HandwrittenFigures handwritten_aerodrome() {
   double s[16] = {0};
   for (int i = 0; i < 4; ++i) s[12 + i] = std::sqrt(m * g / (4 * Kp));
   double iz = 0.0, ise = 0.0, itae = 0.0, min_cos_tilt = 1.0;
+  double ix = 0.0, iy = 0.0, iroll = 0.0, ipitch = 0.0, iyaw = 0.0;  // kGainsAsData only
   // ψd is piecewise constant: its sine and cosine are taken when it changes.
   double psid_prev = std::numeric_limits<double>::quiet_NaN(), spd = 0.0, cpd = 1.0;
   for (int k = 0; k < 50000; ++k) {
@@ -139,8 +154,14 @@ HandwrittenFigures handwritten_aerodrome() {
     }
     // Outer loop: PD on x and y (Table 3.3 has no integral there), each output clamped to the
     // tilt limit, then the limit on the thrust vector's tilt.
-    double ux = std::clamp(0.07 * (xd - s[0]) - 0.5 * s[3], -nmax, nmax);
-    double uy = std::clamp(0.1 * (yd - s[1]) - 0.7 * s[4], -nmax, nmax);
+    double ux, uy;
+    if constexpr (kGainsAsData) {
+      ux = pid_axis(gains.x, ix, xd - s[0], -s[3], dt, -nmax, nmax);
+      uy = pid_axis(gains.y, iy, yd - s[1], -s[4], dt, -nmax, nmax);
+    } else {
+      ux = std::clamp(0.07 * (xd - s[0]) - 0.5 * s[3], -nmax, nmax);
+      uy = std::clamp(0.1 * (yd - s[1]) - 0.7 * s[4], -nmax, nmax);
+    }
     const double n2 = ux * ux + uy * uy;
     if (n2 > nmax * nmax) {  // scale the horizontal command back along its direction
       const double k_n = nmax / std::sqrt(n2);
@@ -152,11 +173,16 @@ HandwrittenFigures handwritten_aerodrome() {
     const double thd = std::asin((ux * cpd + uy * spd) / std::sqrt(1.0 - sin_phid * sin_phid));
     // Altitude PID with conditional integration: the integral holds while the output is past
     // its limit and the error pushes it further out (SPEC §4, every integrator has anti-windup).
-    const double ez_now = zd - s[2], uz = 18 * ez_now - 12 * s[5];
-    const double iz_trial = iz + ez_now * dt, uz_trial = uz + 8 * iz_trial;
-    if (!((uz_trial > thrust_max - weight && ez_now > 0) || (uz_trial < -weight && ez_now < 0)))
-      iz = iz_trial;
-    const double u1_pid = std::clamp(uz + 8 * iz, -weight, thrust_max - weight);
+    double u1_pid;
+    if constexpr (kGainsAsData) {
+      u1_pid = pid_axis(gains.z, iz, zd - s[2], -s[5], dt, -weight, thrust_max - weight);
+    } else {
+      const double ez_now = zd - s[2], uz = 18 * ez_now - 12 * s[5];
+      const double iz_trial = iz + ez_now * dt, uz_trial = uz + 8 * iz_trial;
+      if (!((uz_trial > thrust_max - weight && ez_now > 0) || (uz_trial < -weight && ez_now < 0)))
+        iz = iz_trial;
+      u1_pid = std::clamp(uz + 8 * iz, -weight, thrust_max - weight);
+    }
     const Trig tr(s);
     const double sp = tr.sp, cp = tr.cp, st = tr.st, ct = tr.ct;
     {
@@ -178,9 +204,16 @@ HandwrittenFigures handwritten_aerodrome() {
     // rotors can give at full speed.
     double epsi = psid - s[8];
     if (!(epsi > -pi && epsi <= pi)) epsi = std::remainder(epsi, 2 * pi);
-    const double U2 = std::clamp(1.0 * (phid - s[6]) - 0.8 * phidot, -force_max, force_max);
-    const double U3 = std::clamp(0.5 * (thd - s[7]) - 4.0 * thdot, -force_max, force_max);
-    const double U4 = std::clamp(1.2 * epsi - 1.2 * psidot, -yaw_max, yaw_max);
+    double U2, U3, U4;
+    if constexpr (kGainsAsData) {
+      U2 = pid_axis(gains.roll, iroll, phid - s[6], -phidot, dt, -force_max, force_max);
+      U3 = pid_axis(gains.pitch, ipitch, thd - s[7], -thdot, dt, -force_max, force_max);
+      U4 = pid_axis(gains.yaw, iyaw, epsi, -psidot, dt, -yaw_max, yaw_max);
+    } else {
+      U2 = std::clamp(1.0 * (phid - s[6]) - 0.8 * phidot, -force_max, force_max);
+      U3 = std::clamp(0.5 * (thd - s[7]) - 4.0 * thdot, -force_max, force_max);
+      U4 = std::clamp(1.2 * epsi - 1.2 * psidot, -yaw_max, yaw_max);
+    }
     double sq[4], V[4];
     prioritized_mix(U1, U2, U3, U4, smax, sq);
     for (int i = 0; i < 4; ++i) {
@@ -201,6 +234,16 @@ HandwrittenFigures handwritten_aerodrome() {
   // sample has width 0).
   min_cos_tilt = std::min(min_cos_tilt, std::cos(s[6]) * std::cos(s[7]));
   return {ise, itae, std::acos(min_cos_tilt)};
+}
+
+}  // namespace
+
+HandwrittenFigures handwritten_aerodrome() {
+  return fly_aerodrome<false>(HandwrittenGains{});
+}
+
+HandwrittenFigures handwritten_aerodrome(const HandwrittenGains& gains) {
+  return fly_aerodrome<true>(gains);
 }
 
 }  // namespace quadtune::bench

@@ -20,7 +20,22 @@ struct HandwrittenFigures {
   double sum() const { return position_ise + position_itae + max_tilt_rad; }
 };
 
-// Flies `aerodrome` for 50 s at 1 ms.
+// One loop's PID gains (the library's kp, ki, kd of that loop).
+struct HandwrittenPid {
+  double kp = 0.0, ki = 0.0, kd = 0.0;
+};
+// The 18 gains of the cascade, Table 3.3's by default (CascadePid::default_gains()).
+struct HandwrittenGains {
+  HandwrittenPid x{0.07, 0.0, 0.5}, y{0.1, 0.0, 0.7}, z{18.0, 8.0, 12.0};
+  HandwrittenPid roll{1.0, 0.0, 0.8}, pitch{0.5, 0.0, 4.0}, yaw{1.2, 0.0, 1.2};
+};
+
+// Flies `aerodrome` for 50 s at 1 ms with Table 3.3's gains written into the code: the
+// yardstick (`Handwritten`).
 HandwrittenFigures handwritten_aerodrome();
+// The same loop with its gains as data and an integral (with anti-windup) on all six loops, as a
+// loop that flies whatever gains a tuner hands it must be (`HandwrittenGainsAsData`): what of
+// the missions' gap to the yardstick is the gains being data, not the library.
+HandwrittenFigures handwritten_aerodrome(const HandwrittenGains& gains);
 
 }  // namespace quadtune::bench

@@ -99,7 +99,10 @@ double step_ref(double t, double t1, double t2, double v0, double v1, double v2)
 // The prioritized inverse of the allocation (SPEC §4, the library's default): roll and pitch
 // first (at most half the rotor range each way), then the collective within what they leave,
 // yaw last with the headroom left. Returns the four squared rotor speeds in [0, smax].
-void prioritized_mix(double U1, double U2, double U3, double U4, double smax, double* sq) {
+// Inlined: with two loops calling it GCC kept one out-of-line copy, and the yardstick's loop took
+// 0.8 M instructions more than when it was the only caller.
+[[gnu::always_inline]] inline void prioritized_mix(double U1, double U2, double U3, double U4,
+                                                   double smax, double* sq) {
   double c = U1 * (1 / (4 * Kp)), r = U2 * (1 / (2 * Kp)), p = U3 * (1 / (2 * Kp)),
          y = U4 * (1 / (4 * Cd));
   r = std::clamp(r, -smax / 2, smax / 2);

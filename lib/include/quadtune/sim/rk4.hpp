@@ -39,7 +39,8 @@ QUADTUNE_FLATTEN void rk4_advance(const Plant& plant, double t, State& x, const 
   }
 }
 
-// One RK4 step from x: rk4_advance on a copy of x (the Jet flights' step, closed_loop.hpp).
+// One RK4 step from x, as a new state: rk4_advance on a copy of x (the flights advance in
+// place; this is for callers that keep x, such as the sampled linearization and the tests).
 template <typename Plant, typename State, typename Input, typename... AtX>
 QUADTUNE_FLATTEN State rk4_step(const Plant& plant, double t, const State& x, const Input& u,
                                 double dt, const AtX&... at_x) {

@@ -1,6 +1,10 @@
 // Reference signals, the pre-filter and step metrics against closed forms.
+#include <algorithm>
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -114,4 +118,49 @@ TEST_CASE("ReferenceCursor gives sample_references' samples exactly, at any time
     }
   }
   CHECK(checked > 100000);
+}
+
+// The cursor holds a pulse between its edges (reference_cursor.hpp, pulse_hold). Oracle: the
+// pulse's own formula (Signal::at) at every time, bit for bit, on a 1 ms grid of 40 periods and
+// at the floating-point neighbours of every edge, whose computed position since/P's rounding
+// decides; periods that are no binary fraction (0.1 s, 2.7 s), delays, and widths 0 and 1.
+TEST_CASE(
+    "ReferenceCursor holds a pulse between its edges and gives Signal::at's sample bit for bit",
+    "[reference]") {
+  struct Case {
+    double amplitude, period_s, width, delay_s;
+  };
+  const Case cases[] = {{std::numbers::pi / 8, 25.0, 0.5, 0.0},
+                        {1.0, 0.1, 0.3, 0.05},
+                        {-2.0, 2.7, 0.999, 12.345},
+                        {0.5, 1.0 / 3.0, 0.0, 0.0},
+                        {0.7, 0.9, 1.0, 0.2},
+                        {3.0, 1e-3, 0.5, 0.0}};
+  long checked = 0;
+  for (const Case& c : cases) {
+    QuadReference r;
+    r.psi = Signal::pulse(c.amplitude, c.period_s, c.width, c.delay_s);
+    const double end = c.delay_s + 40.0 * c.period_s;
+    std::vector<double> times;
+    for (long k = 0; k * 1e-3 <= end; ++k) times.push_back(static_cast<double>(k) * 1e-3);
+    for (long n = 0; n <= 40; ++n)
+      for (const double edge :
+           {c.delay_s + n * c.period_s, c.delay_s + (n + c.width) * c.period_s}) {
+        double below = edge, above = edge;
+        for (int i = 0; i < 8; ++i) {  // eight ulps either side, in time order
+          below = std::nextafter(below, -1.0);
+          above = std::nextafter(above, 1e300);
+        }
+        for (double t = below; t <= above; t = std::nextafter(t, 1e300)) times.push_back(t);
+      }
+    std::sort(times.begin(), times.end());
+    ReferenceCursor cursor(r);
+    for (const double t : times) {
+      const double got = cursor.at(t).psi.value, want = r.psi.at(t).value;
+      INFO("pulse period " << c.period_s << " delay " << c.delay_s << " t = " << t);
+      REQUIRE(std::bit_cast<std::uint64_t>(got) == std::bit_cast<std::uint64_t>(want));
+      ++checked;
+    }
+  }
+  CHECK(checked > 150000);
 }

@@ -17,6 +17,8 @@
 #include <type_traits>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "quadtune/metrics/quadrotor_metrics.hpp"
 #include "quadtune/metrics/step_schedule.hpp"
 #include "quadtune/model/kinematics.hpp"
@@ -81,9 +83,10 @@ class MissionAccumulatorT {
   }
 
   // One sample at time t over the step dt, given the references at t (sample_references: the
-  // law's). `allocation_limited`: the mixer had to cut a demand.
+  // law's) and the attitude's trigonometry at x (QuadrotorPlantT::attitude_trig, which the flight
+  // shares). `allocation_limited`: the mixer had to cut a demand.
   void add(double t, const QuadState<T>& x, const QuadInput<T>& u, M allocation_limited, double dt,
-           const QuadReferenceSample& r) {
+           const EulerTrig<T>& trig, const QuadReferenceSample& r) {
     using std::acos;
     using std::cos;
     using std::max;
@@ -109,25 +112,37 @@ class MissionAccumulatorT {
     add_to(c_.yaw_iae, T(ay * dt));
     add_to(c_.yaw_itae, T(ay * (t * dt)));
     M saturated{};
-    for (int i = 0; i < 4; ++i) {
-      const T dv = u[i] - hover_;
-      add_to(c_.effort, T(dv * dv * dt));
-      saturated = saturated || primal(u[i]) <= 0.0 || primal(u[i]) >= max_;
+    if constexpr (std::is_same_v<T, double>) {
+      // The four squares at once, summed in rotor order as below (the same bits).
+      const Eigen::Array4d dv = u.array() - hover_, inc = dv * dv * dt;
+      for (int i = 0; i < 4; ++i) c_.effort += inc[i];
+    } else {
+      for (int i = 0; i < 4; ++i) {
+        const T dv = u[i] - hover_;
+        add_to(c_.effort, T(dv * dv * dt));
+      }
     }
+    for (int i = 0; i < 4; ++i)
+      saturated = saturated || primal(u[i]) <= 0.0 || primal(u[i]) >= max_;
     add_time_when(saturated_s_, saturated, dt);
     // Tilt of the thrust axis from vertical is acos(cφ cθ): track the smallest cosine, take acos
-    // when read. tilt <= |φ| + |θ|, so the cosines are only needed when that bound beats the
-    // record.
-    const R bound = abs_value(primal(x[idx::phi])) + abs_value(primal(x[idx::theta]));
-    const M record = active_ && bound > max_tilt_bound_;
-    if (any_lane(record)) {
-      const T cos_tilt = cos(x[idx::phi]) * cos(x[idx::theta]);
-      const R c = primal(cos_tilt);
-      const M lower = record && c < min_cos_;
-      if (any_lane(lower)) {
-        min_cos_ = select(lower, c, min_cos_);
-        min_cos_tilt_ = select(lower, cos_tilt, min_cos_tilt_);
-        max_tilt_bound_ = select(lower, R(acos(clamp_value(c, -1.0, 1.0))), max_tilt_bound_);
+    // when read. A double takes every sample's from the shared trigonometry (one product); a Jet
+    // or an ensemble, whose product costs more, only when |φ| + |θ| (>= tilt) beats the record.
+    if constexpr (std::is_same_v<T, double>) {
+      const double c = trig.cphi * trig.cth;
+      if (c < min_cos_) min_cos_ = min_cos_tilt_ = c;
+    } else {
+      const R bound = abs_value(primal(x[idx::phi])) + abs_value(primal(x[idx::theta]));
+      const M record = active_ && bound > max_tilt_bound_;
+      if (any_lane(record)) {
+        const T cos_tilt = trig.cphi * trig.cth;
+        const R c = primal(cos_tilt);
+        const M lower = record && c < min_cos_;
+        if (any_lane(lower)) {
+          min_cos_ = select(lower, c, min_cos_);
+          min_cos_tilt_ = select(lower, cos_tilt, min_cos_tilt_);
+          max_tilt_bound_ = select(lower, R(acos(clamp_value(c, -1.0, 1.0))), max_tilt_bound_);
+        }
       }
     }
     add_to(duration_s_, R(dt));
@@ -176,6 +191,10 @@ class MissionAccumulatorT {
     m.saturated_time_s = lane_value(saturated_s_, lane);
     m.max_tilt_rad = std::acos(std::clamp(lane_value(min_cos_, lane), -1.0, 1.0));
     m.duration_s = duration;
+    if (spec_)
+      for (int a = 0; a < 3; ++a)
+        if (m.axis_tracked[a])  // each axis took every sample, so its duration is the run's
+          m.axis[a] = {axis_ise_[a], axis_iae_[a], axis_itae_[a], axis_max_abs_[a], duration};
     return m;
   }
 
@@ -199,10 +218,17 @@ class MissionAccumulatorT {
     }
   }
 
-  void add_spec(double t, const QuadState<double>& x, const double* e, bool allocation_limited,
-                double dt) {
-    for (int a = 0; a < 3; ++a)
-      if (m_.axis_tracked[a]) m_.axis[a].add(t, e[a], dt);
+  // Out of line: inlined into add(), it made the cost flight, which never calls it, take 1.3 M
+  // more instructions (issue 15).
+  [[gnu::noinline]] void add_spec(double t, const QuadState<double>& x, const double* e,
+                                  bool allocation_limited, double dt) {
+    // ErrorIntegrals::add of the three axes at once, each operation as there (the same bits);
+    // metrics() hands the tracked axes' sums out.
+    const Eigen::Array4d ea(e[0], e[1], e[2], 0.0), abs_e = ea.abs();
+    axis_ise_ += ea * ea * dt;
+    axis_iae_ += abs_e * dt;
+    axis_itae_ += t * abs_e * dt;
+    axis_max_abs_ = axis_max_abs_.max(abs_e);  // std::max(max, |e|) in each lane
     for (const StepSchedule::Measured& s : schedule_.at(t, m_.steps))
       m_.steps[s.step].add_in_segment(t, x[s.row], dt);
     for (int i = 0; i < 4; ++i) {
@@ -248,6 +274,9 @@ class MissionAccumulatorT {
   T min_cos_tilt_ = T(1.0);
   T last_error_ = T(0.0);
   QuadrotorMetrics m_;  // the spec-only parts
+  // The spec-only per-axis integrals of the x, y, z errors (lane 3 unused), for ErrorIntegrals.
+  Eigen::Array4d axis_ise_ = Eigen::Array4d::Zero(), axis_iae_ = Eigen::Array4d::Zero(),
+                 axis_itae_ = Eigen::Array4d::Zero(), axis_max_abs_ = Eigen::Array4d::Zero();
   // The steps that take each sample: a double run's (the only one with spec metrics); nothing in
   // the other scalars' accumulators.
   struct NoSchedule {};

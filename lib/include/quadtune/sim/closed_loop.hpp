@@ -15,7 +15,8 @@
 // - the `references` argument, when given, samples what the law and the observer both read at
 //   t (the quadrotor mission's references, sim/flight.hpp).
 // A controller takes them as update(t, state, period_s, plant's..., references...), an observer
-// as observe(t, state, input, dt, references...), each if it has that overload.
+// as observe(t, state, input, dt, plant's..., references...) or observe(t, state, input, dt,
+// references...), each if it has that overload.
 #pragma once
 
 #include <cassert>
@@ -44,15 +45,29 @@ auto controller_tick(Controller& controller, double t, const State& x, double dt
     return controller.update(t, x, dt);
 }
 
-// observe(t, x, u, dt, references...) if the observer takes them, else observe(t, x, u, dt).
-template <typename Observer, typename State, typename Input, typename... References>
+// observe(t, x, u, dt, shared..., references...) if the observer takes what the step shares and
+// the references, else observe(t, x, u, dt, references...), else observe(t, x, u, dt).
+template <typename Observer, typename State, typename Input, typename... Shared,
+          typename... References>
 FailureKind observe_sample(Observer& observe, double t, const State& x, const Input& u, double dt,
-                           const References&... references) {
-  if constexpr (std::is_invocable_v<Observer&, double, const State&, const Input&, double,
-                                    const References&...>)
-    return observe(t, x, u, dt, references...);
-  else
-    return observe(t, x, u, dt);
+                           const std::tuple<Shared...>& shared,
+                           const std::tuple<References...>& references) {
+  return std::apply(
+      [&](const auto&... s) {
+        return std::apply(
+            [&](const auto&... r) -> FailureKind {
+              if constexpr (std::is_invocable_v<Observer&, double, const State&, const Input&,
+                                                double, const Shared&..., const References&...>)
+                return observe(t, x, u, dt, s..., r...);
+              else if constexpr (std::is_invocable_v<Observer&, double, const State&, const Input&,
+                                                     double, const References&...>)
+                return observe(t, x, u, dt, r...);
+              else
+                return observe(t, x, u, dt);
+            },
+            references);
+      },
+      shared);
 }
 
 // x.allFinite(), and for a double state the same answer from one vectorised sum: x_i * 0 is ±0
@@ -119,8 +134,7 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
       since_update = 0;
     }
     ++since_update;
-    const FailureKind f = std::apply(
-        [&](const auto&... r) { return observe_sample(observe, t, x, u, opt.dt_s, r...); }, refs);
+    const FailureKind f = observe_sample(observe, t, x, u, opt.dt_s, shared, refs);
     if (f != FailureKind::kNone) {
       status = {true, f, t, k};
       return status;
@@ -142,9 +156,13 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
   }
   status.steps = n;
   const double t_end = static_cast<double>(n) * opt.dt_s;
-  const FailureKind f =
-      std::apply([&](const auto&... r) { return observe_sample(observe, t_end, x, u, 0.0, r...); },
-                 references(t_end));
+  const auto shared_end = [&] {
+    if constexpr (kSharedTrig)
+      return std::tuple(plant.attitude_trig(x));
+    else
+      return std::tuple<>();
+  }();
+  const FailureKind f = observe_sample(observe, t_end, x, u, 0.0, shared_end, references(t_end));
   if (f != FailureKind::kNone) status = {true, f, t_end, n};
   return status;
 }

@@ -80,12 +80,12 @@ EnsembleFlight fly_ensemble(std::span<const QuadrotorPlant> plants, Law& law,
     f.acc.stop_lanes(now);
   };
   auto observe = [&](double t, const QuadState<L>& s, const QuadInput<L>& u, double dt,
-                     const QuadReferenceSample& r) -> FailureKind {
+                     const EulerTrig<L>& trig, const QuadReferenceSample& r) -> FailureKind {
     L residue(0.0);  // Σ (x − x): 0 in a lane whose state is finite, NaN otherwise
     for (int j = 0; j < kStateSize; ++j) residue += s[j] - s[j];
     const M finite = isfinite(residue);
     if (!all_lanes(finite)) fail(!finite && !failed, FailureKind::kNonFinite, t);
-    f.acc.add(t, s, u, law.allocation_limited(), dt, r);
+    f.acc.add(t, s, u, law.allocation_limited(), dt, trig, r);
     const L phi = abs_value(s[idx::phi]), theta = abs_value(s[idx::theta]);
     fail((phi >= L(max_att) || theta >= L(max_att)) && !failed, FailureKind::kAttitudeLimit, t);
     fail(f.acc.last_position_error_m() > L(opt.max_position_error_m) && !failed,

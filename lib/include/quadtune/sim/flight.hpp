@@ -46,8 +46,8 @@ RunStatus fly(const QuadrotorPlant& plant, Law& law, const Scenario& scenario,
   const double max_att = opt.max_attitude_deg * std::numbers::pi / 180.0;
   law.reset(0.0, x);
   auto observe = [&](double t, const QuadState<T>& s, const QuadInput<T>& u, double dt,
-                     const QuadReferenceSample& r) -> FailureKind {
-    acc.add(t, s, u, law.allocation_limited(), dt, r);
+                     const EulerTrig<T>& trig, const QuadReferenceSample& r) -> FailureKind {
+    acc.add(t, s, u, law.allocation_limited(), dt, trig, r);
     sink(t, s, u, dt);
     if (std::abs(value_of(s[idx::phi])) >= max_att || std::abs(value_of(s[idx::theta])) >= max_att)
       return FailureKind::kAttitudeLimit;

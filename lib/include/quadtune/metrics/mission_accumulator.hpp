@@ -88,7 +88,6 @@ class MissionAccumulatorT {
   void add(double t, const QuadState<T>& x, const QuadInput<T>& u, M allocation_limited, double dt,
            const EulerTrig<T>& trig, const QuadReferenceSample& r) {
     using std::acos;
-    using std::cos;
     using std::max;
     using std::sqrt;
     const T e3[3] = {x[idx::x] - r.x.value, x[idx::y] - r.y.value, x[idx::z] - r.z.value};

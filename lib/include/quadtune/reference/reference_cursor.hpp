@@ -79,8 +79,8 @@ class ReferenceCursor {
   // before the next edge: for a later t' short of that, pulse_value's rounded since/P has the
   // same floor n and its rounded phase stays on the same side of wP (each operation is monotone
   // in t', and their rounding is a few ulps of the time scale, far below the margin). Within the
-  // margin, every call evaluates, so a held sample is always the one pulse_value gives. (Holding
-  // without the margin changed 3,790 of 315,602 samples in a test of earlier work.)
+  // margin, every call evaluates, so a held sample is always the one pulse_value gives
+  // (tests/reference_test.cpp, which fails with a margin of 0).
   static Hold pulse_hold(const Signal& s, double t) {
     const double P = s.period_s, d = s.delay_s, w = s.width_fraction;
     if (!(std::isfinite(t) && std::isfinite(P) && P > 0.0 && std::isfinite(d) && std::isfinite(w)))

@@ -106,19 +106,22 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
   AdaptiveOptions oracle;
   oracle.relative_tolerance = opt.oracle_relative_tolerance;
   oracle.absolute_tolerance = opt.oracle_relative_tolerance * 1e-1;
+  // What a step computes from x once for the plant, the law and the observer: the attitude's
+  // trigonometry, or nothing.
+  const auto shared_at = [&](const State& s) {
+    if constexpr (kSharedTrig)
+      return std::tuple(plant.attitude_trig(s));
+    else
+      return std::tuple<>();
+  };
   Input u = controller.update(0.0, x, control_dt);
   plant.apply_input(x, u);
   int since_update = 0;  // steps since the last controller update (a counter: no division)
   for (long k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * opt.dt_s;
     // What the plant's derivative at x and the controller share (apply_input changes rotor
-    // states only): the attitude's trigonometry, or nothing; and the references at t.
-    const auto shared = [&] {
-      if constexpr (kSharedTrig)
-        return std::tuple(plant.attitude_trig(x));
-      else
-        return std::tuple<>();
-    }();
+    // states only), and the references at t.
+    const auto shared = shared_at(x);
     const auto refs = references(t);
     if (since_update == period) {
       u = std::apply(
@@ -156,13 +159,7 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
   }
   status.steps = n;
   const double t_end = static_cast<double>(n) * opt.dt_s;
-  const auto shared_end = [&] {
-    if constexpr (kSharedTrig)
-      return std::tuple(plant.attitude_trig(x));
-    else
-      return std::tuple<>();
-  }();
-  const FailureKind f = observe_sample(observe, t_end, x, u, 0.0, shared_end, references(t_end));
+  const FailureKind f = observe_sample(observe, t_end, x, u, 0.0, shared_at(x), references(t_end));
   if (f != FailureKind::kNone) status = {true, f, t_end, n};
   return status;
 }

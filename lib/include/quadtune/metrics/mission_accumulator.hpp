@@ -230,10 +230,10 @@ class MissionAccumulatorT {
     axis_max_abs_ = axis_max_abs_.max(abs_e);  // std::max(max, |e|) in each lane
     for (const StepSchedule::Measured& s : schedule_.at(t, m_.steps))
       m_.steps[s.step].add_in_segment(t, x[s.row], dt);
-    for (int i = 0; i < 4; ++i) {
-      const double dw = x[idx::w1 + i] - hover_speed_;
-      m_.effort_speed += dw * dw * dt;
-    }
+    // The four squares at once, summed in rotor order (the same bits as one at a time).
+    const Eigen::Array4d dw = x.template segment<4>(idx::w1).array() - hover_speed_,
+                         inc = dw * dw * dt;
+    for (int i = 0; i < 4; ++i) m_.effort_speed += inc[i];
     if (allocation_limited) m_.allocation_limited_time_s += dt;
   }
 

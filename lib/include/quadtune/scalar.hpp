@@ -55,6 +55,52 @@ template <typename T>
 T select(bool when, const T& a, const T& b) {
   return when ? a : b;
 }
+// A ceres::Jet (of any width): the scalar whose values are costly to build and copy (all its
+// derivative parts are written), so some hot paths take another form for it (issue 15).
+template <typename T>
+inline constexpr bool kIsJet = false;
+template <typename T, int N>
+inline constexpr bool kIsJet<ceres::Jet<T, N>> = true;
+
+// In-place and one-sided forms of select for the hot paths. For a Jet they build or copy a value
+// only when it is taken (select builds both sides and returns a copy, and each Jet built or copied
+// writes all its derivative parts); for a double or an ensemble they are select itself.
+//
+// x = 0 where `when` holds.
+template <typename T, typename M>
+void zero_where(T& x, const M& when) {
+  if constexpr (kIsJet<T>) {
+    if (when) x = T(0.0);
+  } else {
+    x = select(when, T(0.0), x);
+  }
+}
+// dst = src where `when` holds.
+template <typename T, typename M>
+void assign_where(T& dst, const M& when, const T& src) {
+  if constexpr (kIsJet<T>) {
+    if (when) dst = src;
+  } else {
+    dst = select(when, src, dst);
+  }
+}
+// x where x > 0, else 0 (a NaN gives 0).
+template <typename T>
+T positive_part(const T& x) {
+  if constexpr (kIsJet<T>)
+    return x.a > 0.0 ? x : T(0.0);
+  else
+    return select(x > T(0.0), x, T(0.0));
+}
+// sqrt(x) where x > 0, else exactly 0 (sqrt's slope is infinite at 0; a NaN gives 0).
+template <typename T>
+T sqrt_of_positive(const T& x) {
+  using std::sqrt;
+  if constexpr (kIsJet<T>)
+    return x.a > 0.0 ? T(sqrt(x)) : T(0.0);
+  else
+    return select(x > T(0.0), T(sqrt(x)), T(0.0));
+}
 // a || b with both sides evaluated and no branch: for the comparisons it joins (no side
 // effects) the same answer, without a jump per term. A lane mask's || is bitwise already
 // (lanes.hpp).

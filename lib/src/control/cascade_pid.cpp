@@ -139,13 +139,13 @@ QuadInput<T> CascadePidT<T>::control_law(const QuadState<T>& s, double dt, const
       break;
   }
   u.U1 = this->pass(LoopPoint::kU1, u.U1);
-  const Eigen::Matrix<T, 3, 1> eta_dot = trig.euler_rates(s[idx::p], s[idx::q], s[idx::r]);
+  const EulerRatesT<T> eta_dot = trig.euler_rates(s[idx::p], s[idx::q], s[idx::r]);
   u.U2 = this->pass(LoopPoint::kU2,
-                    roll_.update(this->phi_d_ - s[idx::phi], -eta_dot[0], dt));  // (3.10a)
+                    roll_.update(this->phi_d_ - s[idx::phi], -eta_dot.phi, dt));  // (3.10a)
   u.U3 = this->pass(LoopPoint::kU3,
-                    pitch_.update(this->theta_d_ - s[idx::theta], -eta_dot[1], dt));  // (3.10b)
+                    pitch_.update(this->theta_d_ - s[idx::theta], -eta_dot.theta, dt));  // (3.10b)
   u.U4 = this->pass(LoopPoint::kU4, yaw_.update(wrap_angle(T(psi_ref.value - s[idx::psi])),
-                                                psi_ref.rate - eta_dot[2], dt));  // (3.10c)
+                                                psi_ref.rate - eta_dot.psi, dt));  // (3.10c)
   return this->drive_rotors(s);
 }
 

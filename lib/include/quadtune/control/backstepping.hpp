@@ -51,9 +51,9 @@ struct BacksteppingGainsT {
 // from the attitude's trigonometry at s.
 template <typename T>
 SynthesisStateT<T> synthesis_state(const QuadState<T>& s, const EulerTrig<T>& trig) {
-  const Eigen::Matrix<T, 3, 1> eta_dot = trig.euler_rates(s[idx::p], s[idx::q], s[idx::r]);
-  return {s[idx::phi], eta_dot[0], s[idx::theta], eta_dot[1], s[idx::psi], eta_dot[2],
-          s[idx::x],   s[idx::vx], s[idx::y],     s[idx::vy], s[idx::z],   s[idx::vz]};
+  const EulerRatesT<T> eta_dot = trig.euler_rates(s[idx::p], s[idx::q], s[idx::r]);
+  return {s[idx::phi], eta_dot.phi, s[idx::theta], eta_dot.theta, s[idx::psi], eta_dot.psi,
+          s[idx::x],   s[idx::vx],  s[idx::y],     s[idx::vy],    s[idx::z],   s[idx::vz]};
 }
 
 // Ω̄ = ω1 − ω2 + ω3 − ω4 (2.35), the rotor-speed sum of the gyroscopic terms.

@@ -44,7 +44,7 @@ class PidAxisT {
     const auto out = primal(unsat) + primal(g_.ki) * primal(trial);
     const auto push = primal(e) * primal(g_.ki);
     const auto pushes_out = (out > upper_ && push > 0.0) || (out < lower_ && push < 0.0);
-    integral_ = select(isfinite(e) && !pushes_out, trial, integral_);
+    assign_where(integral_, isfinite(e) && !pushes_out, trial);
     return clamp_value(T(unsat + g_.ki * integral_), lower_, upper_);
   }
 

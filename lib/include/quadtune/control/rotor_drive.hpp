@@ -30,7 +30,6 @@ class RotorDriveT {
 
   // Plant input for virtual inputs u at state x; records whether the allocation limited.
   QuadInput<T> command(const VirtualInputs<T>& u, const QuadState<T>& x) {
-    using std::sqrt;
     const AllocationResult<T> a = allocate(v_, u, max_speed_ * max_speed_, opt_.allocation);
     limited_ = a.limited;
     voltage_saturated_ = MaskOf<T>{};
@@ -38,18 +37,18 @@ class RotorDriveT {
     const MotorParams& m = v_.motor;
     for (int i = 0; i < 4; ++i) {
       // sqrt has an infinite slope at 0: a rotor commanded to rest gets exactly 0.
-      const T wd = select(a.omega_squared[i] > T(0.0), T(sqrt(a.omega_squared[i])), T(0.0));
+      const T wd = sqrt_of_positive(a.omega_squared[i]);
       commanded_[i] = wd;
       if (opt_.ideal_rotors) {
         out[i] = wd;
         continue;
       }
-      const T w = select(x[idx::w1 + i] > T(0.0), T(x[idx::w1 + i]), T(0.0));
+      const T w = positive_part(x[idx::w1 + i]);
       const T v =
           (opt_.speed_gain_per_s * (wd - w) + m.beta0 + m.beta1 * w + m.beta2 * w * w) / m.b;
       out[i] = clamp_value(v, 0.0, m.max_voltage);
-      const MaskOf<T> below = v < T(0.0);
-      const MaskOf<T> above = v > T(m.max_voltage);
+      const MaskOf<T> below = primal(v) < 0.0;
+      const MaskOf<T> above = primal(v) > m.max_voltage;
       voltage_saturated_ = either(voltage_saturated_, either(below, above));
     }
     return out;
@@ -58,7 +57,7 @@ class RotorDriveT {
   // Virtual inputs the rotors deliver at state x (2.41 on the measured speeds, nominal model).
   VirtualInputs<T> delivered(const QuadState<T>& x) const {
     RotorVector<T> w;
-    for (int i = 0; i < 4; ++i) w[i] = select(x[idx::w1 + i] > T(0.0), T(x[idx::w1 + i]), T(0.0));
+    for (int i = 0; i < 4; ++i) w[i] = positive_part(x[idx::w1 + i]);
     return virtual_inputs(v_, w);
   }
   MaskOf<T> allocation_limited() const { return limited_; }

@@ -89,13 +89,12 @@ class MissionAccumulatorT {
            const EulerTrig<T>& trig, const QuadReferenceSample& r) {
     using std::acos;
     using std::max;
-    using std::sqrt;
     const T e3[3] = {x[idx::x] - r.x.value, x[idx::y] - r.y.value, x[idx::z] - r.z.value};
     T sq(0.0);
     if (!ref_.attitude_mode) sq += e3[0] * e3[0] + e3[1] * e3[1];
     sq += e3[2] * e3[2];
     // |e| with a zero-safe derivative (sqrt'(0) is infinite).
-    const T e = select(primal(sq) > 0.0, T(sqrt(sq)), T(0.0));
+    const T e = sqrt_of_positive(sq);
     keep(last_error_, e);
     keep(last_error_m_, primal(e));
     max_error_m_ = max(max_error_m_, last_error_m_);

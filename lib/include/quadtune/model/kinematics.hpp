@@ -9,6 +9,18 @@
 
 namespace quadtune {
 
+// The unit thrust axis in the inertial frame, and the Euler-angle rates (φ̇, θ̇, ψ̇) [rad/s]:
+// aggregates, so that a Jet's components are built in place (an Eigen vector of Jets first
+// builds each as zero, writing all its derivative parts, then copies the values in).
+template <typename T>
+struct ThrustDirectionT {
+  T x, y, z;
+};
+template <typename T>
+struct EulerRatesT {
+  T phi, theta, psi;
+};
+
 // Sines and cosines of the Euler angles, computed once per evaluation.
 template <typename T>
 struct EulerTrig {
@@ -46,11 +58,11 @@ struct EulerTrig {
     cpsi = select(small, cpsi, exact.cpsi);
   }
   // Third column of R = Rz(ψ) Ry(θ) Rx(φ): the thrust direction (2.24 / 2.39).
-  Eigen::Matrix<T, 3, 1> thrust_direction() const {
+  ThrustDirectionT<T> thrust_direction() const {
     return {cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi, cphi * cth};
   }
   // Euler-angle rates from body rates (2.11).
-  Eigen::Matrix<T, 3, 1> euler_rates(const T& p, const T& q, const T& r) const {
+  EulerRatesT<T> euler_rates(const T& p, const T& q, const T& r) const {
     const T tth = sth / cth;
     return {p + sphi * tth * q + cphi * tth * r, cphi * q - sphi * r, (sphi * q + cphi * r) / cth};
   }
@@ -77,12 +89,13 @@ Eigen::Matrix<T, 3, 1> euler_rates(const T& phi, const T& theta, const T& p, con
   return {p + sphi * tth * q + cphi * tth * r, cphi * q - sphi * r, (sphi * q + cphi * r) / cth};
 }
 
-// An angle wrapped to (−π, π], for any scalar (the derivative passes through).
+// An angle wrapped to (−π, π], for any scalar (the derivative passes through). The tests are on
+// the real part, so that a Jet builds no constant.
 template <typename T>
 T wrap_angle(T a) {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  while (a > T(kTwoPi / 2.0)) a -= T(kTwoPi);
-  while (a <= T(-kTwoPi / 2.0)) a += T(kTwoPi);
+  while (primal(a) > kTwoPi / 2.0) a -= kTwoPi;
+  while (primal(a) <= -kTwoPi / 2.0) a += kTwoPi;
   return a;
 }
 

@@ -40,18 +40,32 @@ inline void store_upper_rows_whole(QuadState<double>& s) {
 }
 }  // namespace detail
 
+// ω_i² of the four rotors: one vector product for a double or lanes (2 SSE multiplies), four
+// Jets built in place for a Jet (a vector of Jets first builds each as zero, then copies).
+template <typename T>
+auto rotor_speed_squares(const RotorVector<T>& omega) {
+  if constexpr (kIsJet<T>)
+    return std::array<T, 4>{omega[0] * omega[0], omega[1] * omega[1], omega[2] * omega[2],
+                            omega[3] * omega[3]};
+  else
+    return RotorVector<T>(omega.cwiseProduct(omega));
+}
+
 // State derivative of the rigid body plus rotors for rotor speeds `omega` [rad/s] and mass [kg].
-// The rotor-speed rows are left zero: the caller fills them (rotor model or ideal rotors).
+// Rows 0–11; the rotor-speed rows 12–15 are the caller's to write (rotor model or ideal rotors).
 // P is the parameters' scalar: double (for a double or Jet state), or an ensemble's lanes.
 // `trig` is the attitude's trigonometry at s (QuadrotorPlantT::attitude_trig).
 template <typename T, typename P>
 QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const P& mass, const QuadState<T>& s,
                                    const RotorVector<T>& omega, const EulerTrig<T>& trig) {
-  const T p = s[idx::p], q = s[idx::q], r = s[idx::r];
+  // References and named scalars rather than Eigen vectors of T: a Jet copy or a Jet built as
+  // zero and then assigned writes all its derivative parts (the gradient's RK4 spent a third of
+  // its instructions on them, issue 15).
+  const T &p = s[idx::p], &q = s[idx::q], &r = s[idx::r];
   // Parameters stay double: a Jet times a double costs half a Jet times a Jet, and a double
   // run computes exactly the same expressions.
   const P kp = v.lift_coefficient, cd = v.drag_coefficient;
-  const RotorVector<T> w2 = omega.cwiseProduct(omega);
+  const auto w2 = rotor_speed_squares(omega);
   const T U1 = kp * (w2[0] + w2[1] + w2[2] + w2[3]);  // (2.41)
   const T U2 = kp * (w2[2] - w2[0]);
   const T U3 = kp * (w2[3] - w2[1]);
@@ -62,14 +76,14 @@ QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const P& mass, co
   ds[idx::x] = s[idx::vx];
   ds[idx::y] = s[idx::vy];
   ds[idx::z] = s[idx::vz];
-  const Eigen::Matrix<T, 3, 1> n = trig.thrust_direction();
-  ds[idx::vx] = (-v.Kfdx * s[idx::vx] + n[0] * U1) / mass;             // (2.39a)
-  ds[idx::vy] = (-v.Kfdy * s[idx::vy] + n[1] * U1) / mass;             // (2.39b)
-  ds[idx::vz] = (-v.Kfdz * s[idx::vz] + n[2] * U1) / mass - kGravity;  // (2.39c)
-  const Eigen::Matrix<T, 3, 1> eta_dot = trig.euler_rates(p, q, r);    // (2.11)
-  ds[idx::phi] = eta_dot[0];
-  ds[idx::theta] = eta_dot[1];
-  ds[idx::psi] = eta_dot[2];
+  const ThrustDirectionT<T> n = trig.thrust_direction();
+  ds[idx::vx] = (-v.Kfdx * s[idx::vx] + n.x * U1) / mass;             // (2.39a)
+  ds[idx::vy] = (-v.Kfdy * s[idx::vy] + n.y * U1) / mass;             // (2.39b)
+  ds[idx::vz] = (-v.Kfdz * s[idx::vz] + n.z * U1) / mass - kGravity;  // (2.39c)
+  const EulerRatesT<T> eta_dot = trig.euler_rates(p, q, r);           // (2.11)
+  ds[idx::phi] = eta_dot.phi;
+  ds[idx::theta] = eta_dot.theta;
+  ds[idx::psi] = eta_dot.psi;
   const P d = v.arm_length, jr = v.rotor_inertia;
   // (2.40) with the arm length d and sign-correct friction p|p| (SPEC §2).
   ds[idx::p] =
@@ -77,7 +91,6 @@ QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const P& mass, co
   ds[idx::q] =
       ((v.Iz - v.Ix) * p * r - v.Kfay * signed_square(q) + jr * omega_bar * p + d * U3) / v.Iy;
   ds[idx::r] = ((v.Ix - v.Iy) * p * q - v.Kfaz * signed_square(r) + U4) / v.Iz;
-  for (int i = idx::w1; i < kStateSize; ++i) ds[i] = T(0.0);
   return ds;
 }
 
@@ -182,13 +195,18 @@ struct QuadrotorPlantT {
       // vector cannot be forwarded from the store buffer, which stalled every stage natively.
       omega = s.template tail<4>().cwiseMax(0.0);
     } else {
-      for (int i = 0; i < 4; ++i)
-        omega[i] = select(s[idx::w1 + i] < T(0.0), T(0.0), T(s[idx::w1 + i]));
+      for (int i = 0; i < 4; ++i) {
+        omega[i] = s[idx::w1 + i];
+        zero_where(omega[i], primal(omega[i]) < 0.0);
+      }
     }
     QuadState<T> ds = rigid_body_derivative<T>(params, P(mass.at(t)), s, omega, trig...);
-    if (!ideal_rotors)  // ideal rotors have no dynamics: their rows stay 0
+    if (ideal_rotors) {  // ideal rotors have no dynamics: their rows are 0
+      for (int i = 0; i < 4; ++i) ds[idx::w1 + i] = T(0.0);
+    } else {
       for (int i = 0; i < 4; ++i)
         ds[idx::w1 + i] = rotor_acceleration_from_drive(params.motor, omega[i], held.drive[i]);
+    }
     if constexpr (std::is_same_v<T, double>) detail::store_upper_rows_whole(ds);
     return ds;
   }

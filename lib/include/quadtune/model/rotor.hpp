@@ -19,8 +19,9 @@ T rotor_drive_term(const MotorParamsT<P>& m, const T& voltage) {
 // the same operations in the same order as the expression in full, so the same bits.
 template <typename T, typename P>
 T rotor_acceleration_from_drive(const MotorParamsT<P>& m, const T& omega, const T& drive) {
-  const T acc = drive - m.beta1 * omega - m.beta2 * omega * omega;
-  return select(omega <= T(0.0) && acc < T(0.0), T(0.0), acc);  // cannot spin backwards
+  T acc = drive - m.beta1 * omega - m.beta2 * omega * omega;
+  zero_where(acc, primal(omega) <= 0.0 && primal(acc) < 0.0);  // cannot spin backwards
+  return acc;
 }
 
 // Rotor acceleration [rad/s^2] at speed omega [rad/s] and voltage [V]. The voltage is taken as

@@ -22,14 +22,16 @@ QUADTUNE_FLATTEN void rk4_advance(const Plant& plant, double t, State& x, const 
     // A plant that shares its trigonometry at x steps it to each stage: the quadrotor's attitude
     // lies h η̇ from x's, and angle-addition series replace the stages' nine sincos (issue 15;
     // QuadrotorPlantT::stage_trig; tests/kinematics_test.cpp holds it to the path below).
-    const State x2 = x + (0.5 * dt) * k1;
+    // One stage state for the three stages: a new Jet state first builds its 16 Jets as zero.
+    State stage = x + (0.5 * dt) * k1;
     const State k2 =
-        plant.derivative(t + 0.5 * dt, x2, held, plant.stage_trig(at_x..., x2, k1, 0.5 * dt));
-    const State x3 = x + (0.5 * dt) * k2;
+        plant.derivative(t + 0.5 * dt, stage, held, plant.stage_trig(at_x..., stage, k1, 0.5 * dt));
+    stage = x + (0.5 * dt) * k2;
     const State k3 =
-        plant.derivative(t + 0.5 * dt, x3, held, plant.stage_trig(at_x..., x3, k2, 0.5 * dt));
-    const State x4 = x + dt * k3;
-    const State k4 = plant.derivative(t + dt, x4, held, plant.stage_trig(at_x..., x4, k3, dt));
+        plant.derivative(t + 0.5 * dt, stage, held, plant.stage_trig(at_x..., stage, k2, 0.5 * dt));
+    stage = x + dt * k3;
+    const State k4 =
+        plant.derivative(t + dt, stage, held, plant.stage_trig(at_x..., stage, k3, dt));
     x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   } else {
     const State k2 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k1), held);

@@ -1,0 +1,105 @@
+// The one-sided and in-place forms of select (scalar.hpp: zero_where, assign_where,
+// positive_part, sqrt_of_positive) against select itself, their definition, for a double, a Jet
+// and an ensemble's lanes: the same real parts and derivative parts bit for bit, NaN and the
+// signed zeros included. The Jet forms build only the side taken (issue 15); what they give must
+// not change.
+#include <array>
+#include <bit>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "quadtune/autodiff.hpp"
+#include "quadtune/lanes.hpp"
+#include "quadtune/scalar.hpp"
+
+using namespace quadtune;
+
+namespace {
+
+using Jet = ceres::Jet<double, 4>;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const std::array<double, 9> kValues = {-2.5, -1e-300, -0.0, 0.0, 1e-300, 0.25, 4.0, kInf, kNaN};
+
+// The same bits (so NaN equals NaN, and −0 differs from +0).
+bool same(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+bool same(const Jet& a, const Jet& b) {
+  for (int i = 0; i < 4; ++i)
+    if (!same(a.v[i], b.v[i])) return false;
+  return same(a.a, b.a);
+}
+
+// A Jet of value x with derivative parts that differ from one another (one of them −0).
+Jet jet(double x) {
+  Jet j(x);
+  j.v << 1.5, -0.0, -3.0, 0.125;
+  return j;
+}
+
+}  // namespace
+
+TEST_CASE("zero_where and assign_where give what select gives for double Jet and lanes") {
+  for (double x : kValues)
+    for (double y : kValues)
+      for (bool when : {false, true}) {
+        double d = x;
+        zero_where(d, when);
+        CHECK(same(d, select(when, 0.0, x)));
+        d = x;
+        assign_where(d, when, y);
+        CHECK(same(d, select(when, y, x)));
+
+        Jet j = jet(x);
+        zero_where(j, when);
+        CHECK(same(j, select(when, Jet(0.0), jet(x))));
+        j = jet(x);
+        assign_where(j, when, jet(y));
+        CHECK(same(j, select(when, jet(y), jet(x))));
+      }
+  // Lanes: lane i holds kValues[i % 9]; the mask is x < 0 lane by lane.
+  EnsembleScalar a, b;
+  for (int i = 0; i < kLaneWidth; ++i) {
+    a.set(i, kValues[i % kValues.size()]);
+    b.set(i, kValues[(i + 4) % kValues.size()]);
+  }
+  const auto mask = a < EnsembleScalar(0.0);
+  EnsembleScalar z = a, w = a;
+  zero_where(z, mask);
+  assign_where(w, mask, b);
+  for (int i = 0; i < kLaneWidth; ++i) {
+    CHECK(same(z[i], mask[i] ? 0.0 : a[i]));
+    CHECK(same(w[i], mask[i] ? b[i] : a[i]));
+  }
+}
+
+TEST_CASE("positive_part and sqrt_of_positive give what select gives with NaN and signed zeros") {
+  for (double x : kValues) {
+    // select(x > 0, x, 0) and select(x > 0, sqrt x, 0): a NaN, −0 and +0 all give +0.
+    CHECK(same(positive_part(x), select(x > 0.0, x, 0.0)));
+    CHECK(same(sqrt_of_positive(x), select(x > 0.0, std::sqrt(x), 0.0)));
+    CHECK(same(positive_part(jet(x)), select(x > 0.0, jet(x), Jet(0.0))));
+    CHECK(same(sqrt_of_positive(jet(x)), select(x > 0.0, Jet(ceres::sqrt(jet(x))), Jet(0.0))));
+  }
+  // The reason for sqrt_of_positive: sqrt's slope is infinite at 0, and a rotor commanded to
+  // rest must get an exact 0 with derivative 0, not NaN (0 times infinity).
+  const Jet at_rest = sqrt_of_positive(jet(0.0));
+  for (int i = 0; i < 4; ++i) CHECK(same(at_rest.v[i], 0.0));
+  // d sqrt(x) = dx / (2 sqrt x): at x = 4, a quarter of each derivative part.
+  const Jet four = sqrt_of_positive(jet(4.0));
+  CHECK(four.a == 2.0);
+  CHECK(four.v[0] == 1.5 / 4.0);
+  CHECK(four.v[2] == -3.0 / 4.0);
+
+  EnsembleScalar a;
+  for (int i = 0; i < kLaneWidth; ++i) a.set(i, kValues[(i + 3) % kValues.size()]);
+  const EnsembleScalar p = positive_part(a), r = sqrt_of_positive(a);
+  for (int i = 0; i < kLaneWidth; ++i) {
+    CHECK(same(p[i], positive_part(a[i])));
+    CHECK(same(r[i], sqrt_of_positive(a[i])));
+  }
+}

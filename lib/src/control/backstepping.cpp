@@ -87,18 +87,18 @@ VirtualInputs<T> BacksteppingT<T>::attitude_law(const SynthesisStateT<T>& X, con
   const BackstepResult<T> r =
       backstep(X[0] - phi.value, X[1] - phi.rate, phi.accel, k_.ka[0], k_.kb[0]);
   u.U2 = (r.acceleration - m.a1 * X[3] * X[5] - m.a2 * X[1] * abs_value(X[1]) -
-          m.a3 * X[3] * omega_bar) /
-         m.b1;
+          m.a3 * X[3] * omega_bar) *
+         m.inverse_b1;
   // Pitch: θ̈ = a4 φ̇ψ̇ + a5 θ̇|θ̇| + a6 φ̇Ω̄ + b2 U3.
   const BackstepResult<T> p =
       backstep(X[2] - theta.value, X[3] - theta.rate, theta.accel, k_.ka[1], k_.kb[1]);
   u.U3 = (p.acceleration - m.a4 * X[1] * X[5] - m.a5 * X[3] * abs_value(X[3]) -
-          m.a6 * X[1] * omega_bar) /
-         m.b2;
+          m.a6 * X[1] * omega_bar) *
+         m.inverse_b2;
   // Yaw: ψ̈ = a7 φ̇θ̇ + a8 ψ̇|ψ̇| + b3 U4 (error wrapped to (−π, π]).
   const BackstepResult<T> y =
       backstep(wrap_angle(X[4] - psi.value), X[5] - psi.rate, psi.accel, k_.ka[2], k_.kb[2]);
-  u.U4 = (y.acceleration - m.a7 * X[1] * X[3] - m.a8 * X[5] * abs_value(X[5])) / m.b3;
+  u.U4 = (y.acceleration - m.a7 * X[1] * X[3] - m.a8 * X[5] * abs_value(X[5])) * m.inverse_b3;
   return u;
 }
 

@@ -52,8 +52,9 @@ class PositionLoopT {
         backstep(X[6] - r.x.value, X[7] - r.x.rate, T(r.x.accel), ka_x_, kb_x_);
     const BackstepResult<T> by =
         backstep(X[8] - r.y.value, X[9] - r.y.rate, T(r.y.accel), ka_y_, kb_y_);
-    T ux = mass * (bx.acceleration - model.a9 * X[7]) / thrust;
-    T uy = mass * (by.acceleration - model.a10 * X[9]) / thrust;
+    const T mass_per_thrust = mass / thrust;  // one division for both axes
+    T ux = (bx.acceleration - model.a9 * X[7]) * mass_per_thrust;
+    T uy = (by.acceleration - model.a10 * X[9]) * mass_per_thrust;
     tap(ux, uy);
     heading_.at(r.psi.value);
     tilt_ = attitude_from_thrust_direction(ux, uy, heading_, sin_max_tilt_);

@@ -26,11 +26,15 @@ template <typename T>
 class RotorDriveT {
  public:
   RotorDriveT(const VehicleParams& nominal, RotorDriveOptions opt)
-      : v_(nominal), opt_(opt), max_speed_(max_rotor_speed(nominal.motor)) {}
+      : v_(nominal),
+        opt_(opt),
+        max_speed_(max_rotor_speed(nominal.motor)),
+        factors_(nominal),
+        inverse_b_(1.0 / nominal.motor.b) {}
 
   // Plant input for virtual inputs u at state x; records whether the allocation limited.
   QuadInput<T> command(const VirtualInputs<T>& u, const QuadState<T>& x) {
-    const AllocationResult<T> a = allocate(v_, u, max_speed_ * max_speed_, opt_.allocation);
+    const AllocationResult<T> a = allocate(factors_, u, max_speed_ * max_speed_, opt_.allocation);
     limited_ = a.limited;
     voltage_saturated_ = MaskOf<T>{};
     QuadInput<T> out;
@@ -45,7 +49,7 @@ class RotorDriveT {
       }
       const T w = positive_part(x[idx::w1 + i]);
       const T v =
-          (opt_.speed_gain_per_s * (wd - w) + m.beta0 + m.beta1 * w + m.beta2 * w * w) / m.b;
+          (opt_.speed_gain_per_s * (wd - w) + m.beta0 + m.beta1 * w + m.beta2 * w * w) * inverse_b_;
       out[i] = clamp_value(v, 0.0, m.max_voltage);
       const MaskOf<T> below = primal(v) < 0.0;
       const MaskOf<T> above = primal(v) > m.max_voltage;
@@ -71,6 +75,8 @@ class RotorDriveT {
   VehicleParams v_;
   RotorDriveOptions opt_;
   double max_speed_;
+  AllocationFactors factors_;
+  double inverse_b_;  // 1/b [V s^2/rad] of the nominal motor: a tick multiplies (issue 15)
   MaskOf<T> limited_{};
   MaskOf<T> voltage_saturated_{};
   RotorVector<T> commanded_ = RotorVector<T>::Zero();

@@ -19,6 +19,9 @@ using SynthesisState = SynthesisStateT<double>;
 struct SynthesisModel {
   double a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11;
   double b1, b2, b3;
+  // 1/b1, 1/b2, 1/b3: a law that inverts the input gain multiplies by them rather than divides
+  // (a division takes several multiplications' time; issue 15).
+  double inverse_b1, inverse_b2, inverse_b3;
   double mass;  // [kg]
 
   static SynthesisModel from(const VehicleParams& v) {
@@ -37,6 +40,9 @@ struct SynthesisModel {
     s.b1 = v.arm_length / v.Ix;
     s.b2 = v.arm_length / v.Iy;
     s.b3 = 1.0 / v.Iz;
+    s.inverse_b1 = 1.0 / s.b1;
+    s.inverse_b2 = 1.0 / s.b2;
+    s.inverse_b3 = 1.0 / s.b3;
     s.mass = v.mass;
     return s;
   }

@@ -43,20 +43,30 @@ VirtualInputs<T> virtual_inputs(const VehicleParams& v, const RotorVector<T>& om
           cd * (s[0] - s[1] + s[2] - s[3])};
 }
 
+// What one rotor's squared speed takes of each virtual input, the factors of (2.41) inverted:
+// 1/(4 Kp) of U1, 1/(2 Kp) of U2 and U3, 1/(4 C_D) of U4 [rad^2/s^2 per N or N m]. A controller
+// takes them once (RotorDriveT), so that a tick multiplies rather than divides (issue 15).
+struct AllocationFactors {
+  double collective, roll_pitch, yaw;
+  explicit AllocationFactors(const VehicleParams& v)
+      : collective(1.0 / (4.0 * v.lift_coefficient)),
+        roll_pitch(1.0 / (2.0 * v.lift_coefficient)),
+        yaw(1.0 / (4.0 * v.drag_coefficient)) {}
+};
+
 // Inverse of (2.41) with rotor limits. max_omega_sq is ωmax² [rad^2/s^2].
 template <typename T>
-AllocationResult<T> allocate(const VehicleParams& v, const VirtualInputs<T>& u, double max_omega_sq,
-                             AllocationMode mode) {
+AllocationResult<T> allocate(const AllocationFactors& f, const VirtualInputs<T>& u,
+                             double max_omega_sq, AllocationMode mode) {
   using std::max;
   using std::min;
-  // Constants stay double (a Jet op with a double costs less; a double run is unchanged).
-  const double kp = v.lift_coefficient, cd = v.drag_coefficient;
+  // Constants stay double (a Jet op with a double costs less).
   const double smax = max_omega_sq;
   // Per-rotor parts of the demand, in ω² units: collective c, roll r, pitch p, yaw y.
-  T c = u.U1 / (4.0 * kp);
-  T r = u.U2 / (2.0 * kp);
-  T p = u.U3 / (2.0 * kp);
-  T y = u.U4 / (4.0 * cd);
+  T c = u.U1 * f.collective;
+  T r = u.U2 * f.roll_pitch;
+  T p = u.U3 * f.roll_pitch;
+  T y = u.U4 * f.yaw;
   AllocationResult<T> out;
   if (mode == AllocationMode::kNaiveClamp) {
     RotorVector<T> s(c - r + y, c - p - y, c + r + y, c + p - y);
@@ -85,6 +95,13 @@ AllocationResult<T> allocate(const VehicleParams& v, const VirtualInputs<T>& u, 
   cut_below(y, T(-down), out.limited);
   out.omega_squared = RotorVector<T>(s1 + y, s2 - y, s3 + y, s4 - y);
   return out;
+}
+
+// The same for the vehicle v's factors.
+template <typename T>
+AllocationResult<T> allocate(const VehicleParams& v, const VirtualInputs<T>& u, double max_omega_sq,
+                             AllocationMode mode) {
+  return allocate(AllocationFactors(v), u, max_omega_sq, mode);
 }
 
 }  // namespace quadtune

@@ -51,13 +51,24 @@ auto rotor_speed_squares(const RotorVector<T>& omega) {
     return RotorVector<T>(omega.cwiseProduct(omega));
 }
 
-// State derivative of the rigid body plus rotors for rotor speeds `omega` [rad/s] and mass [kg].
+// What the rigid body's equations (2.39, 2.40) divide by, as reciprocals: 1/m [1/kg] and 1/Ix,
+// 1/Iy, 1/Iz [1/(kg m^2)]. A division takes several multiplications' time and each stage's
+// chain waits on it: multiplying by reciprocals taken once (the inertias' once a step,
+// QuadrotorPlantT::hold) made a stage's eight divisions one (issue 15).
+template <typename P>
+struct BodyReciprocalsT {
+  P mass, Ix, Iy, Iz;
+};
+
+// State derivative of the rigid body plus rotors for rotor speeds `omega` [rad/s]; `inverse`
+// holds the reciprocals of the mass [kg] and inertias.
 // Rows 0–11; the rotor-speed rows 12–15 are the caller's to write (rotor model or ideal rotors).
 // P is the parameters' scalar: double (for a double or Jet state), or an ensemble's lanes.
 // `trig` is the attitude's trigonometry at s (QuadrotorPlantT::attitude_trig).
 template <typename T, typename P>
-QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const P& mass, const QuadState<T>& s,
-                                   const RotorVector<T>& omega, const EulerTrig<T>& trig) {
+QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const BodyReciprocalsT<P>& inverse,
+                                   const QuadState<T>& s, const RotorVector<T>& omega,
+                                   const EulerTrig<T>& trig) {
   // References and named scalars rather than Eigen vectors of T: a Jet copy or a Jet built as
   // zero and then assigned writes all its derivative parts (the gradient's RK4 spent a third of
   // its instructions on them, issue 15).
@@ -77,29 +88,29 @@ QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const P& mass, co
   ds[idx::y] = s[idx::vy];
   ds[idx::z] = s[idx::vz];
   const ThrustDirectionT<T> n = trig.thrust_direction();
-  ds[idx::vx] = (-v.Kfdx * s[idx::vx] + n.x * U1) / mass;             // (2.39a)
-  ds[idx::vy] = (-v.Kfdy * s[idx::vy] + n.y * U1) / mass;             // (2.39b)
-  ds[idx::vz] = (-v.Kfdz * s[idx::vz] + n.z * U1) / mass - kGravity;  // (2.39c)
-  const EulerRatesT<T> eta_dot = trig.euler_rates(p, q, r);           // (2.11)
+  ds[idx::vx] = (-v.Kfdx * s[idx::vx] + n.x * U1) * inverse.mass;             // (2.39a)
+  ds[idx::vy] = (-v.Kfdy * s[idx::vy] + n.y * U1) * inverse.mass;             // (2.39b)
+  ds[idx::vz] = (-v.Kfdz * s[idx::vz] + n.z * U1) * inverse.mass - kGravity;  // (2.39c)
+  const EulerRatesT<T> eta_dot = trig.euler_rates(p, q, r);                   // (2.11)
   ds[idx::phi] = eta_dot.phi;
   ds[idx::theta] = eta_dot.theta;
   ds[idx::psi] = eta_dot.psi;
   const P d = v.arm_length, jr = v.rotor_inertia;
   // (2.40) with the arm length d and sign-correct friction p|p| (SPEC §2).
-  ds[idx::p] =
-      ((v.Iy - v.Iz) * q * r - v.Kfax * signed_square(p) - jr * omega_bar * q + d * U2) / v.Ix;
-  ds[idx::q] =
-      ((v.Iz - v.Ix) * p * r - v.Kfay * signed_square(q) + jr * omega_bar * p + d * U3) / v.Iy;
-  ds[idx::r] = ((v.Ix - v.Iy) * p * q - v.Kfaz * signed_square(r) + U4) / v.Iz;
+  ds[idx::p] = ((v.Iy - v.Iz) * q * r - v.Kfax * signed_square(p) - jr * omega_bar * q + d * U2) *
+               inverse.Ix;
+  ds[idx::q] = ((v.Iz - v.Ix) * p * r - v.Kfay * signed_square(q) + jr * omega_bar * p + d * U3) *
+               inverse.Iy;
+  ds[idx::r] = ((v.Ix - v.Iy) * p * q - v.Kfaz * signed_square(r) + U4) * inverse.Iz;
   return ds;
 }
 
 // The same, taking the trigonometry first: few values are live across its calls (a vector call
 // of an ensemble, or sincos, clobbers every SIMD register).
 template <typename T, typename P>
-QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const P& mass, const QuadState<T>& s,
-                                   const RotorVector<T>& omega) {
-  return rigid_body_derivative(v, mass, s, omega,
+QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const BodyReciprocalsT<P>& inverse,
+                                   const QuadState<T>& s, const RotorVector<T>& omega) {
+  return rigid_body_derivative(v, inverse, s, omega,
                                EulerTrig<T>(s[idx::phi], s[idx::theta], s[idx::psi]));
 }
 
@@ -157,10 +168,13 @@ struct QuadrotorPlantT {
     QuadInput<T> u;  // as commanded (ideal rotors: the rotor speeds [rad/s])
     RotorVector<T> drive =
         RotorVector<T>::Zero();  // b η clamp(V, 0, Vmax) − β0 per rotor [rad/s^2]
+    // 1/Ix, 1/Iy, 1/Iz [1/(kg m^2)]: the plant's, taken once a step (BodyReciprocalsT).
+    std::array<P, 3> inverse_inertia{P(1.0), P(1.0), P(1.0)};
   };
   template <typename T>
   HeldInput<T> hold(const QuadInput<T>& u) const {
     HeldInput<T> h{u};
+    h.inverse_inertia = {P(1.0) / params.Ix, P(1.0) / params.Iy, P(1.0) / params.Iz};
     if (ideal_rotors) return h;
     // The motor driver cannot apply more than [0, Vmax] whatever it is asked (SPEC §2).
     for (int i = 0; i < 4; ++i)
@@ -200,7 +214,9 @@ struct QuadrotorPlantT {
         zero_where(omega[i], primal(omega[i]) < 0.0);
       }
     }
-    QuadState<T> ds = rigid_body_derivative<T>(params, P(mass.at(t)), s, omega, trig...);
+    const BodyReciprocalsT<P> inverse{P(1.0) / P(mass.at(t)), held.inverse_inertia[0],
+                                      held.inverse_inertia[1], held.inverse_inertia[2]};
+    QuadState<T> ds = rigid_body_derivative<T>(params, inverse, s, omega, trig...);
     if (ideal_rotors) {  // ideal rotors have no dynamics: their rows are 0
       for (int i = 0; i < 4; ++i) ds[idx::w1 + i] = T(0.0);
     } else {

@@ -40,9 +40,9 @@ struct SynthesisModel {
     s.b1 = v.arm_length / v.Ix;
     s.b2 = v.arm_length / v.Iy;
     s.b3 = 1.0 / v.Iz;
-    s.inverse_b1 = 1.0 / s.b1;
-    s.inverse_b2 = 1.0 / s.b2;
-    s.inverse_b3 = 1.0 / s.b3;
+    s.inverse_b1 = v.Ix / v.arm_length;  // from the parameters: one rounding, not two
+    s.inverse_b2 = v.Iy / v.arm_length;
+    s.inverse_b3 = v.Iz;
     s.mass = v.mass;
     return s;
   }

@@ -103,3 +103,46 @@ TEST_CASE("positive_part and sqrt_of_positive give what select gives with NaN an
     CHECK(same(r[i], sqrt_of_positive(a[i])));
   }
 }
+
+// The lanes' own forms (lanes.hpp: the SSE2 build's logical-instruction select, keep_where,
+// zero_where, positive_part, sqrt_of_positive and the joined masks), for every pair of the values
+// in lanes 0 and 1 and every mask a comparison and its joins give: lane by lane, what the
+// scalar forms give, bit for bit.
+TEST_CASE("The lanes' select forms and mask joins give the scalar results for every value pair") {
+  for (double x : kValues)
+    for (double y : kValues) {
+      EnsembleScalar a, b;
+      for (int i = 0; i < kLaneWidth; ++i) {
+        a.set(i, i % 2 == 0 ? x : y);
+        b.set(i, i % 2 == 0 ? y : x);
+      }
+      const auto negative = a<EnsembleScalar(0.0), above = a> b;
+      const auto joins = {negative,          above,     negative || above,
+                          negative && above, !negative, negative || !above};
+      int which = 0;
+      for (const auto& m : joins) {
+        const EnsembleScalar s = select(m, a, b), k = keep_where(m, a);
+        EnsembleScalar z = a;
+        zero_where(z, m);
+        bool any = false, all = true;
+        for (int i = 0; i < kLaneWidth; ++i) {
+          const bool neg = a[i]<0.0, abv = a[i]> b[i];
+          const bool want[] = {neg, abv, neg || abv, neg && abv, !neg, neg || !abv};
+          CHECK(m[i] == want[which]);
+          CHECK(same(s[i], want[which] ? a[i] : b[i]));
+          CHECK(same(k[i], want[which] ? a[i] : 0.0));
+          CHECK(same(z[i], want[which] ? 0.0 : a[i]));
+          any = any || want[which];
+          all = all && want[which];
+        }
+        CHECK(any_lane(m) == any);
+        CHECK(all_lanes(m) == all);
+        ++which;
+      }
+      const EnsembleScalar p = positive_part(a), r = sqrt_of_positive(a);
+      for (int i = 0; i < kLaneWidth; ++i) {
+        CHECK(same(p[i], positive_part(a[i])));
+        CHECK(same(r[i], sqrt_of_positive(a[i])));
+      }
+    }
+}

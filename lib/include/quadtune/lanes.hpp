@@ -3,7 +3,8 @@
 // or a Jet; arithmetic is lane by lane in SIMD registers, a comparison gives a LaneMask, and
 // branches become selects (select, cut_above, ...). Arithmetic, division and sqrt are the IEEE
 // operations of a scalar run; sin, cos, sincos and asin come from glibc's libmvec (within 4 ulp of
-// libm), so a lane equals the scalar run of its plant to about 1e-14, not bit for bit.
+// libm; two lanes take libm's asin), so a lane equals the scalar run of its plant to about 1e-14,
+// not bit for bit.
 //
 //   Lanes<4> x(1.0);             // broadcast
 //   Lanes<4> y = x * 2.0 + 1.0;  // lane by lane
@@ -55,6 +56,16 @@ struct Vectors<8> {
 };
 }  // namespace lanes_detail
 
+// With SSE2 alone (the portable build), masks are joined and selected by the SSE2 logical
+// instructions' intrinsics. Written as generic vector operations, GCC turns a | b of masks into
+// `b ? -1 : a` and (a & m) | (b & ~m) into `m ? a : b`, and SSE2 has no 64-bit compare for the
+// m != 0 these take: it lowered each lane by lane (a move to a general register, a test and a
+// cmov), and the portable build's law ran 1.1x faster in two lanes than the scalar law, not 1.5x
+// (issue 15). The builtins behind the intrinsics are not rewritten so.
+#if defined(__SSE2__) && !defined(__SSE4_1__)
+#define QUADTUNE_SSE2_MASK_OPS 1
+#endif
+
 // Per-lane truth values: all bits set (true) or clear (false) in each 64-bit lane.
 template <int K>
 struct LaneMask {
@@ -66,10 +77,24 @@ struct LaneMask {
   explicit LaneMask(bool b) : m(V{} - static_cast<std::int64_t>(b)) {}
   bool operator[](int i) const { return m[i] != 0; }
 
-  friend LaneMask operator&&(const LaneMask& a, const LaneMask& b) { return LaneMask(a.m & b.m); }
-  friend LaneMask operator||(const LaneMask& a, const LaneMask& b) { return LaneMask(a.m | b.m); }
-  friend LaneMask operator!(const LaneMask& a) { return LaneMask(~a.m); }
-  friend LaneMask either(const LaneMask& a, const LaneMask& b) { return a || b; }
+  friend LaneMask operator&&(const LaneMask& a, const LaneMask& b) {
+#if defined(QUADTUNE_SSE2_MASK_OPS)
+    if constexpr (K == 2) return LaneMask((V)_mm_and_pd((__m128d)a.m, (__m128d)b.m));
+#endif
+    return LaneMask(a.m & b.m);
+  }
+  friend LaneMask operator||(const LaneMask& a, const LaneMask& b) {
+#if defined(QUADTUNE_SSE2_MASK_OPS)
+    if constexpr (K == 2) return LaneMask((V)_mm_or_pd((__m128d)a.m, (__m128d)b.m));
+#endif
+    return LaneMask(a.m | b.m);
+  }
+  friend LaneMask operator!(const LaneMask& a) {
+    return LaneMask(~a.m);
+  }
+  friend LaneMask either(const LaneMask& a, const LaneMask& b) {
+    return a || b;
+  }
 };
 
 template <int K>
@@ -111,18 +136,32 @@ template <int K>
 double lane_value(const Lanes<K>& x, int lane) {
   return x[lane];
 }
+// Each lane of a where `when` holds, else of b (a mask lane is all ones or all zeros: with SSE2
+// alone, (a & m) | (b & ~m)).
 template <int K>
 Lanes<K> select(const LaneMask<K>& when, const Lanes<K>& a, const Lanes<K>& b) {
+#if defined(QUADTUNE_SSE2_MASK_OPS)
+  if constexpr (K == 2) {
+    const __m128d m = (__m128d)when.m;
+    return Lanes<K>(_mm_or_pd(_mm_and_pd(m, a.v), _mm_andnot_pd(m, b.v)));
+  }
+#endif
   return Lanes<K>(when.m ? a.v : b.v);
 }
 template <int K>
 bool any_lane(const LaneMask<K>& m) {
+#if defined(QUADTUNE_SSE2_MASK_OPS)
+  if constexpr (K == 2) return _mm_movemask_pd((__m128d)m.m) != 0;  // the two sign bits
+#endif
   for (int i = 0; i < K; ++i)
     if (m.m[i]) return true;
   return false;
 }
 template <int K>
 bool all_lanes(const LaneMask<K>& m) {
+#if defined(QUADTUNE_SSE2_MASK_OPS)
+  if constexpr (K == 2) return _mm_movemask_pd((__m128d)m.m) == 3;
+#endif
   for (int i = 0; i < K; ++i)
     if (!m.m[i]) return false;
   return true;
@@ -201,6 +240,36 @@ Lanes<K> sqrt(const Lanes<K>& x) {
   return r;
 }
 
+// x where `when` holds, else +0: select(when, x, 0) as one AND of the mask (+0 is all bits
+// clear), where the SSE2 select's form takes three instructions.
+template <int K>
+Lanes<K> keep_where(const LaneMask<K>& when, const Lanes<K>& x) {
+#if defined(QUADTUNE_SSE2_MASK_OPS)
+  if constexpr (K == 2) return Lanes<K>(_mm_and_pd((__m128d)when.m, x.v));
+#endif
+  return select(when, x, Lanes<K>(0.0));
+}
+// scalar.hpp's zero_where, positive_part and sqrt_of_positive for lanes, one logical instruction
+// each on top of the comparison (the same bits as their select forms: a NaN or −0 gives +0).
+template <int K>
+void zero_where(Lanes<K>& x, const LaneMask<K>& when) {
+#if defined(QUADTUNE_SSE2_MASK_OPS)
+  if constexpr (K == 2) {
+    x = Lanes<K>(_mm_andnot_pd((__m128d)when.m, x.v));
+    return;
+  }
+#endif
+  x = select(when, Lanes<K>(0.0), x);
+}
+template <int K>
+Lanes<K> positive_part(const Lanes<K>& x) {
+  return keep_where(x > Lanes<K>(0.0), x);
+}
+template <int K>
+Lanes<K> sqrt_of_positive(const Lanes<K>& x) {
+  return keep_where(x > Lanes<K>(0.0), sqrt(x));
+}
+
 // Transcendentals. With glibc's libmvec (QUADTUNE_LIBMVEC, set by CMake when it is found) sin,
 // cos and asin take one vector call of the x86-64 vector function ABI; its results are within
 // 4 ulp of libm's (glibc manual), so a lane may differ from the scalar run in the last bits.
@@ -241,8 +310,15 @@ inline EnsembleScalar sin(const EnsembleScalar& x) {
 inline EnsembleScalar cos(const EnsembleScalar& x) {
   return EnsembleScalar(QUADTUNE_MVEC(cos)(x.v));
 }
+// libmvec's SSE4 asin took 14.6 ns a call of two lanes on an AMD Zen 5, two calls of libm's
+// 9.6 ns (perf, the portable ensemble flight; issue 15): two lanes take libm's, lane by lane.
+// Its AVX2 and AVX-512 forms beat four and eight calls of libm's.
 inline EnsembleScalar asin(const EnsembleScalar& x) {
+#if defined(__AVX__)
   return EnsembleScalar(QUADTUNE_MVEC(asin)(x.v));
+#else
+  return asin_lanewise(x);
+#endif
 }
 #undef QUADTUNE_MVEC
 // libmvec's sincos, whose vector-ABI form takes, for each result, a vector of addresses (one

@@ -38,21 +38,28 @@ class RotorDriveT {
     limited_ = a.limited;
     voltage_saturated_ = MaskOf<T>{};
     QuadInput<T> out;
-    const MotorParams& m = v_.motor;
+    // The loop's constants as locals, in the primal scalar (an ensemble's broadcast once): read
+    // through v_, they were read again after each store to commanded_ (which the compiler must
+    // assume may alias them), and an ensemble broadcast each again, five loads and broadcasts a
+    // rotor (issue 15).
+    using P = PrimalOf<T>;
+    const P beta0(v_.motor.beta0), beta1(v_.motor.beta1), beta2(v_.motor.beta2);
+    const P max_voltage(v_.motor.max_voltage), speed_gain(opt_.speed_gain_per_s);
+    const P inverse_b(inverse_b_);
+    const bool ideal_rotors = opt_.ideal_rotors;
     for (int i = 0; i < 4; ++i) {
       // sqrt has an infinite slope at 0: a rotor commanded to rest gets exactly 0.
       const T wd = sqrt_of_positive(a.omega_squared[i]);
       commanded_[i] = wd;
-      if (opt_.ideal_rotors) {
+      if (ideal_rotors) {
         out[i] = wd;
         continue;
       }
       const T w = positive_part(x[idx::w1 + i]);
-      const T v =
-          (opt_.speed_gain_per_s * (wd - w) + m.beta0 + m.beta1 * w + m.beta2 * w * w) * inverse_b_;
-      out[i] = clamp_value(v, 0.0, m.max_voltage);
+      const T v = (speed_gain * (wd - w) + beta0 + beta1 * w + beta2 * w * w) * inverse_b;
+      out[i] = clamp_value(v, 0.0, max_voltage);
       const MaskOf<T> below = primal(v) < 0.0;
-      const MaskOf<T> above = primal(v) > m.max_voltage;
+      const MaskOf<T> above = primal(v) > max_voltage;
       voltage_saturated_ = either(voltage_saturated_, either(below, above));
     }
     return out;

@@ -242,14 +242,14 @@ class MissionAccumulatorT {
     if constexpr (std::is_same_v<M, bool>)
       sum += inc;
     else
-      sum += select(active_, inc, S(0.0));
+      sum += keep_where(active_, inc);
   }
   // sum += dt where `when` holds (and the lane is active).
   void add_time_when(R& sum, const M& when, double dt) const {
     if constexpr (std::is_same_v<M, bool>) {
       if (when) sum += dt;
     } else {
-      sum += select(when && active_, R(dt), R(0.0));
+      sum += keep_where(when && active_, R(dt));
     }
   }
   // v = latest (an ensemble: in its active lanes only).

@@ -2,7 +2,7 @@
 // instruction stream. The plant, the controllers and the accumulator take it as they take double
 // or a Jet; arithmetic is lane by lane in SIMD registers, a comparison gives a LaneMask, and
 // branches become selects (select, cut_above, ...). Arithmetic, division and sqrt are the IEEE
-// operations of a scalar run; sin, cos, sincos and asin come from glibc's libmvec (within 4 ulp of
+// operations of a scalar run; sin, cos and asin come from glibc's libmvec (within 4 ulp of
 // libm; two lanes take libm's asin), so a lane equals the scalar run of its plant to about 1e-14,
 // not bit for bit.
 //
@@ -321,16 +321,6 @@ inline EnsembleScalar asin(const EnsembleScalar& x) {
 #endif
 }
 #undef QUADTUNE_MVEC
-// libmvec's sincos, whose vector-ABI form takes, for each result, a vector of addresses (one
-// per lane): in the SSE2 (portable) build only. On an AMD Zen 1 it made the portable ensemble
-// flights 1.3-4.1 % faster than a sin and a cos call, and the AVX2 ones 2-4 % slower (issue 15).
-#if !defined(__AVX__)
-#define QUADTUNE_MVEC_SINCOS _ZGVbN2vvv_sincos
-#endif
-#if defined(QUADTUNE_MVEC_SINCOS)
-extern "C" void QUADTUNE_MVEC_SINCOS(EnsembleScalar::V, lanes_detail::Vectors<kLaneWidth>::M,
-                                     lanes_detail::Vectors<kLaneWidth>::M);
-#endif
 #else
 inline EnsembleScalar sin(const EnsembleScalar& x) {
   return sin_lanewise(x);
@@ -346,31 +336,13 @@ inline EnsembleScalar acos(const EnsembleScalar& x) {
   return acos_lanewise(x);
 }
 
-// sin and cos of each lane: one call of libmvec's sincos where it is faster (above), which shares
-// the argument reduction, else two calls.
+// sin and cos of each lane: two vector calls. libmvec's sincos (whose vector-ABI form takes a
+// vector of addresses per result) was 1.3-4.1 % faster for the two-lane ensemble flights on an
+// AMD Zen 1, but 0.8-3.5 % slower on a Zen 5 (the PID flight 12.15 against 12.54 ms), and
+// slower in AVX2 on both (issue 15).
 inline void sin_cos(const EnsembleScalar& x, EnsembleScalar& s, EnsembleScalar& c) {
-#if defined(QUADTUNE_MVEC_SINCOS)
-  alignas(64) double sin_out[kLaneWidth], cos_out[kLaneWidth];
-  lanes_detail::Vectors<kLaneWidth>::M to_sin, to_cos;
-  for (int i = 0; i < kLaneWidth; ++i) {
-    to_sin[i] = reinterpret_cast<std::intptr_t>(&sin_out[i]);
-    to_cos[i] = reinterpret_cast<std::intptr_t>(&cos_out[i]);
-  }
-  QUADTUNE_MVEC_SINCOS(x.v, to_sin, to_cos);
-  // Read back lane by lane (volatile: one load each, as libmvec stored them): one vector load of
-  // values just stored one by one cannot be forwarded from the store buffer and stalls.
-  const auto gather = [](const volatile double* lane) {
-    return [&]<int... I>(std::integer_sequence<int, I...>) {
-      return EnsembleScalar(EnsembleScalar::V{lane[I]...});
-    }
-    (std::make_integer_sequence<int, kLaneWidth>{});
-  };
-  s = gather(sin_out);
-  c = gather(cos_out);
-#else
   s = sin(x);
   c = cos(x);
-#endif
 }
 
 // An angle wrapped to (−π, π], each lane as wrap_angle(double) does it.

@@ -116,7 +116,8 @@ TEST_CASE("The lanes' select forms and mask joins give the scalar results for ev
         a.set(i, i % 2 == 0 ? x : y);
         b.set(i, i % 2 == 0 ? y : x);
       }
-      const auto negative = a<EnsembleScalar(0.0), above = a> b;
+      const auto negative = a < EnsembleScalar(0.0);
+      const auto above = a > b;
       const auto joins = {negative,          above,     negative || above,
                           negative && above, !negative, negative || !above};
       int which = 0;
@@ -126,7 +127,8 @@ TEST_CASE("The lanes' select forms and mask joins give the scalar results for ev
         zero_where(z, m);
         bool any = false, all = true;
         for (int i = 0; i < kLaneWidth; ++i) {
-          const bool neg = a[i]<0.0, abv = a[i]> b[i];
+          const bool neg = a[i] < 0.0;
+          const bool abv = a[i] > b[i];
           const bool want[] = {neg, abv, neg || abv, neg && abv, !neg, neg || !abv};
           CHECK(m[i] == want[which]);
           CHECK(same(s[i], want[which] ? a[i] : b[i]));

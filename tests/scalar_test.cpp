@@ -12,6 +12,7 @@
 
 #include "quadtune/autodiff.hpp"
 #include "quadtune/lanes.hpp"
+#include "quadtune/model/kinematics.hpp"
 #include "quadtune/scalar.hpp"
 
 using namespace quadtune;
@@ -147,4 +148,47 @@ TEST_CASE("The lanes' select forms and mask joins give the scalar results for ev
         CHECK(same(r[i], sqrt_of_positive(a[i])));
       }
     }
+}
+
+// cut_above and cut_below of the lanes (a MINPD or MAXPD and a comparison) against the scalar
+// forms' branches (scalar.hpp), bit for bit, for every pair of values and both lane orders.
+TEST_CASE("The lanes' cuts give the scalar cut value and flag for every value pair") {
+  for (double x : kValues)
+    for (double y : kValues) {
+      EnsembleScalar a, limit;
+      for (int i = 0; i < kLaneWidth; ++i) {
+        a.set(i, i % 2 == 0 ? x : y);
+        limit.set(i, i % 2 == 0 ? y : x);
+      }
+      EnsembleScalar above = a, below = a;
+      auto cut_high = EnsembleScalar(1.0) < EnsembleScalar(0.0);  // all false
+      auto cut_low = cut_high;
+      cut_above(above, limit, cut_high);
+      cut_below(below, limit, cut_low);
+      for (int i = 0; i < kLaneWidth; ++i) {
+        double want_above = a[i], want_below = a[i];
+        bool want_high = false, want_low = false;
+        cut_above(want_above, limit[i], want_high);
+        cut_below(want_below, limit[i], want_low);
+        CHECK(same(above[i], want_above));
+        CHECK(same(below[i], want_below));
+        CHECK(cut_high[i] == want_high);
+        CHECK(cut_low[i] == want_low);
+      }
+    }
+}
+
+// The lanes' wrap_angle (inline when every lane is inside (−π, π], else the out-of-line fmod
+// path) against wrap_angle(double) (kinematics.hpp), bit for bit, with one lane outside.
+TEST_CASE("The lanes' wrap_angle gives the scalar wrapped angle in every lane") {
+  constexpr double kPi = 3.14159265358979323846;
+  const double angles[] = {0.0, -0.0, kPi, -kPi, 3.5, -3.5, 7.0, -20.0, 1e6, kInf, kNaN};
+  for (double inside : {0.25, -3.0})
+    for (double angle : angles)
+      for (int lane = 0; lane < kLaneWidth; ++lane) {
+        EnsembleScalar a(inside);
+        a.set(lane, angle);
+        const EnsembleScalar w = wrap_angle(a);
+        for (int i = 0; i < kLaneWidth; ++i) CHECK(same(w[i], wrap_angle(a[i])));
+      }
 }

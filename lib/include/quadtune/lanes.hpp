@@ -166,19 +166,6 @@ bool all_lanes(const LaneMask<K>& m) {
     if (!m.m[i]) return false;
   return true;
 }
-template <int K, typename L>
-void cut_above(Lanes<K>& a, const L& hi, LaneMask<K>& cut) {
-  const LaneMask<K> over = a > Lanes<K>(hi);
-  a = select(over, Lanes<K>(hi), a);
-  cut = cut || over;
-}
-template <int K, typename L>
-void cut_below(Lanes<K>& a, const L& lo, LaneMask<K>& cut) {
-  const LaneMask<K> under = a < Lanes<K>(lo);
-  a = select(under, Lanes<K>(lo), a);
-  cut = cut || under;
-}
-
 // The scalar helpers of scalar.hpp, lane by lane (same results as std::min/max for each lane,
 // NaN and signed zeros included): one MAXPD/MINPD where the build has it. MAXPD(b, a) is
 // (b > a ? b : a), which is std::max(a, b) = (a < b ? b : a); MINPD(b, a) is std::min(a, b).
@@ -207,6 +194,21 @@ Lanes<K> min(const Lanes<K>& a, const Lanes<K>& b) {
   if constexpr (K == 8) return Lanes<K>(_mm512_min_pd(b.v, a.v));
 #endif
   return select(b < a, b, a);
+}
+// The cut value as one MINPD (MAXPD), whose operand order gives select(a > hi, hi, a) for every
+// a, NaN and signed zeros included; the comparison only marks `cut`, off the value's dependency
+// chain (a select there put four dependent instructions on the allocation's path; issue 15).
+template <int K, typename L>
+void cut_above(Lanes<K>& a, const L& hi, LaneMask<K>& cut) {
+  const Lanes<K> h(hi);
+  cut = cut || a > h;
+  a = min(a, h);  // h < a ? h : a
+}
+template <int K, typename L>
+void cut_below(Lanes<K>& a, const L& lo, LaneMask<K>& cut) {
+  const Lanes<K> l(lo);
+  cut = cut || a < l;
+  a = max(a, l);  // l > a ? l : a
 }
 // |x| lane by lane: the sign bit cleared (as std::abs: −0 gives +0).
 template <int K>
@@ -345,20 +347,31 @@ inline void sin_cos(const EnsembleScalar& x, EnsembleScalar& s, EnsembleScalar& 
   c = cos(x);
 }
 
-// An angle wrapped to (−π, π], each lane as wrap_angle(double) does it.
+namespace lanes_detail {
+// The lanes of `a` outside (−π, π] wrapped as wrap_angle(double) does it (fmod): out of line
+// and cold, so that the common case inlines without a call (a call made the law save every
+// live vector register around it; issue 15).
 template <int K>
-Lanes<K> wrap_angle(const Lanes<K>& a) {
+[[gnu::noinline, gnu::cold]] Lanes<K> wrap_lanes_outside(Lanes<K> a, LaneMask<K> inside) {
   constexpr double kPi = 3.14159265358979323846;
-  const LaneMask<K> inside = a > Lanes<K>(-kPi) && a <= Lanes<K>(kPi);
-  if (all_lanes(inside)) return a;  // the common case
-  Lanes<K> r = a;
   for (int i = 0; i < K; ++i) {
     if (inside[i]) continue;
     double w = std::fmod(a.v[i] + kPi, 2.0 * kPi);
     if (w <= 0.0) w += 2.0 * kPi;
-    r.v[i] = w - kPi;
+    a.v[i] = w - kPi;
   }
-  return r;
+  return a;
+}
+}  // namespace lanes_detail
+
+// An angle wrapped to (−π, π], each lane as wrap_angle(double) does it.
+template <int K>
+[[gnu::always_inline]] inline Lanes<K> wrap_angle(const Lanes<K>& a) {
+  constexpr double kPi = 3.14159265358979323846;
+  const LaneMask<K> inside = a > Lanes<K>(-kPi) && a <= Lanes<K>(kPi);
+  if (all_lanes(inside)) [[likely]]
+    return a;
+  return lanes_detail::wrap_lanes_outside(a, inside);
 }
 
 }  // namespace quadtune

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #include "quadtune/scalar.hpp"
 
@@ -44,8 +45,18 @@ class PidAxisT {
     const auto out = primal(unsat) + primal(g_.ki) * primal(trial);
     const auto push = primal(e) * primal(g_.ki);
     const auto pushes_out = (out > upper_ && push > 0.0) || (out < lower_ && push < 0.0);
-    assign_where(integral_, isfinite(e) && !pushes_out, trial);
-    return clamp_value(T(unsat + g_.ki * integral_), lower_, upper_);
+    const auto integrate = isfinite(e) && !pushes_out;
+    if constexpr (std::is_same_v<T, PrimalOf<T>> && !std::is_same_v<MaskOf<T>, bool>) {
+      // An ensemble selects the output, not the integral it is computed from: both candidates
+      // are ready when the mask is, so the select is the only step the mask adds to the
+      // output's dependency chain (a double branches, and a predicted branch adds none).
+      const T held = unsat + g_.ki * integral_;
+      integral_ = select(integrate, trial, integral_);
+      return clamp_value(select(integrate, out, held), lower_, upper_);
+    } else {
+      assign_where(integral_, integrate, trial);
+      return clamp_value(T(unsat + g_.ki * integral_), lower_, upper_);
+    }
   }
 
   const T& integral() const { return integral_; }
@@ -55,7 +66,8 @@ class PidAxisT {
 
  private:
   PidGainsT<T> g_;
-  double lower_ = -1e300, upper_ = 1e300;
+  // The output limits, as the primal type: an ensemble's broadcast once, not on every tick.
+  PrimalOf<T> lower_ = -1e300, upper_ = 1e300;
   T integral_{0.0};
   T last_error_{0.0};
 };

@@ -26,6 +26,8 @@
 #include <type_traits>
 #include <utility>
 
+#include <Eigen/Core>
+
 #include "quadtune/scalar.hpp"
 
 #include "quadtune/sim/dormand_prince.hpp"
@@ -70,14 +72,22 @@ FailureKind observe_sample(Observer& observe, double t, const State& x, const In
       shared);
 }
 
-// x.allFinite(), and for a double state the same answer from one vectorised sum: x_i * 0 is ±0
-// for a finite x_i and NaN for ±inf or NaN, and a sum of ±0 with a NaN among them is NaN.
+// x.allFinite(), and for a double state the same answer without a branch per row: x_i * 0 is
+// ±0 for a finite x_i and NaN for ±inf or NaN, and a sum of ±0 with a NaN among them is NaN.
 template <typename State>
 bool all_finite(const State& x) {
-  if constexpr (std::is_same_v<typename State::Scalar, double>)
+  if constexpr (std::is_same_v<typename State::Scalar, double> && State::RowsAtCompileTime == 16) {
+    // The quadrotor's 16 rows folded to 8 sums, each compared with itself (a NaN is unordered):
+    // no horizontal sum at the end of every step (native PID mission 9.23 -> 9.14 ms, portable
+    // 9.76 -> 9.71; issue 15).
+    const Eigen::Array<double, 8, 1> folded =
+        x.template head<8>().array() * 0.0 + x.template tail<8>().array() * 0.0;
+    return (folded == folded).all();
+  } else if constexpr (std::is_same_v<typename State::Scalar, double>) {
     return !std::isnan((x * 0.0).sum());
-  else
+  } else {
     return x.allFinite();
+  }
 }
 
 // The default `references` of run_closed_loop: nothing to share.

@@ -54,17 +54,64 @@ struct Vectors<8> {
   typedef double D __attribute__((vector_size(64)));
   typedef std::int64_t M __attribute__((vector_size(64)));
 };
-}  // namespace lanes_detail
 
-// With SSE2 alone (the portable build), masks are joined and selected by the SSE2 logical
-// instructions' intrinsics. Written as generic vector operations, GCC turns a | b of masks into
-// `b ? -1 : a` and (a & m) | (b & ~m) into `m ? a : b`, and SSE2 has no 64-bit compare for the
-// m != 0 these take: it lowered each lane by lane (a move to a general register, a test and a
-// cmov), and the portable build's law ran 1.1x faster in two lanes than the scalar law, not 1.5x
-// (issue 15). The builtins behind the intrinsics are not rewritten so.
+// The bits of a vector (of doubles or of masks): a & b, a | b, ~a & b, and the lanes' sign bits.
+// With SSE2 alone (the portable build) a 16-byte vector takes the SSE2 logical instructions'
+// intrinsics. Written as generic vector operations, GCC turns a | b of masks into `b ? -1 : a`
+// and (a & m) | (b & ~m) into `m ? a : b`, and SSE2 has no 64-bit compare for the m != 0 these
+// take: it lowered each lane by lane (a move to a general register, a test and a cmov), and the
+// portable build's law ran 1.1x faster in two lanes than the scalar law, not 1.5x (issue 15).
+// The builtins behind the intrinsics are not rewritten so. kBitwise<K>: K lanes select, keep and
+// zero by these (other widths by vector conditionals, which AVX and AVX-512 blend in one).
 #if defined(__SSE2__) && !defined(__SSE4_1__)
-#define QUADTUNE_SSE2_MASK_OPS 1
+#define QUADTUNE_SSE2_BITS 1
+template <int K>
+inline constexpr bool kBitwise = K == 2;
+#else
+template <int K>
+inline constexpr bool kBitwise = false;
 #endif
+template <typename V>
+struct BitsFor {  // V's bits as 64-bit integers
+  typedef std::int64_t type __attribute__((vector_size(sizeof(V))));
+};
+template <typename V>
+using BitsOf = typename BitsFor<V>::type;
+
+template <typename V>
+V and_bits(V a, V b) {
+#if defined(QUADTUNE_SSE2_BITS)
+  if constexpr (sizeof(V) == 16) return (V)_mm_and_pd((__m128d)a, (__m128d)b);
+#endif
+  return (V)((BitsOf<V>)a & (BitsOf<V>)b);
+}
+template <typename V>
+V or_bits(V a, V b) {
+#if defined(QUADTUNE_SSE2_BITS)
+  if constexpr (sizeof(V) == 16) return (V)_mm_or_pd((__m128d)a, (__m128d)b);
+#endif
+  return (V)((BitsOf<V>)a | (BitsOf<V>)b);
+}
+template <typename V>
+V and_not_bits(V a, V b) {  // ~a & b
+#if defined(QUADTUNE_SSE2_BITS)
+  if constexpr (sizeof(V) == 16) return (V)_mm_andnot_pd((__m128d)a, (__m128d)b);
+#endif
+  return (V)(~(BitsOf<V>)a & (BitsOf<V>)b);
+}
+// Bit i set when lane i's sign bit is (a mask lane true).
+template <typename V>
+unsigned sign_bits(V a) {
+#if defined(QUADTUNE_SSE2_BITS)
+  if constexpr (sizeof(V) == 16) return static_cast<unsigned>(_mm_movemask_pd((__m128d)a));
+#endif
+  unsigned bits = 0;
+  for (int i = 0; i < static_cast<int>(sizeof(V) / 8); ++i)
+    bits |= static_cast<unsigned>(((BitsOf<V>)a)[i] < 0) << i;
+  return bits;
+}
+#undef QUADTUNE_SSE2_BITS
+}  // namespace lanes_detail
 
 // Per-lane truth values: all bits set (true) or clear (false) in each 64-bit lane.
 template <int K>
@@ -78,23 +125,13 @@ struct LaneMask {
   bool operator[](int i) const { return m[i] != 0; }
 
   friend LaneMask operator&&(const LaneMask& a, const LaneMask& b) {
-#if defined(QUADTUNE_SSE2_MASK_OPS)
-    if constexpr (K == 2) return LaneMask((V)_mm_and_pd((__m128d)a.m, (__m128d)b.m));
-#endif
-    return LaneMask(a.m & b.m);
+    return LaneMask(lanes_detail::and_bits(a.m, b.m));
   }
   friend LaneMask operator||(const LaneMask& a, const LaneMask& b) {
-#if defined(QUADTUNE_SSE2_MASK_OPS)
-    if constexpr (K == 2) return LaneMask((V)_mm_or_pd((__m128d)a.m, (__m128d)b.m));
-#endif
-    return LaneMask(a.m | b.m);
+    return LaneMask(lanes_detail::or_bits(a.m, b.m));
   }
-  friend LaneMask operator!(const LaneMask& a) {
-    return LaneMask(~a.m);
-  }
-  friend LaneMask either(const LaneMask& a, const LaneMask& b) {
-    return a || b;
-  }
+  friend LaneMask operator!(const LaneMask& a) { return LaneMask(~a.m); }
+  friend LaneMask either(const LaneMask& a, const LaneMask& b) { return a || b; }
 };
 
 template <int K>
@@ -140,28 +177,23 @@ double lane_value(const Lanes<K>& x, int lane) {
 // alone, (a & m) | (b & ~m)).
 template <int K>
 Lanes<K> select(const LaneMask<K>& when, const Lanes<K>& a, const Lanes<K>& b) {
-#if defined(QUADTUNE_SSE2_MASK_OPS)
-  if constexpr (K == 2) {
-    const __m128d m = (__m128d)when.m;
-    return Lanes<K>(_mm_or_pd(_mm_and_pd(m, a.v), _mm_andnot_pd(m, b.v)));
+  using namespace lanes_detail;
+  if constexpr (kBitwise<K>) {
+    const auto m = (typename Lanes<K>::V)when.m;
+    return Lanes<K>(or_bits(and_bits(m, a.v), and_not_bits(m, b.v)));
   }
-#endif
   return Lanes<K>(when.m ? a.v : b.v);
 }
 template <int K>
 bool any_lane(const LaneMask<K>& m) {
-#if defined(QUADTUNE_SSE2_MASK_OPS)
-  if constexpr (K == 2) return _mm_movemask_pd((__m128d)m.m) != 0;  // the two sign bits
-#endif
+  if constexpr (lanes_detail::kBitwise<K>) return lanes_detail::sign_bits(m.m) != 0;
   for (int i = 0; i < K; ++i)
     if (m.m[i]) return true;
   return false;
 }
 template <int K>
 bool all_lanes(const LaneMask<K>& m) {
-#if defined(QUADTUNE_SSE2_MASK_OPS)
-  if constexpr (K == 2) return _mm_movemask_pd((__m128d)m.m) == 3;
-#endif
+  if constexpr (lanes_detail::kBitwise<K>) return lanes_detail::sign_bits(m.m) == (1u << K) - 1;
   for (int i = 0; i < K; ++i)
     if (!m.m[i]) return false;
   return true;
@@ -246,22 +278,18 @@ Lanes<K> sqrt(const Lanes<K>& x) {
 // clear), where the SSE2 select's form takes three instructions.
 template <int K>
 Lanes<K> keep_where(const LaneMask<K>& when, const Lanes<K>& x) {
-#if defined(QUADTUNE_SSE2_MASK_OPS)
-  if constexpr (K == 2) return Lanes<K>(_mm_and_pd((__m128d)when.m, x.v));
-#endif
+  if constexpr (lanes_detail::kBitwise<K>)
+    return Lanes<K>(lanes_detail::and_bits((typename Lanes<K>::V)when.m, x.v));
   return select(when, x, Lanes<K>(0.0));
 }
 // scalar.hpp's zero_where, positive_part and sqrt_of_positive for lanes, one logical instruction
 // each on top of the comparison (the same bits as their select forms: a NaN or −0 gives +0).
 template <int K>
 void zero_where(Lanes<K>& x, const LaneMask<K>& when) {
-#if defined(QUADTUNE_SSE2_MASK_OPS)
-  if constexpr (K == 2) {
-    x = Lanes<K>(_mm_andnot_pd((__m128d)when.m, x.v));
-    return;
-  }
-#endif
-  x = select(when, Lanes<K>(0.0), x);
+  if constexpr (lanes_detail::kBitwise<K>)
+    x = Lanes<K>(lanes_detail::and_not_bits((typename Lanes<K>::V)when.m, x.v));
+  else
+    x = select(when, Lanes<K>(0.0), x);
 }
 template <int K>
 Lanes<K> positive_part(const Lanes<K>& x) {

@@ -35,6 +35,13 @@ bool same(const Jet& a, const Jet& b) {
   return same(a.a, b.a);
 }
 
+// Lanes x, y, x, y, ... (an ensemble of any width holds every pair in lanes 0 and 1).
+EnsembleScalar alternating(double x, double y) {
+  EnsembleScalar v;
+  for (int i = 0; i < kLaneWidth; ++i) v.set(i, i % 2 == 0 ? x : y);
+  return v;
+}
+
 // A Jet of value x with derivative parts that differ from one another (one of them −0).
 Jet jet(double x) {
   Jet j(x);
@@ -112,11 +119,7 @@ TEST_CASE("positive_part and sqrt_of_positive give what select gives with NaN an
 TEST_CASE("The lanes' select forms and mask joins give the scalar results for every value pair") {
   for (double x : kValues)
     for (double y : kValues) {
-      EnsembleScalar a, b;
-      for (int i = 0; i < kLaneWidth; ++i) {
-        a.set(i, i % 2 == 0 ? x : y);
-        b.set(i, i % 2 == 0 ? y : x);
-      }
+      const EnsembleScalar a = alternating(x, y), b = alternating(y, x);
       const auto negative = a < EnsembleScalar(0.0);
       const auto above = a > b;
       const auto joins = {negative,          above,     negative || above,
@@ -155,14 +158,9 @@ TEST_CASE("The lanes' select forms and mask joins give the scalar results for ev
 TEST_CASE("The lanes' cuts give the scalar cut value and flag for every value pair") {
   for (double x : kValues)
     for (double y : kValues) {
-      EnsembleScalar a, limit;
-      for (int i = 0; i < kLaneWidth; ++i) {
-        a.set(i, i % 2 == 0 ? x : y);
-        limit.set(i, i % 2 == 0 ? y : x);
-      }
+      const EnsembleScalar a = alternating(x, y), limit = alternating(y, x);
       EnsembleScalar above = a, below = a;
-      auto cut_high = EnsembleScalar(1.0) < EnsembleScalar(0.0);  // all false
-      auto cut_low = cut_high;
+      LaneMask<kLaneWidth> cut_high(false), cut_low(false);
       cut_above(above, limit, cut_high);
       cut_below(below, limit, cut_low);
       for (int i = 0; i < kLaneWidth; ++i) {

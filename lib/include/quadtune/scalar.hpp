@@ -49,6 +49,10 @@ using MaskOf = decltype(primal(std::declval<T>()) < 0.0);
 // The primal type itself: double, or the ensemble's lanes.
 template <typename T>
 using PrimalOf = decltype(primal(std::declval<T>()));
+// An ensemble's lanes (lanes.hpp): a primal type whose comparisons give lane masks.
+template <typename T>
+inline constexpr bool kIsEnsemble =
+    std::is_same_v<T, PrimalOf<T>> && !std::is_same_v<MaskOf<T>, bool>;
 
 // `when ? a : b`, lane by lane for an ensemble (both sides are evaluated).
 template <typename T>

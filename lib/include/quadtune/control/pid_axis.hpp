@@ -9,7 +9,6 @@
 #pragma once
 
 #include <cmath>
-#include <type_traits>
 
 #include "quadtune/scalar.hpp"
 
@@ -46,7 +45,7 @@ class PidAxisT {
     const auto push = primal(e) * primal(g_.ki);
     const auto pushes_out = (out > upper_ && push > 0.0) || (out < lower_ && push < 0.0);
     const auto integrate = isfinite(e) && !pushes_out;
-    if constexpr (std::is_same_v<T, PrimalOf<T>> && !std::is_same_v<MaskOf<T>, bool>) {
+    if constexpr (kIsEnsemble<T>) {
       // An ensemble selects the output, not the integral it is computed from: both candidates
       // are ready when the mask is, so the select is the only step the mask adds to the
       // output's dependency chain (a double branches, and a predicted branch adds none).

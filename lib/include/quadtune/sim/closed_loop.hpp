@@ -76,12 +76,13 @@ FailureKind observe_sample(Observer& observe, double t, const State& x, const In
 // ±0 for a finite x_i and NaN for ±inf or NaN, and a sum of ±0 with a NaN among them is NaN.
 template <typename State>
 bool all_finite(const State& x) {
-  if constexpr (std::is_same_v<typename State::Scalar, double> && State::RowsAtCompileTime == 16) {
-    // The quadrotor's 16 rows folded to 8 sums, each compared with itself (a NaN is unordered):
-    // no horizontal sum at the end of every step (native PID mission 9.23 -> 9.14 ms, portable
-    // 9.76 -> 9.71; issue 15).
-    const Eigen::Array<double, 8, 1> folded =
-        x.template head<8>().array() * 0.0 + x.template tail<8>().array() * 0.0;
+  constexpr int kRows = State::RowsAtCompileTime;
+  if constexpr (std::is_same_v<typename State::Scalar, double> && kRows > 0 && kRows % 2 == 0) {
+    // A fixed, even number of rows folded to half as many sums, each compared with itself (a
+    // NaN is unordered): no horizontal sum at the end of every step (the quadrotor's 16 rows:
+    // native PID mission 9.23 -> 9.14 ms, portable 9.76 -> 9.71; issue 15).
+    const Eigen::Array<double, kRows / 2, 1> folded =
+        x.template head<kRows / 2>().array() * 0.0 + x.template tail<kRows / 2>().array() * 0.0;
     return (folded == folded).all();
   } else if constexpr (std::is_same_v<typename State::Scalar, double>) {
     return !std::isnan((x * 0.0).sum());

@@ -99,8 +99,8 @@ StepByDefinition step_by_definition(const StepMetrics& step,
 TEST_CASE("A mission's step metrics equal their definition on every sample of the flight",
           "[sim][metrics]") {
   // The accumulator hands a sample only to the steps whose segment holds it (the set chosen again
-  // at step times and segment ends only), and a step takes its quotient only at a new extreme of
-  // the output; the oracle evaluates the definition on every sample of every step's segment.
+  // at step times and segment ends only), one SIMD lane an axis (step_lanes.hpp), its branches
+  // as selects; the oracle evaluates the definition on every sample of every step's segment.
   // Bit for bit: the same operations on the same samples. aerodrome: steps up and down on x, y, z
   // and yaw pulse edges (8 steps), with overshoot; adaptive-yaw: 15-20 m steps that saturate.
   int compared = 0;

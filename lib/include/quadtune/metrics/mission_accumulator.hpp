@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 
 #include "quadtune/metrics/quadrotor_metrics.hpp"
+#include "quadtune/metrics/step_lanes.hpp"
 #include "quadtune/metrics/step_schedule.hpp"
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/reference/scenario.hpp"
@@ -189,6 +190,8 @@ class MissionAccumulatorT {
     m.saturated_time_s = lane_value(saturated_s_, lane);
     m.max_tilt_rad = std::acos(std::clamp(lane_value(min_cos_, lane), -1.0, 1.0));
     m.duration_s = duration;
+    if constexpr (std::is_same_v<T, double>)
+      if (spec_) step_lanes_.write(m.steps);  // the steps still measuring
     if (spec_)
       for (int a = 0; a < 3; ++a)
         if (m.axis_tracked[a])  // each axis took every sample, so its duration is the run's
@@ -227,8 +230,16 @@ class MissionAccumulatorT {
     axis_iae_ += abs_e * dt;
     axis_itae_ += t * abs_e * dt;
     axis_max_abs_ = axis_max_abs_.max(abs_e);  // std::max(max, |e|) in each lane
-    for (const StepSchedule::Measured& s : schedule_.at(t, m_.steps))
-      m_.steps[s.step].add_in_segment(t, x[s.row], dt);
+    // The steps measured (one an axis) in SIMD lanes (step_lanes.hpp): loaded and stored back
+    // only where the set changes. One scalar update a step and sample took 0.57 ms of the native
+    // PID mission's 9.2; the lanes took it to 8.8 (issue 15).
+    if (schedule_.changes_at(t)) {
+      step_lanes_.store(m_.steps);
+      schedule_.select(t, m_.steps);
+      for (const StepSchedule::Measured& s : schedule_.measured())
+        step_lanes_.load(s.axis, s.step, m_.steps[s.step]);
+    }
+    step_lanes_.add(t, {x[idx::x], x[idx::y], x[idx::z], x[idx::psi]}, dt);
     // The four squares at once, summed in rotor order (the same bits as one at a time).
     const Eigen::Array4d dw = x.template segment<4>(idx::w1).array() - hover_speed_,
                          inc = dw * dw * dt;
@@ -280,6 +291,8 @@ class MissionAccumulatorT {
   struct NoSchedule {};
   [[no_unique_address]] std::conditional_t<std::is_same_v<T, double>, StepSchedule, NoSchedule>
       schedule_;
+  [[no_unique_address]] std::conditional_t<std::is_same_v<T, double>, StepLanes, NoSchedule>
+      step_lanes_;
 };
 
 }  // namespace quadtune

@@ -18,23 +18,21 @@ namespace quadtune {
 
 class StepSchedule {
  public:
-  // A step taking samples: its index in the mission's steps and the state row it measures.
+  // A step taking samples: its index in the mission's steps, its axis (0–3: x, y, z, ψ) and the
+  // state row it measures.
   struct Measured {
     std::size_t step = 0;
+    int axis = 0;
     int row = 0;
   };
 
   // Axis a (0–3: x, y, z, ψ) has the step steps[index]; an axis's steps come in time order.
   void add(int axis, std::size_t index) { axis_steps_[axis].push_back(index); }
 
-  // The steps whose segment holds t.
-  std::span<const Measured> at(double t, const std::vector<StepMetrics>& steps) {
-    if (t >= next_change_s_) select(t, steps);
-    return {measured_.data(), count_};
-  }
-
- private:
-  static constexpr double kNever = std::numeric_limits<double>::infinity();
+  // Whether the set can differ at t from the last one chosen; then select(t, ...) chooses
+  // again, and measured() is the steps whose segment holds t.
+  bool changes_at(double t) const { return t >= next_change_s_; }
+  std::span<const Measured> measured() const { return {measured_.data(), count_}; }
 
   // For each axis, moves past the steps whose segment ended by t; the first left is measured
   // once t reached its time. The set changes next at a measured step's segment end or at the
@@ -49,13 +47,16 @@ class StepSchedule {
       if (k == list.size()) continue;
       const StepMetrics& s = steps[list[k]];
       if (t >= s.time_s) {
-        measured_[count_++] = {list[k], a == 3 ? idx::psi : idx::x + a};
+        measured_[count_++] = {list[k], a, a == 3 ? idx::psi : idx::x + a};
         next_change_s_ = std::min(next_change_s_, s.segment_end_s);
       } else {
         next_change_s_ = std::min(next_change_s_, s.time_s);
       }
     }
   }
+
+ private:
+  static constexpr double kNever = std::numeric_limits<double>::infinity();
 
   std::array<std::vector<std::size_t>, 4> axis_steps_;  // per axis: indices into the steps
   std::array<std::size_t, 4> cursor_{0, 0, 0, 0};       // per axis: its first step not ended

@@ -10,8 +10,8 @@
 #pragma once
 
 #include <array>
-#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -39,15 +39,8 @@ class StepLanes {
   // Lane `axis` measures steps[index] from its next sample on, continuing from the accumulators
   // the step holds.
   void load(int axis, std::size_t index, StepMetrics& s) {
-    // What add_in_segment's first sample sets (they depend on the step alone).
-    const double height = s.to - s.from;
-    constexpr double kInfinity = std::numeric_limits<double>::infinity();
-    if (!s.started_) {
-      s.started_ = true;
-      s.height_ = height;
-      s.band_ = 0.02 * std::abs(height);
-      s.extreme_ = height > 0.0 ? -kInfinity : kInfinity;
-    }
+    s.start();  // what add_in_segment's first sample sets
+    const double height = s.height_;
     if (height == 0.0) return;  // add_in_segment takes nothing else from it: no lane
     Group& g = groups_[axis / kWidth];
     const int i = axis % kWidth;

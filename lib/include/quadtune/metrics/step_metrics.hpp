@@ -32,6 +32,16 @@ struct StepMetrics {
   double height_ = 0.0, band_ = 0.0;  // to − from and the 2 % band, taken at the first sample
   double extreme_ = 0.0;              // the output furthest in the step's direction so far
 
+  // What the first sample sets, from the step alone (once; step_lanes.hpp calls it too).
+  void start() {
+    if (started_) return;
+    started_ = true;
+    height_ = to - from;
+    band_ = 0.02 * std::abs(height_);
+    constexpr double kInfinity = std::numeric_limits<double>::infinity();
+    extreme_ = height_ > 0.0 ? -kInfinity : kInfinity;
+  }
+
   // Feed the output y at time t (only t in [time_s, segment_end_s) counts).
   void add(double t, double y, double dt) {
     if (t < time_s || t >= segment_end_s) return;
@@ -40,13 +50,7 @@ struct StepMetrics {
 
   // The same for a t the caller knows is in [time_s, segment_end_s) (mission_accumulator.hpp).
   void add_in_segment(double t, double y, double dt) {
-    if (!started_) {
-      started_ = true;
-      height_ = to - from;
-      band_ = 0.02 * std::abs(height_);
-      constexpr double kInfinity = std::numeric_limits<double>::infinity();
-      extreme_ = height_ > 0.0 ? -kInfinity : kInfinity;
-    }
+    start();
     const double h = height_;
     if (h == 0.0) return;
     // frac = (y − from) / h is monotone in y (rounding keeps the order of y − from and of its

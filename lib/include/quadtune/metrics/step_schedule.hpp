@@ -12,18 +12,15 @@
 #include <vector>
 
 #include "quadtune/metrics/step_metrics.hpp"
-#include "quadtune/model/state.hpp"
 
 namespace quadtune {
 
 class StepSchedule {
  public:
-  // A step taking samples: its index in the mission's steps, its axis (0–3: x, y, z, ψ) and the
-  // state row it measures.
+  // A step taking samples: its index in the mission's steps and its axis (0–3: x, y, z, ψ).
   struct Measured {
     std::size_t step = 0;
     int axis = 0;
-    int row = 0;
   };
 
   // Axis a (0–3: x, y, z, ψ) has the step steps[index]; an axis's steps come in time order.
@@ -47,7 +44,7 @@ class StepSchedule {
       if (k == list.size()) continue;
       const StepMetrics& s = steps[list[k]];
       if (t >= s.time_s) {
-        measured_[count_++] = {list[k], a, a == 3 ? idx::psi : idx::x + a};
+        measured_[count_++] = {list[k], a};
         next_change_s_ = std::min(next_change_s_, s.segment_end_s);
       } else {
         next_change_s_ = std::min(next_change_s_, s.time_s);

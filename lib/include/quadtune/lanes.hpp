@@ -123,6 +123,7 @@ struct LaneMask {
   explicit LaneMask(V x) : m(x) {}
   explicit LaneMask(bool b) : m(V{} - static_cast<std::int64_t>(b)) {}
   bool operator[](int i) const { return m[i] != 0; }
+  void set(int i, bool b) { m[i] = -static_cast<std::int64_t>(b); }  // all bits or none
 
   friend LaneMask operator&&(const LaneMask& a, const LaneMask& b) {
     return LaneMask(lanes_detail::and_bits(a.m, b.m));

@@ -11,7 +11,6 @@
 
 #include <array>
 #include <cstddef>
-#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -58,7 +57,7 @@ class StepLanes {
     g.overshoot_pct.set(i, s.overshoot_pct);
     g.last_outside.set(i, s.last_outside_);
     g.steady_state_error.set(i, s.steady_state_error);
-    g.outside_at_end.m[i] = -static_cast<std::int64_t>(s.outside_at_end_);
+    g.outside_at_end.set(i, s.outside_at_end_);
   }
 
   // Writes each loaded lane's accumulators into steps[its index], and frees the lanes.

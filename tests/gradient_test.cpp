@@ -25,12 +25,14 @@ T position_ise(const std::array<T, 18>& g, const Scenario& s) {
   pid.reset(0.0, x);
   T ise(0.0);
   bool limited = false;
-  auto observe = [&](double t, const QuadState<T>& st, const QuadInput<T>&, double dt) {
+  auto observe = [&](double t, const QuadState<T>& st, const QuadInput<T>& u, double dt) {
     const T ex = st[idx::x] - T(s.reference.x.value(t)),
             ey = st[idx::y] - T(s.reference.y.value(t));
     const T ez = st[idx::z] - T(s.reference.z.value(t));
     ise += (ex * ex + ey * ey + ez * ez) * dt;
-    limited = limited || pid.allocation_limited() || pid.drive().voltage_saturated();
+    limited = limited || pid.allocation_limited();
+    for (int i = 0; i < 4; ++i)  // a voltage clamped to [0, Vmax] is at a bound
+      limited = limited || !(value_of(u[i]) > 0.0 && value_of(u[i]) < v.motor.max_voltage);
     return FailureKind::kNone;
   };
   SimulationOptions o;

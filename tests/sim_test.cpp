@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "quadtune/autodiff.hpp"
 #include "quadtune/control/attitude_command.hpp"
 #include "quadtune/control/cascade_pid.hpp"
 #include "quadtune/control/registry.hpp"
@@ -249,9 +250,9 @@ TEST_CASE("The heading's cached sine and cosine are std::sin and std::cos of the
   }
 }
 
-// The kernel's non-finite test for a double state (closed_loop.hpp, one vectorised sum of
-// x_i * 0) against Eigen's allFinite, element by element: ±inf, NaN, the largest doubles (whose
-// sum would overflow, not their products with 0), subnormals and −0, at every position.
+// The kernel's non-finite test for a double state (finite_state.hpp, sums of x_i * 0 compared
+// with themselves) against Eigen's allFinite, element by element: ±inf, NaN, the largest doubles
+// (whose sum would overflow, not their products with 0), subnormals and −0, at every position.
 TEST_CASE("The kernel's finite-state test agrees with allFinite on every special value", "[sim]") {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const double specials[] = {kInf,
@@ -271,4 +272,78 @@ TEST_CASE("The kernel's finite-state test agrees with allFinite on every special
       CHECK(all_finite(x) == std::isfinite(v));
     }
   CHECK(all_finite(QuadState<double>::Zero()));
+}
+
+// For a Jet state the test reads the real parts only, as Eigen's allFinite does (its (x − x) ==
+// (x − x) compares Jets by their real parts): a special value in a real part or in a derivative
+// part, at every position.
+TEST_CASE("The finite-state test of a Jet state agrees with allFinite", "[sim][autodiff]") {
+  using Jet = ceres::Jet<double, 2>;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (const double v : {kInf, -kInf, std::nan(""), std::numeric_limits<double>::max()})
+    for (int i = 0; i < kStateSize; ++i)
+      for (const bool in_derivative : {false, true}) {
+        QuadState<Jet> x = QuadState<Jet>::Constant(Jet(1.0, 0));
+        (in_derivative ? x[i].v[1] : x[i].a) = v;
+        INFO("x[" << i << "] " << (in_derivative ? "derivative" : "real part") << " = " << v);
+        CHECK(all_finite(x) == x.allFinite());
+        CHECK(all_finite(x) == (in_derivative || std::isfinite(v)));
+      }
+}
+
+// RK4 tests the state it has just formed, before writing it (rk4.hpp): its answer is Eigen's
+// allFinite of the state it wrote, from hover with each row in turn set to a special value (the
+// largest doubles overflow in the derivative; a subnormal or −0 stays finite).
+TEST_CASE("RK4's finite-state answer is allFinite of the state it writes", "[sim]") {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const QuadrotorPlant plant = QuadrotorPlant::nominal(thesis_vehicle());
+  const HoverTrim trim = hover_trim(plant.params);
+  const QuadState<double> hover = trim.state;
+  const QuadInput<double> u = QuadInput<double>::Constant(trim.voltage);
+  const double specials[] = {kInf,
+                             -kInf,
+                             std::nan(""),
+                             std::numeric_limits<double>::max(),
+                             std::numeric_limits<double>::denorm_min(),
+                             -0.0};
+  int non_finite = 0;
+  for (const double v : specials)
+    for (int i = 0; i < kStateSize; ++i) {
+      QuadState<double> x = hover;
+      x[i] = v;
+      INFO("x[" << i << "] = " << v);
+      const bool finite = rk4_advance(plant, 0.0, x, u, 1e-3, plant.attitude_trig(x));
+      CHECK(finite == x.allFinite());
+      non_finite += !finite;
+    }
+  CHECK(non_finite >= 3 * kStateSize);  // every ±inf and NaN at least
+  QuadState<double> x = hover;
+  CHECK(rk4_advance(plant, 0.0, x, u, 1e-3, plant.attitude_trig(x)));
+}
+
+// A flight whose state turns non-finite fails at the step that made it so (closed_loop.hpp):
+// a law that commands NaN voltages from t = 0.25 s on makes the state after that step NaN, so
+// the run ends after step 251 at t = 0.251 s with kNonFinite.
+TEST_CASE("A closed loop whose state turns non-finite fails at that step", "[sim]") {
+  const QuadrotorPlant plant = QuadrotorPlant::nominal(thesis_vehicle());
+  const HoverTrim trim = hover_trim(plant.params);
+  struct NanAfter {
+    double vh;
+    QuadInput<double> update(double t, const QuadState<double>&, double) const {
+      return QuadInput<double>::Constant(t < 0.25 - 1e-12 ? vh : std::nan(""));
+    }
+  } law{trim.voltage};
+  long samples = 0;
+  auto observe = [&](double, const QuadState<double>& s, const QuadInput<double>&, double) {
+    CHECK(s.allFinite());  // the observer never sees the non-finite state
+    ++samples;
+    return FailureKind::kNone;
+  };
+  QuadState<double> x = trim.state;
+  const RunStatus status = run_closed_loop(plant, law, x, 1.0, SimulationOptions{}, observe);
+  CHECK(status.failed);
+  CHECK(status.failure == FailureKind::kNonFinite);
+  CHECK(status.steps == 251);
+  CHECK(status.failure_time_s == Approx(0.251).epsilon(1e-12));
+  CHECK(samples == 251);
 }

@@ -36,7 +36,6 @@ class RotorDriveT {
   QuadInput<T> command(const VirtualInputs<T>& u, const QuadState<T>& x) {
     const AllocationResult<T> a = allocate(factors_, u, max_speed_ * max_speed_, opt_.allocation);
     limited_ = a.limited;
-    voltage_saturated_ = MaskOf<T>{};
     QuadInput<T> out;
     // The loop's constants as locals, in the primal scalar (an ensemble's broadcast once): read
     // through v_, they were read again after each store to commanded_ (which the compiler must
@@ -57,10 +56,10 @@ class RotorDriveT {
       }
       const T w = positive_part(x[idx::w1 + i]);
       const T v = (speed_gain * (wd - w) + beta0 + beta1 * w + beta2 * w * w) * inverse_b;
+      // Whether it clamped is the observer's to read from the output (the accumulator's
+      // saturated time): flagged here as well, the native PID mission took 8.88 against 8.56 ms
+      // (issue 15).
       out[i] = clamp_value(v, 0.0, max_voltage);
-      const MaskOf<T> below = primal(v) < 0.0;
-      const MaskOf<T> above = primal(v) > max_voltage;
-      voltage_saturated_ = either(voltage_saturated_, either(below, above));
     }
     return out;
   }
@@ -72,8 +71,6 @@ class RotorDriveT {
     return virtual_inputs(v_, w);
   }
   MaskOf<T> allocation_limited() const { return limited_; }
-  // True when a rotor voltage was clamped to [0, Vmax] at the last command.
-  MaskOf<T> voltage_saturated() const { return voltage_saturated_; }
   const RotorVector<T>& commanded_speeds() const { return commanded_; }
   double max_speed() const { return max_speed_; }
   const RotorDriveOptions& options() const { return opt_; }
@@ -85,7 +82,6 @@ class RotorDriveT {
   AllocationFactors factors_;
   double inverse_b_;  // 1/b [V s^2/rad] of the nominal motor: a tick multiplies (issue 15)
   MaskOf<T> limited_{};
-  MaskOf<T> voltage_saturated_{};
   RotorVector<T> commanded_ = RotorVector<T>::Zero();
 };
 using RotorDrive = RotorDriveT<double>;

@@ -31,6 +31,7 @@
 #include "quadtune/scalar.hpp"
 
 #include "quadtune/sim/dormand_prince.hpp"
+#include "quadtune/sim/finite_state.hpp"
 #include "quadtune/sim/options.hpp"
 #include "quadtune/sim/rk4.hpp"
 
@@ -70,25 +71,6 @@ FailureKind observe_sample(Observer& observe, double t, const State& x, const In
             references);
       },
       shared);
-}
-
-// x.allFinite(), and for a double state the same answer without a branch per row: x_i * 0 is
-// ±0 for a finite x_i and NaN for ±inf or NaN, and a sum of ±0 with a NaN among them is NaN.
-template <typename State>
-bool all_finite(const State& x) {
-  constexpr int kRows = State::RowsAtCompileTime;
-  if constexpr (std::is_same_v<typename State::Scalar, double> && kRows > 0 && kRows % 2 == 0) {
-    // A fixed, even number of rows folded to half as many sums, each compared with itself (a
-    // NaN is unordered): no horizontal sum at the end of every step (the quadrotor's 16 rows:
-    // native PID mission 9.23 -> 9.14 ms, portable 9.76 -> 9.71; issue 15).
-    const Eigen::Array<double, kRows / 2, 1> folded =
-        x.template head<kRows / 2>().array() * 0.0 + x.template tail<kRows / 2>().array() * 0.0;
-    return (folded == folded).all();
-  } else if constexpr (std::is_same_v<typename State::Scalar, double>) {
-    return !std::isnan((x * 0.0).sum());
-  } else {
-    return x.allFinite();
-  }
 }
 
 // The default `references` of run_closed_loop: nothing to share.
@@ -153,16 +135,19 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
       status = {true, f, t, k};
       return status;
     }
+    bool finite = true;  // x after the step (a scalar state; an ensemble's observer judges lanes)
     if (opt.integrator == Integrator::kRk4) {
-      // In place (rk4.hpp): the step's result is written into x, not built aside and copied.
-      std::apply([&](const auto&... s) { rk4_advance(plant, t, x, u, opt.dt_s, s...); }, shared);
+      // In place (rk4.hpp), and tested before x is written.
+      std::apply([&](const auto&... s) { finite = rk4_advance(plant, t, x, u, opt.dt_s, s...); },
+                 shared);
     } else if constexpr (kScalarState) {
       dormand_prince(plant, t, t + opt.dt_s, x, u, oracle);
+      finite = all_finite(x);
     } else {
       throw std::invalid_argument("run_closed_loop: an ensemble flies RK4 only");
     }
     if constexpr (kScalarState) {
-      if (!all_finite(x)) {
+      if (!finite) {
         status = {true, FailureKind::kNonFinite, t + opt.dt_s, k + 1};
         return status;
       }

@@ -1,7 +1,11 @@
 // Classical fourth-order Runge–Kutta step for a plant with a held input (zero-order hold).
 #pragma once
 
+#include <type_traits>
+
 #include "quadtune/flatten.hpp"
+#include "quadtune/scalar.hpp"
+#include "quadtune/sim/finite_state.hpp"
 #include "quadtune/sim/held_input.hpp"
 
 namespace quadtune {
@@ -11,8 +15,10 @@ namespace quadtune {
 // `at_x`: what the caller already computed from x for the plant (the first stage's
 // plant.derivative(t, x, u, at_x...); closed_loop.hpp), none by default. In place rather than
 // into a new state copied back: 2.0 M of the PID mission's 154.7 M instructions (issue 15).
+// Returns all_finite of the new x (finite_state.hpp), and true for an ensemble (its observer
+// judges each lane).
 template <typename Plant, typename State, typename Input, typename... AtX>
-QUADTUNE_FLATTEN void rk4_advance(const Plant& plant, double t, State& x, const Input& u, double dt,
+QUADTUNE_FLATTEN bool rk4_advance(const Plant& plant, double t, State& x, const Input& u, double dt,
                                   const AtX&... at_x) {
   // The held input as a local the stages share, and what the plant computes from it once (the
   // caller's u may alias memory a call in a stage (sincos) could write: a stage would reload it).
@@ -32,13 +38,26 @@ QUADTUNE_FLATTEN void rk4_advance(const Plant& plant, double t, State& x, const 
     stage = x + dt * k3;
     const State k4 =
         plant.derivative(t + dt, stage, held, plant.stage_trig(at_x..., stage, k3, dt));
-    x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    if constexpr (std::is_same_v<typename State::Scalar, double>) {
+      // A double state is formed in `stage` and tested there, in the registers it was summed
+      // in, then written: tested as loaded back from x, the native PID mission took 9.11 ms
+      // against 8.81 (finite_state.hpp; issue 15).
+      stage = x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      x = stage;
+      return all_finite(stage);
+    } else {
+      x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
   } else {
     const State k2 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k1), held);
     const State k3 = plant.derivative(t + 0.5 * dt, State(x + (0.5 * dt) * k2), held);
     const State k4 = plant.derivative(t + dt, State(x + dt * k3), held);
     x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
+  if constexpr (std::is_same_v<MaskOf<typename State::Scalar>, bool>)
+    return all_finite(x);
+  else
+    return true;
 }
 
 // One RK4 step from x, as a new state: rk4_advance on a copy of x (the flights advance in
@@ -47,7 +66,7 @@ template <typename Plant, typename State, typename Input, typename... AtX>
 QUADTUNE_FLATTEN State rk4_step(const Plant& plant, double t, const State& x, const Input& u,
                                 double dt, const AtX&... at_x) {
   State next = x;
-  rk4_advance(plant, t, next, u, dt, at_x...);
+  (void)rk4_advance(plant, t, next, u, dt, at_x...);
   return next;
 }
 

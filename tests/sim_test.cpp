@@ -8,7 +8,6 @@
 #include <limits>
 #include <vector>
 
-#include "quadtune/autodiff.hpp"
 #include "quadtune/control/attitude_command.hpp"
 #include "quadtune/control/cascade_pid.hpp"
 #include "quadtune/control/registry.hpp"
@@ -272,23 +271,6 @@ TEST_CASE("The kernel's finite-state test agrees with allFinite on every special
       CHECK(all_finite(x) == std::isfinite(v));
     }
   CHECK(all_finite(QuadState<double>::Zero()));
-}
-
-// For a Jet state the test reads the real parts only, as Eigen's allFinite does (its (x − x) ==
-// (x − x) compares Jets by their real parts): a special value in a real part or in a derivative
-// part, at every position.
-TEST_CASE("The finite-state test of a Jet state agrees with allFinite", "[sim][autodiff]") {
-  using Jet = ceres::Jet<double, 2>;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  for (const double v : {kInf, -kInf, std::nan(""), std::numeric_limits<double>::max()})
-    for (int i = 0; i < kStateSize; ++i)
-      for (const bool in_derivative : {false, true}) {
-        QuadState<Jet> x = QuadState<Jet>::Constant(Jet(1.0, 0));
-        (in_derivative ? x[i].v[1] : x[i].a) = v;
-        INFO("x[" << i << "] " << (in_derivative ? "derivative" : "real part") << " = " << v);
-        CHECK(all_finite(x) == x.allFinite());
-        CHECK(all_finite(x) == (in_derivative || std::isfinite(v)));
-      }
 }
 
 // RK4 tests the state it has just formed, before writing it (rk4.hpp): its answer is Eigen's

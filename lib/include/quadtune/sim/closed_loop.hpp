@@ -135,11 +135,14 @@ RunStatus run_closed_loop(const Plant& plant, Controller& controller, State& x, 
       status = {true, f, t, k};
       return status;
     }
-    bool finite = true;  // x after the step (a scalar state; an ensemble's observer judges lanes)
+    // Whether x is finite after the step: RK4 tests a double state (the quadrotor's before writing
+    // it, rk4.hpp), a Jet state is tested here; an ensemble's observer judges its lanes.
+    bool finite = true;
     if (opt.integrator == Integrator::kRk4) {
-      // In place (rk4.hpp), and tested before x is written.
       std::apply([&](const auto&... s) { finite = rk4_advance(plant, t, x, u, opt.dt_s, s...); },
                  shared);
+      if constexpr (kScalarState && !std::is_same_v<typename State::Scalar, double>)
+        finite = all_finite(x);
     } else if constexpr (kScalarState) {
       dormand_prince(plant, t, t + opt.dt_s, x, u, oracle);
       finite = all_finite(x);

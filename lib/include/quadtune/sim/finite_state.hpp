@@ -5,8 +5,6 @@
 #include <type_traits>
 
 #include <Eigen/Core>
-
-#include "quadtune/scalar.hpp"
 #if defined(__AVX512F__)
 #include <immintrin.h>
 #endif
@@ -38,12 +36,6 @@ bool all_finite(const State& x) {
     return (folded == folded).all();
   } else if constexpr (std::is_same_v<typename State::Scalar, double>) {
     return !std::isnan((x * 0.0).sum());
-  } else if constexpr (kIsJet<typename State::Scalar>) {
-    // Eigen's allFinite of Jets is (x − x) == (x − x), and a Jet compares its real parts only:
-    // the same answer from the real parts alone, without the derivative parts' subtractions.
-    double sum = 0.0;
-    for (int i = 0; i < x.size(); ++i) sum += x[i].a * 0.0;
-    return sum == sum;
   } else {
     return x.allFinite();
   }

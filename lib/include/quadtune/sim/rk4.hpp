@@ -4,7 +4,6 @@
 #include <type_traits>
 
 #include "quadtune/flatten.hpp"
-#include "quadtune/scalar.hpp"
 #include "quadtune/sim/finite_state.hpp"
 #include "quadtune/sim/held_input.hpp"
 
@@ -15,8 +14,9 @@ namespace quadtune {
 // `at_x`: what the caller already computed from x for the plant (the first stage's
 // plant.derivative(t, x, u, at_x...); closed_loop.hpp), none by default. In place rather than
 // into a new state copied back: 2.0 M of the PID mission's 154.7 M instructions (issue 15).
-// Returns all_finite of the new x (finite_state.hpp), and true for an ensemble (its observer
-// judges each lane).
+// Returns all_finite of the new x (finite_state.hpp) for a double state, else true: the caller
+// tests a Jet state (tested here, it made the AVX2 kernel's backstepping gradient 60.9 -> 69.1
+// ms) and an ensemble's observer its lanes.
 template <typename Plant, typename State, typename Input, typename... AtX>
 QUADTUNE_FLATTEN bool rk4_advance(const Plant& plant, double t, State& x, const Input& u, double dt,
                                   const AtX&... at_x) {
@@ -54,10 +54,10 @@ QUADTUNE_FLATTEN bool rk4_advance(const Plant& plant, double t, State& x, const 
     const State k4 = plant.derivative(t + dt, State(x + dt * k3), held);
     x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
-  if constexpr (std::is_same_v<MaskOf<typename State::Scalar>, bool>)
+  if constexpr (std::is_same_v<typename State::Scalar, double>)
     return all_finite(x);
   else
-    return true;
+    return true;  // the caller tests a Jet state itself
 }
 
 // One RK4 step from x, as a new state: rk4_advance on a copy of x (the flights advance in

@@ -15,6 +15,7 @@
 #include "common/mpi_batch.hpp"
 #include "common/progress_line.hpp"
 #include "common/robust_args.hpp"
+#include "common/threads.hpp"
 #include "common/tool_main.hpp"
 #include "quadtune/io/comparison_report.hpp"
 
@@ -111,6 +112,7 @@ int main(int argc, char** argv) {
     tools::check_batch_size(o.base.simulation, o.scenarios,
                             static_cast<double>(o.entries.size()) * (samples + 1.0),
                             "quadtune-bench: the comparison");
+    threads = tools::usable_threads(threads, "quadtune-bench");
     omp_set_num_threads(threads);
     tools::install_signal_policy(&g_interrupted);
     // The start line comes once every rank's handlers are in: a SIGINT from then on interrupts

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <charconv>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -42,18 +43,30 @@ inline void install_signal_policy(std::atomic<bool>* stop_flag) {
   std::signal(SIGTERM, on_stop_signal);
 }
 
-// A strict integer in [lo, hi] for CLI11 (digits only, no wrap-around of "-5" into an unsigned,
-// no saturation) with a short message; CLI11's own number checks print DBL_MAX in 309 digits.
+// Parses a whole decimal integer (optional '-', then digits) into *out; false for anything
+// else, including a value outside long long (no exception, no wrap-around, no saturation).
+inline bool parse_integer(const std::string& s, long long* out) {
+  if (s.empty() || s.size() > 40) return false;
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  if (s[0] == '+') return false;
+  const auto [end, ec] = std::from_chars(first, last, *out);
+  return ec == std::errc() && end == last;
+}
+
+// The one integer check of every tool's command line: a strict integer in [lo, hi] for CLI11,
+// with a short message (CLI11's own number checks print DBL_MAX in 309 digits).
 inline CLI::Validator integer_in(long long lo, long long hi) {
   const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   return CLI::Validator(
       [lo, hi, range](std::string& s) -> std::string {
-        const bool digits =
-            !s.empty() && s.size() <= 19 &&
-            s.find_first_not_of("0123456789", s[0] == '-' ? 1 : 0) == std::string::npos && s != "-";
+        long long v = 0;
+        const bool digits = !s.empty() && s.find_first_not_of("0123456789", s[0] == '-' ? 1 : 0) ==
+                                              std::string::npos;
         if (!digits) return "expected an integer in " + range + ", got \"" + s.substr(0, 40) + "\"";
-        const long long v = std::stoll(s);
-        if (v < lo || v > hi) return "expected an integer in " + range + ", got " + s;
+        if (!parse_integer(s, &v) || v < lo || v > hi)
+          return "expected an integer in " + range + ", got " + s.substr(0, 40) +
+                 (s.size() > 40 ? "..." : "");
         return "";
       },
       "INT in " + range);
@@ -76,6 +89,7 @@ inline CLI::Validator number_in(double lo, double hi) {
 }
 
 inline constexpr long long kMaxThreads = 1024;
+
 inline constexpr long long kMaxSeed = 9223372036854775807LL;
 
 // Parses argv with `app`, then runs `body`; InputError and CLI errors exit 2 with one message on

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
       "quadtune-linearize"};
   std::string config_path, controller, gains_path, out_path, scenario, hover = "0,0,0,0";
   int threads = 1;
-  unsigned seed = 0;
+  unsigned long seed = 0;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller, gains, ...)");
   app.add_option("--controller", controller, "pid | backstepping | adaptive (estimates frozen)");
   app.add_option("--gains", gains_path, "gains JSON: a gains object or a tune report");
@@ -33,8 +33,10 @@ int main(int argc, char** argv) {
   app.add_flag("--sampled", sampled,
                "sampled-data (ZOH) model over the controller period instead of the "
                "continuous-time one: L(z) at z = e^{jwT}, margins lower by about wT/2");
-  app.add_option("--threads", threads, "accepted for symmetry with the other tools");
-  app.add_option("--seed", seed, "accepted for symmetry with the other tools");
+  app.add_option("--threads", threads, "accepted for symmetry with the other tools")
+      ->check(tools::integer_in(1, tools::kMaxThreads));
+  app.add_option("--seed", seed, "accepted for symmetry with the other tools")
+      ->check(tools::integer_in(0, tools::kMaxSeed));
   app.footer("Exit codes: 0 ok, 1 internal error, 2 bad input (nothing written).");
 
   return tools::run_tool(app, argc, argv, [&]() -> int {

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "quadtune/io/files.hpp"
 #include "quadtune/io/input_error.hpp"
 #include "quadtune/io/report_readers.hpp"
 #include "quadtune/linear/loop_response.hpp"
@@ -33,11 +34,7 @@ Series series(const std::string& title, const std::vector<double>& x, const std:
 }  // namespace
 
 Csv read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot be read");
-  std::stringstream text;
-  text << in.rdbuf();
-  return read_trajectory_csv(text.str(), path);
+  return read_trajectory_csv(read_input_file(path), path);
 }
 
 void add_sim(Document& d, const json& sim, const std::string& file, const Csv* traj,

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   std::string config_path, controller, gains_path, out_path, trajectory_path;
   std::vector<std::string> scenarios;
   int threads = 1, log_every = 0;
-  unsigned seed = 0;
+  unsigned long seed = 0;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller, gains, ...)");
   app.add_option("--controller", controller, "pid | backstepping | adaptive");
   app.add_option("--scenario", scenarios,
@@ -31,8 +31,10 @@ int main(int argc, char** argv) {
   app.add_option("--trajectory", trajectory_path, "write the time history as CSV here");
   app.add_option("--log-every", log_every, "trajectory decimation in steps (default 10)")
       ->check(tools::integer_in(1, 100000000));
-  app.add_option("--threads", threads, "accepted for symmetry with the other tools");
-  app.add_option("--seed", seed, "accepted for symmetry with the other tools");
+  app.add_option("--threads", threads, "accepted for symmetry with the other tools")
+      ->check(tools::integer_in(1, tools::kMaxThreads));
+  app.add_option("--seed", seed, "accepted for symmetry with the other tools")
+      ->check(tools::integer_in(0, tools::kMaxSeed));
   bool list_gains = false;
   app.add_flag("--list-gains", list_gains,
                "print the controller's named gains (value, tuner bounds, unit) as JSON and exit");

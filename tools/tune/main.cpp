@@ -18,6 +18,7 @@
 #include "common/mpi_batch.hpp"
 #include "common/progress_line.hpp"
 #include "common/robust_args.hpp"
+#include "common/threads.hpp"
 #include "common/tool_main.hpp"
 #include "common/tune_job.hpp"
 #include "quadtune/io/tune_config.hpp"
@@ -103,6 +104,7 @@ int main(int argc, char** argv) {
     GainProblem tuning(problem);
     if (!check_compatible(opt, tuning, &why)) throw InputError("--optimizer: " + why);
 
+    threads = tools::usable_threads(threads, "quadtune-tune");
     omp_set_num_threads(threads);
     tools::install_signal_policy(&g_interrupted);
     // Every rank's handlers are in before rank 0's start line says the run is under way (a

@@ -1,6 +1,7 @@
 #include "quadtune/io/config.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "quadtune/model/vehicle_fields.hpp"
 
@@ -233,6 +234,20 @@ Scenario parse_scenario(const nlohmann::json& value, const std::string& file,
     if (s.reference.attitude_mode && (r->has("x") || r->has("y")))
       r->fail("phi", "give either x/y or phi/theta references, not both");
     r->finish();
+  }
+  // Every reference, the base scenario's too, within the step bound at this duration.
+  const std::pair<const char*, const Signal*> axes[] = {
+      {"x", &s.reference.x},     {"y", &s.reference.y},     {"z", &s.reference.z},
+      {"psi", &s.reference.psi}, {"phi", &s.reference.phi}, {"theta", &s.reference.theta}};
+  for (const auto& [axis, sig] : axes) {
+    if (const double n = sig->step_count(s.duration_s); n > double(kMaxReferenceSteps)) {
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "%.3g steps in %g s: at most %zu steps a reference are measured (SPEC §6); "
+                    "use a longer period or a shorter duration_s",
+                    n, s.duration_s, kMaxReferenceSteps);
+      throw_input_error(file, path + "/reference/" + axis, why);
+    }
   }
   if (auto ic = o.object("initial_state")) parse_initial(*ic, s.initial);
   if (auto p = o.object("plant")) {

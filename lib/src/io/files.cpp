@@ -101,17 +101,30 @@ Json parse_strict(const std::string& text, const std::string& path) {
 
 template <typename Json>
 Json read_strict(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path + ": is a directory, not a JSON file");
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_strict<Json>(buffer.str(), path);
+  return parse_strict<Json>(read_input_file(path), path);
 }
 
 }  // namespace
+
+std::string read_input_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": is a directory, not an input file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open file");
+  // Read in blocks up to one byte past the cap: a device or FIFO has no size to ask for.
+  std::string text;
+  char block[1 << 16];
+  while (in) {
+    in.read(block, sizeof block);
+    text.append(block, static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxInputBytes)
+      throw InputError(path + ": larger than the " + std::to_string(kMaxInputBytes >> 20) +
+                       " MiB input limit");
+  }
+  if (in.bad()) throw InputError(path + ": read failed");
+  return text;
+}
 
 nlohmann::json parse_json_text(const std::string& text, const std::string& name) {
   return parse_strict<nlohmann::json>(text, name);

@@ -309,7 +309,9 @@ TrajectoryCsvView read_trajectory_csv(const std::string& text, const std::string
     for (std::string cell; std::getline(ls, cell, ','); ++k) {
       char* end = nullptr;
       const double v = std::strtod(cell.c_str(), &end);
-      if (k >= c.columns.size() || cell.empty() || *end != '\0' || !std::isfinite(v))
+      // nan and inf are values a diverging flight logs (its failure is in the sim report):
+      // kept, and left out of plots.
+      if (k >= c.columns.size() || cell.empty() || *end != '\0')
         throw InputError(file + ": line " + std::to_string(number) + ": bad value \"" +
                          excerpt(cell) + "\"");
       c.data[k].push_back(v);

@@ -14,5 +14,13 @@ OptimizerResult run_ipopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
 bool nlopt_is_global(const std::string& algorithm);
 bool nlopt_uses_gradient(const std::string& algorithm);
 bool nlopt_supports_constraints(const std::string& algorithm);
+// MLSL and the augmented Lagrangians minimise through a subsidiary (local) optimizer, which NLopt
+// needs before it runs (without one it dereferences null). The subsidiary for `algorithm`:
+// `local` when it fits (derivative-free for a derivative-free algorithm, gradient-based for a
+// gradient one, taking inequality constraints for an _EQ form of a constrained problem), else
+// LN_BOBYQA, LD_MMA or LN_COBYLA.
+bool nlopt_needs_subsidiary(const std::string& algorithm);
+std::string nlopt_subsidiary(const std::string& algorithm, const std::string& local,
+                             bool constrained);
 
 }  // namespace quadtune

@@ -54,8 +54,8 @@ std::string run_one(const std::string& algorithm, TuningProblem& p, const Optimi
   opt.set_min_objective(objective, &ctx);
   const size_t m = p.constraints().size();
   if (m > 0) opt.add_inequality_mconstraint(constraints, &ctx, std::vector<double>(m, 1e-8));
-  if (algorithm.rfind("G_MLSL", 0) == 0 || algorithm.rfind("AUGLAG", 0) == 0) {
-    nlopt::opt local(o.local_algorithm.c_str(), n);
+  if (nlopt_needs_subsidiary(algorithm)) {
+    nlopt::opt local(nlopt_subsidiary(algorithm, o.local_algorithm, m > 0).c_str(), n);
     local.set_xtol_rel(o.relative_tolerance);
     local.set_ftol_rel(o.relative_tolerance);
     opt.set_local_optimizer(local);
@@ -103,6 +103,19 @@ class SearchRandom {
 
 bool nlopt_is_global(const std::string& a) {
   return a.rfind("GN_", 0) == 0 || a.rfind("GD_", 0) == 0 || a.rfind("G_MLSL", 0) == 0;
+}
+
+bool nlopt_needs_subsidiary(const std::string& a) {
+  return a.find("MLSL") != std::string::npos || a.find("AUGLAG") != std::string::npos;
+}
+
+std::string nlopt_subsidiary(const std::string& a, const std::string& local, bool constrained) {
+  const bool gradient = nlopt_uses_gradient(a);
+  // An _EQ form leaves the inequality constraints to its subsidiary.
+  if (constrained && a.find("_EQ") != std::string::npos) return gradient ? "LD_MMA" : "LN_COBYLA";
+  const std::string prefix = gradient ? "LD_" : "LN_";
+  if (local.rfind(prefix, 0) == 0 && !nlopt_needs_subsidiary(local)) return local;
+  return gradient ? "LD_MMA" : "LN_BOBYQA";
 }
 
 bool nlopt_uses_gradient(const std::string& a) {

@@ -2,6 +2,7 @@
 // failed or interrupted run never leaves a half-written output.
 #pragma once
 
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -11,6 +12,15 @@ namespace quadtune {
 
 // Nesting deeper than this is refused (no config or report nests beyond 8).
 inline constexpr int kMaxJsonDepth = 64;
+
+// The largest input file a tool reads (a config, report or trajectory CSV): a 50 s flight
+// logged at every 1 ms step is about 20 MiB of CSV; the cap keeps a tool's memory bounded
+// whatever path it is given (/dev/zero, a FIFO).
+inline constexpr std::size_t kMaxInputBytes = std::size_t{64} << 20;
+
+// The whole of an input file, at most kMaxInputBytes; InputError names the file when it is
+// missing, a directory, unreadable or larger than the cap.
+std::string read_input_file(const std::string& path);
 
 // Parses a JSON file strictly; InputError names the file (and line/column or JSON path) when it
 // is missing, a directory, malformed, nested deeper than kMaxJsonDepth, or repeats a key in

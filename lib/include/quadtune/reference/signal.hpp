@@ -32,6 +32,10 @@ SignalSampleT<T> sample_as(const SignalSample& s) {
   return {T(s.value), T(s.rate), T(s.accel)};
 }
 
+// The most steps (jumps) one reference may have within a mission: each is measured (SPEC §6
+// step metrics), so their number bounds a mission's memory. Configs with more are refused.
+inline constexpr std::size_t kMaxReferenceSteps = 10000;
+
 // A step of a reference: at time_s the value jumps from `from` to `to`.
 struct StepEvent {
   double time_s = 0.0;
@@ -67,8 +71,12 @@ struct Signal {
   double value(double t) const;
   // True for signals with jumps (piecewise, pulse): derivatives need a pre-filter.
   bool has_steps() const { return kind == Kind::kPiecewise || kind == Kind::kPulse; }
-  // The jumps of a piecewise or pulse signal up to duration_s (t > 0 only).
+  // The jumps of a piecewise or pulse signal up to duration_s (t > 0 only), at most
+  // kMaxReferenceSteps of them (the first in time).
   std::vector<StepEvent> steps(double duration_s) const;
+  // How many jumps steps(duration_s) would list without the cap, found without listing them
+  // (a pulse's count from its period); saturates at a large value instead of overflowing.
+  double step_count(double duration_s) const;
   // Piecewise: the number of switching times <= t, so values[piecewise_index(t)] is the value
   // at t (values hold on left-closed intervals [t_k, t_k+1)); 0 for a NaN t.
   size_t piecewise_index(double t) const;

@@ -45,6 +45,12 @@ py::tuple simulate(const std::string& config, int log_every) {
     const Config cfg = config_of(config);
     Mission m = tools::sim_mission(cfg, config.empty() ? "" : kConfigName, "", {}, "");
     if (log_every > 0) m.simulation.log_every_steps = log_every;
+    const double rows =
+        trajectory_rows(m.scenario.duration_s, m.simulation.dt_s, m.simulation.log_every_steps);
+    if (rows > kMaxTrajectoryRows)
+      throw InputError("log_every: " + std::to_string(m.simulation.log_every_steps) + " logs " +
+                       std::to_string(static_cast<long long>(rows)) +
+                       " rows, more than the 1e6 a trajectory may have; log less often");
     if (m.scenario.kind == ScenarioKind::kQuadrotor) {
       QuadrotorRun run = run_mission(m);
       report = sim_report(m, run).dump(2);

@@ -1,7 +1,9 @@
 // quadtune-sim: one closed-loop simulation → metrics JSON (and optionally a trajectory CSV).
 // With no arguments: the thesis vehicle, the thesis PID gains, the `aerodrome` scenario.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,13 +58,31 @@ int main(int argc, char** argv) {
                                      : m.simulation.log_every_steps > 0
                                          ? m.simulation.log_every_steps
                                          : 10;
-    std::string report, csv;
+    const double rows =
+        trajectory_rows(m.scenario.duration_s, m.simulation.dt_s, m.simulation.log_every_steps);
+    if (rows > kMaxTrajectoryRows) {
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "--trajectory: logging every %d step(s) gives %.3g rows, more than the 1e6 a "
+                    "trajectory may have; use --log-every %.0f or more",
+                    m.simulation.log_every_steps, rows,
+                    std::ceil(m.scenario.duration_s / m.simulation.dt_s / kMaxTrajectoryRows));
+      throw InputError(why);
+    }
+    // The JSON and the CSV appear together or not at all; the CSV is written as it is flown.
+    AtomicOutputs outputs;
+    std::optional<CsvTrajectoryWriter> csv;
+    if (!trajectory_path.empty()) {
+      csv.emplace(outputs.stream(trajectory_path));
+      m.simulation.trajectory_sink = &*csv;
+    }
+    if (!out_path.empty()) outputs.check(out_path);  // before flying: a clash or no directory
+    std::string report;
     char line[256];
-    // The report, the CSV and a one-line summary of either kind of run.
+    // The report and a one-line summary of either kind of run.
     auto render = [&](const auto& run, const char* what, const char* unit, double final_error,
                       double rms) {
       report = sim_report(m, run).dump(2) + "\n";
-      if (!trajectory_path.empty()) csv = trajectory_csv(run.trajectory);
       std::snprintf(line, sizeof line, "%s, final %s error %.3g%s, %s RMS %.3g%s",
                     run.status.failed ? "FAILED" : "ok", what, final_error, unit, what, rms, unit);
     };
@@ -73,8 +93,6 @@ int main(int argc, char** argv) {
       const TrackingRun run = run_tracking_mission(m);
       render(run, "tracking", "", run.metrics.final_error, run.metrics.error.rms());
     }
-    AtomicOutputs outputs;  // the JSON and the CSV appear together or not at all
-    if (!trajectory_path.empty()) outputs.add(trajectory_path, csv);
     if (!out_path.empty()) outputs.add(out_path, report);
     outputs.commit();
     if (out_path.empty()) {

@@ -83,8 +83,8 @@ SimulationOptions parse_simulation(JsonObject& s, SimulationOptions o) {
   o.max_attitude_deg = s.positive("max_attitude_deg", o.max_attitude_deg);
   if (o.max_attitude_deg > 89.0) s.fail("max_attitude_deg", "expected at most 89 deg (SPEC §1)");
   if (const nlohmann::json* v = s.get("log_every_steps")) {
-    if (!v->is_number_integer() || v->get<long long>() < 0)
-      s.fail("log_every_steps", "expected an integer >= 0, got " + describe(*v));
+    if (!v->is_number_unsigned() || v->get<unsigned long long>() > 100000000ULL)
+      s.fail("log_every_steps", "expected an integer in [0, 1e8], got " + describe(*v));
     o.log_every_steps = static_cast<int>(v->get<long long>());
   }
   s.finish();

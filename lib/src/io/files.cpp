@@ -240,6 +240,18 @@ std::string stage(const std::string& path, const std::string& target, const std:
 
 }  // namespace
 
+void check_output_directory(const std::string& path) {
+  const OutputTarget target = output_target(path);
+  if (target.in_place) return;  // a device or descriptor: opened when written
+  std::filesystem::path dir = std::filesystem::path(target.path).parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw InputError(path + ": its directory " + dir.string() + " does not exist");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw InputError(path + ": its directory " + dir.string() + " cannot be written");
+}
+
 void remove_staged_outputs() noexcept {
   for (int i = 0; i < kMaxStaged; ++i)
     if (g_staged_used[i].load()) ::unlink(g_staged[i]);
@@ -251,25 +263,62 @@ void write_file_atomic(const std::string& path, const std::string& content) {
   out.commit();
 }
 
-void AtomicOutputs::add(const std::string& path, const std::string& content) {
+void AtomicOutputs::check(const std::string& path) const {
   std::error_code ec;
   auto resolved = [](const std::string& p) {
     std::error_code e;
     return std::filesystem::weakly_canonical(std::filesystem::absolute(p, e), e);
   };
   const std::filesystem::path key = resolved(path);
-  for (const auto& [other, unused] : pending_) {
-    if (resolved(other) == key || other == path)
-      throw InputError(path +
-                       ": named twice as an output (two outputs would overwrite each "
-                       "other; give them different names)");
-  }
+  auto clash = [&](const std::string& other) { return resolved(other) == key || other == path; };
+  bool twice = false;
+  for (const auto& [other, unused] : pending_) twice = twice || clash(other);
+  for (const Streamed& s : streams_) twice = twice || clash(s.file.path);
+  if (twice)
+    throw InputError(path +
+                     ": named twice as an output (two outputs would overwrite each "
+                     "other; give them different names)");
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path + ": is a directory, not an output file");
+  check_output_directory(path);
+}
+
+void AtomicOutputs::add(const std::string& path, const std::string& content) {
+  check(path);
   pending_.push_back({path, content});
 }
 
+std::ostream& AtomicOutputs::stream(const std::string& path) {
+  check(path);
+  const OutputTarget target = output_target(path);
+  Streamed s;
+  s.file.path = path;
+  s.file.target = target.path;
+  if (!target.in_place) {
+    s.file.tmp = temporary_for(target.path);
+    s.file.slot = track_temporary(s.file.tmp);
+  }
+  s.out = std::make_unique<std::ofstream>(target.in_place ? target.path : s.file.tmp,
+                                          std::ios::binary | std::ios::trunc);
+  if (!*s.out) {
+    if (!s.file.tmp.empty()) std::remove(s.file.tmp.c_str());
+    untrack_temporary(s.file.slot);
+    throw InputError(path + ": cannot open for writing");
+  }
+  streams_.push_back(std::move(s));
+  return *streams_.back().out;
+}
+
 void AtomicOutputs::commit() {
+  // The streamed files are complete: close them and stage them with the rest.
+  for (Streamed& s : streams_) {
+    s.out->flush();
+    s.out->close();
+    if (s.out->fail()) throw InputError(s.file.path + ": write failed (disk full?)");
+    if (!s.file.tmp.empty()) staged_.push_back(s.file);
+    s.file.tmp.clear();  // now the staged list's to remove
+  }
+  streams_.clear();
   std::vector<std::pair<std::string, const std::string*>> in_place;
   for (const auto& [path, content] : pending_) {
     const OutputTarget target = output_target(path);
@@ -293,6 +342,11 @@ void AtomicOutputs::commit() {
 }
 
 AtomicOutputs::~AtomicOutputs() {
+  for (Streamed& s : streams_) {
+    s.out.reset();
+    if (!s.file.tmp.empty()) std::remove(s.file.tmp.c_str());
+    untrack_temporary(s.file.slot);
+  }
   for (const Staged& s : staged_) {
     std::remove(s.tmp.c_str());
     untrack_temporary(s.slot);

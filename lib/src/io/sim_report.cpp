@@ -102,20 +102,48 @@ nlohmann::ordered_json sim_report(const Mission& mission, const TrackingRun& run
                       {"duration_s", m.duration_s}});
 }
 
-std::string trajectory_csv(const Trajectory& t) {
+namespace {
+
+std::string csv_header(const std::vector<std::string>& cols) {
   std::string out;
-  const auto& cols = t.columns();
   for (size_t c = 0; c < cols.size(); ++c) out += (c ? "," : "") + cols[c];
   out += '\n';
+  return out;
+}
+
+// Appends rows of `columns` values (row-major) as CSV lines.
+void append_csv_rows(std::string& out, const double* data, size_t rows, size_t columns) {
   char buf[32];
-  for (size_t r = 0; r < t.rows(); ++r) {
-    for (size_t c = 0; c < cols.size(); ++c) {
-      std::snprintf(buf, sizeof buf, "%s%.10g", c ? "," : "", t.at(r, c));
+  for (size_t r = 0; r < rows; ++r) {
+    for (size_t c = 0; c < columns; ++c) {
+      std::snprintf(buf, sizeof buf, "%s%.10g", c ? "," : "", data[r * columns + c]);
       out += buf;
     }
     out += '\n';
   }
+}
+
+}  // namespace
+
+std::string trajectory_csv(const Trajectory& t) {
+  std::string out = csv_header(t.columns());
+  std::vector<double> row(t.columns().size());
+  for (size_t r = 0; r < t.rows(); ++r) {
+    for (size_t c = 0; c < row.size(); ++c) row[c] = t.at(r, c);
+    append_csv_rows(out, row.data(), 1, row.size());
+  }
   return out;
+}
+
+void CsvTrajectoryWriter::begin(const std::vector<std::string>& columns) {
+  columns_ = columns.size();
+  out_ << csv_header(columns);
+}
+
+void CsvTrajectoryWriter::write_rows(const double* data, std::size_t rows) {
+  block_.clear();
+  append_csv_rows(block_, data, rows, columns_);
+  out_.write(block_.data(), static_cast<std::streamsize>(block_.size()));
 }
 
 nlohmann::ordered_json gain_listing(ControllerKind kind, ScenarioKind scenario) {

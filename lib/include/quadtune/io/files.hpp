@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstddef>
+#include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -41,6 +43,10 @@ void remove_staged_outputs() noexcept;
 int track_temporary(const std::string& path);
 void untrack_temporary(int slot);
 
+// InputError when an output at `path` could not be staged: its directory does not exist or
+// cannot be written (a device or descriptor is not checked). Tools ask before long work.
+void check_output_directory(const std::string& path);
+
 // Writes `content` to `path` via a temporary in the same directory and rename(2) (as
 // AtomicOutputs does for one file). Throws InputError when the path cannot be written.
 void write_file_atomic(const std::string& path, const std::string& content);
@@ -54,7 +60,14 @@ void write_file_atomic(const std::string& path, const std::string& content);
 class AtomicOutputs {
  public:
   void add(const std::string& path, const std::string& content);
+  // An output written as the run goes (a streamed trajectory): its temporary is opened now and
+  // renamed with the others by commit(); the stream lives until then. Same checks as add().
+  std::ostream& stream(const std::string& path);
   void commit();  // throws InputError; nothing is renamed unless every file was staged
+  // What add() and stream() check, for a tool to ask before its long work: InputError when
+  // `path` clashes with an output already named, is a directory, or lies in a directory that
+  // does not exist or cannot be written.
+  void check(const std::string& path) const;
   ~AtomicOutputs();
 
  private:
@@ -62,7 +75,12 @@ class AtomicOutputs {
     std::string path, target, tmp;  // as given, the file it replaces, the temporary
     int slot = -1;                  // in the table remove_staged_outputs() reads
   };
+  struct Streamed {
+    Staged file;  // tmp empty: written in place (a device or descriptor)
+    std::unique_ptr<std::ofstream> out;
+  };
   std::vector<std::pair<std::string, std::string>> pending_;
+  std::vector<Streamed> streams_;
   std::vector<Staged> staged_;
 };
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 
 #include "quadtune/metrics/quadrotor_metrics.hpp"
@@ -33,5 +34,19 @@ nlohmann::ordered_json gain_listing(ControllerKind kind, ScenarioKind scenario);
 
 // CSV with a header row; numbers with 10 significant digits.
 std::string trajectory_csv(const Trajectory& t);
+
+// The same CSV written as the rows are flown (SimulationOptions::trajectory_sink), so a long
+// log never waits whole in memory. Errors surface when the stream is closed.
+class CsvTrajectoryWriter final : public TrajectorySink {
+ public:
+  explicit CsvTrajectoryWriter(std::ostream& out) : out_(out) {}
+  void begin(const std::vector<std::string>& columns) override;
+  void write_rows(const double* data, std::size_t rows) override;
+
+ private:
+  std::ostream& out_;
+  std::size_t columns_ = 0;
+  std::string block_;  // one block's text, reused
+};
 
 }  // namespace quadtune

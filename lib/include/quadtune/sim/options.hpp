@@ -18,6 +18,8 @@ inline constexpr double kMaxStepsPerRun = 2e7;  // duration_s / dt_s
 // validation flights, or a whole batch comparison — about an hour of one core.
 inline constexpr double kMaxStepsPerBatch = 1e10;
 
+class TrajectorySink;  // trajectory.hpp
+
 struct SimulationOptions {
   double dt_s = 1e-3;               // integration step [s]
   int controller_period_steps = 1;  // controller runs every N steps, zero-order hold between
@@ -26,6 +28,9 @@ struct SimulationOptions {
   double max_position_error_m = 100.0;       // a run farther than this from the reference failed
   double max_attitude_deg = 89.0;            // |φ| or |θ| at or beyond this: failed (SPEC §1)
   int log_every_steps = 0;                   // trajectory decimation; 0 = no trajectory
+  // Not owned. Where the trajectory's rows go as they are flown (a file being written); null:
+  // the run keeps them all in its Trajectory.
+  TrajectorySink* trajectory_sink = nullptr;
 };
 
 enum class FailureKind { kNone, kNonFinite, kAttitudeLimit, kPositionError };

@@ -59,6 +59,7 @@ template <typename Controller>
 QuadrotorRun simulate_quadrotor(const QuadrotorPlant& plant, Controller& controller,
                                 const Scenario& scenario, const SimulationOptions& opt) {
   QuadrotorRun run;
+  run.trajectory.stream_to(opt.trajectory_sink);
   MissionAccumulatorT<double> acc = mission_accumulator<double>(plant, scenario, true);
   const QuadReference& ref = scenario.reference;
   constexpr int kBase = 1 + kStateSize + 4 + 2 + 4 + kInputSize;
@@ -101,6 +102,7 @@ QuadrotorRun simulate_quadrotor(const QuadrotorPlant& plant, Controller& control
     ++sample;
   };
   run.status = fly(plant, controller, scenario, opt, acc, run.final_state, log);
+  run.trajectory.flush();
   run.metrics = acc.metrics();
   if constexpr (HasEstimates<Controller>)
     run.estimates = collect_estimates(controller, plant, scenario.duration_s);

@@ -30,6 +30,7 @@ TrackingRun simulate_tracking(const Plant& plant, Controller& controller, const 
                               double initial_state, const std::string& state_name,
                               const SimulationOptions& opt) {
   TrackingRun run;
+  run.trajectory.stream_to(opt.trajectory_sink);
   ScalarState x(initial_state);
   const auto names = controller.estimate_names();
   if (opt.log_every_steps > 0) {
@@ -61,6 +62,7 @@ TrackingRun simulate_tracking(const Plant& plant, Controller& controller, const 
                                                   : FailureKind::kNone;
   };
   run.status = run_closed_loop(plant, controller, x, s.duration_s, opt, observe);
+  run.trajectory.flush();
   run.final_state = x[0];
   run.estimates = collect_estimates(controller, plant, s.duration_s);
   return run;

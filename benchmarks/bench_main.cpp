@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
       for (const std::string& s : scenarios) o.scenarios.push_back(tools::scenario_argument(s));
     }
     for (const Scenario& s : o.scenarios) {
-      tools::check_run_size(cfg.mission.simulation, s);
+      tools::check_run_size(cfg.mission.simulation, s,
+                            scenarios.empty() ? config_path : std::string("--scenario"));
     }
     for (const Scenario& s : o.scenarios)
       if (s.kind != ScenarioKind::kQuadrotor)
@@ -112,6 +113,7 @@ int main(int argc, char** argv) {
     tools::check_batch_size(o.base.simulation, o.scenarios,
                             static_cast<double>(o.entries.size()) * (samples + 1.0),
                             "quadtune-bench: the comparison");
+    if (!out_path.empty()) check_output_directory(out_path);  // before the batch, not after
     threads = tools::usable_threads(threads, "quadtune-bench");
     omp_set_num_threads(threads);
     tools::install_signal_policy(&g_interrupted);

@@ -79,7 +79,7 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
                 "tuning": {"robust": {"samples": 100000}}})");
   write_text(dir / "bad.csv", "t,x\n1,2,3\n");
   write_text(dir / "no-rows.csv", "t,x\n");
-  write_text(dir / "nan.csv", "t,x\n0,nan\n");
+  write_text(dir / "nan.csv", "t,x\n0,1e\n");
   {  // The adaptive fixture's trajectory paired with a report of a law without estimates.
     nlohmann::ordered_json other = nlohmann::ordered_json::parse(
         read_text(fs::path(QUADTUNE_FIXTURES_DIR) / "report" / "sim.json"));
@@ -92,6 +92,41 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
   write_text(dir / "sim-only-schema.json", R"({"schema": "quadtune.sim/1"})");
   write_text(dir / "unknown-kind.json", R"({"schema": "quadtune.unknown/1"})");
   fs::create_directories(dir / "a-directory");
+  // Legal in form, extreme in size or value.
+  write_text(dir / "pulse.json",
+             R"({"scenario": {"name": "p", "duration_s": 5, "reference": {"x": 0, "y": 0,
+                "psi": 0, "z": {"type": "pulse", "amplitude": 1, "period_s": 1e-9,
+                "width_fraction": 0.5}}}})");
+  write_text(dir / "pulse-300.json",
+             R"({"scenario": {"name": "p", "duration_s": 5, "reference": {"z": {"type": "pulse",
+                "period_s": 1e-300}}}})");
+  write_text(dir / "huge-sine.json",
+             R"({"scenario": {"name": "s", "reference": {"z": {"type": "sine",
+                "amplitude": 1e308}}}})");
+  write_text(dir / "fast-sine.json",
+             R"({"scenario": {"name": "s", "reference": {"z": {"type": "sine",
+                "frequency_rad_s": 1e200}}}})");
+  write_text(dir / "huge-step.json",
+             R"({"scenario": {"name": "s", "reference": {"z": {"type": "piecewise",
+                "times_s": [1], "values": [0, 1e300]}}}})");
+  write_text(dir / "huge-bounds.json", R"({"tuning": {"bounds": {"x.kp": [-1e308, 1e308]}}})");
+  write_text(dir / "zero-weights.json",
+             R"({"tuning": {"weights": {"position_itae": 0, "position_ise": 0,
+                "position_iae": 0, "yaw_itae": 0, "yaw_ise": 0, "yaw_iae": 0, "effort": 0,
+                "saturation": 0, "max_tilt_deg": 0}}})");
+  write_text(dir / "huge-weight.json",
+             R"({"scenario": "aerodrome", "tuning": {"scenario_weights": {"aerodrome": 1e308}}})");
+  write_text(dir / "zero-scenario-weight.json",
+             R"({"scenario": "aerodrome", "tuning": {"scenario_weights": {"aerodrome": 0}}})");
+  write_text(dir / "just-long.json",
+             R"({"scenario": {"base": "aerodrome", "duration_s": 20000.1}})");
+  write_text(dir / "config-controller.json", R"({"controller": "pid", "scenario": "mrac-sine"})");
+  write_text(dir / "hover.json",
+             R"({"scenario": {"name": "hover", "duration_s": 20000, "reference": {"z": 1}}})");
+  write_text(dir / "long-name.json",
+             "{\"controller\": {\"type\": \"" + std::string(1000000, 'z') + "\"}}");
+  write_text(dir / "long-key.json", "{\"" + std::string(1000000, 'k') + "\": 1}");
+  fs::create_symlink("/dev/zero", dir / "zero.csv");
   const std::string sim = QUADTUNE_SIM_BINARY, tune = QUADTUNE_TUNE_BINARY,
                     bench = QUADTUNE_BENCH_BINARY, report = QUADTUNE_REPORT_BINARY,
                     lin = QUADTUNE_LINEARIZE_BINARY;
@@ -105,7 +140,9 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {sim, "--config dt-tiny.json",
        "dt-tiny.json: /simulation/dt_s: expected a step in [1e-5, 0.1]"},
       {sim, "--config dt-denormal.json", "/simulation/dt_s: expected a step in"},
-      {sim, "--config long-run.json", "integration steps per run; the limit is 2e+07"},
+      {sim, "--config long-run.json",
+       "long-run.json: scenario \"aerodrome\": 1000 s at dt_s = 1e-05 s is 100000000 integration "
+       "steps per run; the limit is 20000000"},
       {tune, "--config evals.json", "evals.json: /tuning/max_evals: expected at most"},
       {sim, "--config a-directory", "a-directory: is a directory"},
       {report, "a-directory", "a-directory: is a directory"},
@@ -124,7 +161,7 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {sim, "--config negative-inertia.json", "/vehicle/Ix: expected a finite number >= 0"},
       {sim, "--config zero-voltage.json", "/vehicle/motor/max_voltage: expected a positive"},
       {sim, "--config period.json", "/simulation/controller_period_steps: expected a positive"},
-      {sim, "--config log.json", "/simulation/log_every_steps: expected an integer >= 0"},
+      {sim, "--config log.json", "/simulation/log_every_steps: expected an integer in [0, 1e8]"},
       {sim, "--config duration.json", "/scenario/duration_s: expected a positive finite"},
       {sim, "--config too-long.json", "/scenario/duration_s: expected at most 1e5 s"},
       {sim, "--config no-scenarios.json", "/scenarios: expected a non-empty array"},
@@ -147,7 +184,7 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {tune, "--config twice-free.json", "\"x.kp\" is listed twice"},
       {tune, "--config residual.json", "residual_interval_s must be at least"},
       {report, "no-rows.csv", "no-rows.csv: no rows after the header"},
-      {report, "nan.csv", "nan.csv: line 2: bad value \"nan\""},
+      {report, "nan.csv", "nan.csv: line 2: bad value \"1e\""},
       {report, "pid-run.json pid-run.csv",
        "pid-run.csv: line 1: column \"Ix_hat\" is an estimate pid-run.json (cascade-pid) does "
        "not have"},
@@ -173,10 +210,40 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {lin, "--hover 1,2", "--hover: \"1,2\": expected x,y,z,psi"},
       {lin, "--hover a,b,c,d", "expected four numbers"},
       {lin, "--hover nan,0,0,0", "expected four numbers"},
-      {report, "nothing.csv", "nothing.csv: cannot be read"},
+      {report, "nothing.csv", "nothing.csv: cannot open file"},
       {report, "bad.csv", "bad.csv: line 2"},
       {report, "sim-only-schema.json", "sim-only-schema.json: /law: missing"},
       {report, "unknown-kind.json", "/schema: unknown kind"},
+      {tune, "--seed 9999999999999999999",
+       "--seed: expected an integer in [0, 9223372036854775807], got 9999999999999999999"},
+      {bench, "--seed 99999999999999999999999", "--seed: expected an integer in"},
+      {sim, "--seed 18446744073709551616", "--seed: expected an integer in"},
+      {lin, "--threads 99999999999999999999", "--threads: expected an integer in [1, 1024]"},
+      {tune, "--max-evals 9223372036854775808", "--max-evals: expected an integer in"},
+      {sim, "--config pulse.json",
+       "pulse.json: /scenario/reference/z: 1e+10 steps in 5 s: at most 10000 steps"},
+      {sim, "--config pulse-300.json", "/scenario/reference/z: 1e+301 steps in 5 s"},
+      {sim, "--config huge-sine.json", "/scenario/reference/z/amplitude: expected at most 1e9"},
+      {sim, "--config fast-sine.json", "/reference/z/frequency_rad_s: expected at most 1e5"},
+      {sim, "--config huge-step.json", "/scenario/reference/z/values/1: expected at most 1e9"},
+      {sim, "--config /dev/zero", "/dev/zero: larger than the 64 MiB input limit"},
+      {report, "zero.csv", "zero.csv: larger than the 64 MiB input limit"},
+      {bench, "--mass -1", "--mass: expected a fraction in [0, 1)"},
+      {tune, "--weak-motor -1", "--weak-motor: expected a fraction in [0, 1)"},
+      {tune, "--config huge-bounds.json", "/tuning/bounds/x.kp: expected bounds within [0, 1e6]"},
+      {tune, "--config zero-weights.json", "/tuning/weights: every cost weight is 0"},
+      {tune, "--config huge-weight.json", "/scenario_weights/aerodrome: expected a weight of at"},
+      {tune, "--config zero-scenario-weight.json", "/tuning/scenario_weights: every scenario"},
+      {sim, "--config just-long.json",
+       "just-long.json: scenario \"aerodrome\": 20000.1 s at dt_s = 0.001 s is 20000100 "
+       "integration steps per run; the limit is 20000000"},
+      {sim, "--config config-controller.json",
+       "config-controller.json: /controller: the pid controller cannot fly scenario"},
+      {sim, "--config hover.json --trajectory t.csv --log-every 1",
+       "gives 2e+07 rows, more than the 1e6 a trajectory may have; use --log-every 20 or more"},
+      {sim, "--config long-name.json", "unknown controller \"zzzzzzzzzz"},
+      {sim, "--config long-key.json", "unknown key"},
+      {tune, "--gains-out no-such-dir/g.json", "no-such-dir/g.json: its directory"},
   };
   for (const BadInput& c : cases) {
     const CommandResult r = run_command(c.tool, c.args + " --out o.json", dir);
@@ -188,6 +255,36 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
     CHECK_FALSE(fs::exists(dir / "o.json"));
     CHECK_FALSE(fs::exists(dir / "r"));
   }
+}
+
+// NLopt's MLSL and augmented-Lagrangian forms need a subsidiary optimizer; without one they
+// dereferenced null (exit 139). Each now runs its budget (NLopt's algorithm list).
+TEST_CASE("Every NLopt algorithm that needs a subsidiary optimizer runs", "[cli][bad-input]") {
+  const ScratchDir scratch("nlopt-subsidiary");
+  for (const char* a :
+       {"GN_MLSL", "GD_MLSL", "GN_MLSL_LDS", "GD_MLSL_LDS", "G_MLSL", "G_MLSL_LDS", "AUGLAG",
+        "AUGLAG_EQ", "LN_AUGLAG", "LD_AUGLAG", "LN_AUGLAG_EQ", "LD_AUGLAG_EQ"}) {
+    const CommandResult r =
+        run_command(QUADTUNE_TUNE_BINARY,
+                    std::string("--scenario aerodrome --limits none --no-validate --max-evals 4 "
+                                "--optimizer nlopt:") +
+                        a + " --out t.json",
+                    scratch.path());
+    INFO(a << " -> " << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(fs::exists(scratch.path() / "t.json"));
+  }
+}
+
+// More threads than processors run on the processors (results do not depend on the count).
+TEST_CASE("A thread count above the processors is run on the processors", "[cli][bad-input]") {
+  const ScratchDir scratch("many-threads");
+  const CommandResult r = run_command(
+      QUADTUNE_BENCH_BINARY, "--threads 1024 --scenario aerodrome --out c.json", scratch.path());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.find("--threads 1024: using ") != std::string::npos);
+  CHECK(fs::exists(scratch.path() / "c.json"));
 }
 
 TEST_CASE("Colliding or impossible output paths are refused before anything is written",
@@ -318,4 +415,29 @@ TEST_CASE("Signals during tune, bench and report leave complete outputs and no t
             CHECK(e.path().filename().string().rfind(".qt-", 0) != 0);
     }
   CHECK(interrupted >= 6);  // the schedule did catch runs in flight
+}
+
+// A signal while the tuned gains are verified (here 400 validation scenarios, about 800 flights
+// after a 3-evaluation search) stops the verification too: exit 130, the report written and
+// marked interrupted, holding fewer validation scenarios than asked.
+TEST_CASE("A signal during tune's validation phase is honoured", "[cli][signals]") {
+  const ScratchDir scratch("signal-validation");
+  const fs::path& dir = scratch.path();
+  nlohmann::json config = {{"scenario", "aerodrome"},
+                           {"tuning",
+                            {{"max_evals", 3},
+                             {"limits", "none"},
+                             {"validate", std::vector<std::string>(400, "helix-climb")}}}};
+  write_text(dir / "many.json", config.dump());
+  const std::string cmd = "cd '" + dir.string() + "' && ('" + QUADTUNE_TUNE_BINARY +
+                          "' --config many.json --threads 2 --out o.json 2>/dev/null & p=$!; "
+                          "sleep 1; kill -INT $p; wait $p; echo $? > rc.txt)";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  CHECK(read_text(dir / "rc.txt") == "130\n");
+  REQUIRE(fs::exists(dir / "o.json"));
+  const nlohmann::json j = nlohmann::json::parse(read_text(dir / "o.json"));
+  CHECK(j["termination"]["reason"] == "interrupted");
+  CHECK(j["validation"].size() < 400);
+  for (const auto& e : fs::directory_iterator(dir))
+    CHECK(e.path().filename().string().rfind(".qt-", 0) != 0);
 }

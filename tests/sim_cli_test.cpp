@@ -208,7 +208,8 @@ TEST_CASE("quadtune-sim writes neither output when one cannot be written", "[cli
   const fs::path& dir = scratch.path();
   const CommandResult r = run_command(kSim, "--out o.json --trajectory no-such-dir/t.csv", dir);
   CHECK(r.exit_code == 2);
-  CHECK(r.err.find("no-such-dir/t.csv: cannot open for writing") != std::string::npos);
+  CHECK(r.err.find("no-such-dir/t.csv: its directory") != std::string::npos);
+  CHECK(r.err.find("does not exist") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "o.json"));
   for (const auto& entry : fs::directory_iterator(dir))  // files.cpp names temporaries .qt-*
     CHECK(entry.path().filename().string().rfind(".qt-", 0) != 0);

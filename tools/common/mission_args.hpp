@@ -2,6 +2,7 @@
 // gains from the config and from --gains (a gains object, a config fragment or a tune report).
 #pragma once
 
+#include <cmath>
 #include <cstdio>
 
 #include <string>
@@ -19,16 +20,17 @@ inline Scenario scenario_argument(const std::string& s) {
                  : parse_scenario(nlohmann::json(s), "--scenario", "");
 }
 
-// Refuses a run of more than kMaxStepsPerRun integration steps, saying how much was asked.
-inline void check_run_size(const SimulationOptions& sim, const Scenario& s) {
+// Refuses a run of more than kMaxStepsPerRun integration steps, saying how much was asked and
+// where the scenario came from (`source`: a file, or the option that named it).
+inline void check_run_size(const SimulationOptions& sim, const Scenario& s,
+                           const std::string& source) {
   const double steps = s.duration_s / sim.dt_s;
   if (steps > kMaxStepsPerRun) {
     char buf[200];
     std::snprintf(buf, sizeof buf,
-                  "scenario \"%s\": %.3g s at dt_s = %.3g s is %.3g integration steps per run; "
-                  "the limit is %.3g",
-                  s.name.c_str(), s.duration_s, sim.dt_s, steps, kMaxStepsPerRun);
-    throw InputError(buf);
+                  ": %.10g s at dt_s = %.3g s is %.0f integration steps per run; the limit is %.0f",
+                  s.duration_s, sim.dt_s, std::ceil(steps), kMaxStepsPerRun);
+    throw InputError(source + ": scenario " + quoted_input(s.name) + buf);
   }
 }
 
@@ -52,7 +54,7 @@ inline void check_batch_size(const SimulationOptions& sim, const std::vector<Sce
 inline void select_controller(const std::string& name, Mission& m, bool allow_empty = true) {
   if (name.empty() && !allow_empty) throw InputError("--controller: an empty controller name");
   if (!name.empty() && !parse_controller_name(name, &m.controller.kind))
-    throw InputError("--controller: unknown controller \"" + name + "\" (expected " +
+    throw InputError("--controller: unknown controller " + quoted_input(name) + " (expected " +
                      controller_names_help() + ")");
 }
 
@@ -83,13 +85,17 @@ inline Mission sim_mission(const Config& cfg, const std::string& config_path,
   if (scenarios.size() > 1)
     throw InputError("--scenario: quadtune-sim flies one scenario (quadtune-bench runs batches)");
   if (!scenarios.empty()) m.scenario = scenario_argument(scenarios.front());
-  check_run_size(m.simulation, m.scenario);
+  check_run_size(m.simulation, m.scenario,
+                 !scenarios.empty()    ? "--scenario " + quoted_input(scenarios.front())
+                 : config_path.empty() ? std::string("the default")
+                                       : config_path);
   if (controller.empty() && !cfg.controller_given && m.scenario.kind != ScenarioKind::kQuadrotor)
     m.controller.kind = default_controller(m.scenario.kind);  // the examples' own adaptive law
   if (!controller_flies(m.controller.kind, m.scenario))
-    throw InputError("--controller: the " + std::string(controller_name(m.controller.kind)) +
-                     " controller cannot fly scenario \"" + m.scenario.name +
-                     "\" (it is flown by --controller adaptive)");
+    throw InputError((controller.empty() ? config_path + ": /controller" : "--controller") +
+                     ": the " + std::string(controller_name(m.controller.kind)) +
+                     " controller cannot fly scenario " + quoted_input(m.scenario.name) +
+                     " (it is flown by --controller adaptive)");
   load_gains(cfg, config_path, gains_path, m);
   return m;
 }
@@ -109,7 +115,8 @@ inline LinearizeJob linearize_job(const Config& cfg, const std::string& config_p
   select_controller(controller, m);
   if (!scenario.empty()) m.scenario = scenario_argument(scenario);
   if (m.scenario.kind != ScenarioKind::kQuadrotor)
-    throw InputError("--scenario: \"" + m.scenario.name + "\" is not a quadrotor scenario");
+    throw InputError("--scenario: " + quoted_input(m.scenario.name) +
+                     " is not a quadrotor scenario");
   load_gains(cfg, config_path, gains_path, m);
   if (m.controller.drive.ideal_rotors)
     throw InputError("controller.ideal_rotors: the closed loop is linearized with rotor dynamics");

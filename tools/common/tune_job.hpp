@@ -126,7 +126,7 @@ inline TuneJob prepare_tune(Config cfg, const std::string& config_path, const Tu
     for (const std::string& v : a.validate) {
       Scenario sc = scenario_argument(v);
       if (sc.kind != ScenarioKind::kQuadrotor)
-        throw InputError("--validate: \"" + sc.name + "\" is a single-state example");
+        throw InputError("--validate: " + quoted_input(sc.name) + " is a single-state example");
       validation.push_back(std::move(sc));
     }
   } else if (!settings.validation_given) {
@@ -136,8 +136,9 @@ inline TuneJob prepare_tune(Config cfg, const std::string& config_path, const Tu
       validation.push_back(*builtin_scenario(name));
   }
   if (a.no_validate) validation.clear();
-  for (const Scenario& s : list) check_run_size(m.simulation, s);
-  for (const Scenario& s : validation) check_run_size(m.simulation, s);
+  const std::string source = config_path.empty() ? "--scenario" : config_path;
+  for (const Scenario& s : list) check_run_size(m.simulation, s, source);
+  for (const Scenario& s : validation) check_run_size(m.simulation, s, source);
   const double plants = problem.robust.samples + 1.0;
   check_batch_size(m.simulation, list, plants, "tuning: one evaluation");
   check_batch_size(m.simulation, validation, 2.0 * plants, "tuning: validation");
@@ -177,8 +178,20 @@ inline TuneOutcome run_tune(const TuneJob& job, GainProblem& tuning, int threads
     outcome.initial_analysis = tuning.analyze(z0.data());
     outcome.best_analysis = tuning.analyze(r.best_x.data());
   }
-  outcome.validation =
-      validate_gains(job.mission, tuning.plants(), job.validation, tuning.start_gains(), best);
+  ValidationOptions checks;
+  checks.stop = control.interrupt;
+  outcome.validation = validate_gains(job.mission, tuning.plants(), job.validation,
+                                      tuning.start_gains(), best, checks);
+  // A stop in any phase after the search marks the run interrupted too: its report then holds
+  // the best gains and the scenarios verified before the stop.
+  if (control.interrupt && control.interrupt->load() &&
+      outcome.result.termination != Termination::kInterrupted) {
+    outcome.result.termination = Termination::kInterrupted;
+    outcome.result.message += "; interrupted while verifying the best gains (" +
+                              std::to_string(outcome.validation.size()) + " of " +
+                              std::to_string(job.validation.size()) +
+                              " validation scenario(s) flown)";
+  }
   return outcome;
 }
 

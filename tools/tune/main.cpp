@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -31,6 +32,20 @@ using namespace quadtune;
 namespace {
 
 std::atomic<bool> g_interrupted{false};
+
+}  // namespace
+
+namespace {
+
+// " (12.3 % lower)" for a cost that fell from a positive start; "" when no percentage means
+// anything (a zero or non-finite start) or nothing changed.
+std::string relative_change(double start, double best) {
+  if (!(start > 0.0) || !std::isfinite(start) || !std::isfinite(best) || best == start) return "";
+  char buf[48];
+  const double pct = 100.0 * (best - start) / start;
+  std::snprintf(buf, sizeof buf, " (%.1f %% %s)", std::abs(pct), pct < 0.0 ? "lower" : "higher");
+  return buf;
+}
 
 }  // namespace
 
@@ -104,6 +119,11 @@ int main(int argc, char** argv) {
     GainProblem tuning(problem);
     if (!check_compatible(opt, tuning, &why)) throw InputError("--optimizer: " + why);
 
+    {  // the outputs' names and directories, before the tuning rather than after it
+      AtomicOutputs preflight;
+      for (const std::string& path : {gains_out, out_path})
+        if (!path.empty()) preflight.add(path, "");
+    }
     threads = tools::usable_threads(threads, "quadtune-tune");
     omp_set_num_threads(threads);
     tools::install_signal_policy(&g_interrupted);
@@ -162,9 +182,9 @@ int main(int argc, char** argv) {
                    "quadtune-tune: no point met every constraint; the best is the least "
                    "infeasible (see constraints in the report)\n");
     std::fprintf(stderr,
-                 "quadtune-tune: J %.6g -> %.6g (%.1f %% lower) in %d evaluations, %.2f s, %s; "
+                 "quadtune-tune: J %.6g -> %.6g%s in %d evaluations, %.2f s, %s; "
                  "best gains fly %zu/%zu scenario(s)%s%s\n",
-                 r.start_cost, r.best_cost, 100.0 * (1.0 - r.best_cost / r.start_cost),
+                 r.start_cost, r.best_cost, relative_change(r.start_cost, r.best_cost).c_str(),
                  r.evaluations, r.elapsed_s, termination_name(r.termination),
                  outcome.best_runs.size() - failed, outcome.best_runs.size(),
                  out_path.empty() ? "" : " -> ", out_path.c_str());

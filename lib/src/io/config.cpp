@@ -19,9 +19,9 @@ ControllerConfig parse_controller(const nlohmann::json& value, const std::string
   const std::string path = "/controller";
   auto kind_of = [&](const std::string& name, const std::string& at) {
     if (!parse_controller_name(name, &base.kind))
-      throw_input_error(
-          file, at,
-          "unknown controller \"" + name + "\" (expected " + controller_names_help() + ")");
+      throw_input_error(file, at,
+                        "unknown controller " + quoted_input(name) + " (expected " +
+                            controller_names_help() + ")");
   };
   if (value.is_string()) {
     kind_of(value.get<std::string>(), path);
@@ -40,7 +40,7 @@ ControllerConfig parse_controller(const nlohmann::json& value, const std::string
       base.pid.feedforward = GravityFeedforward::kTiltCompensated;
     else
       c.fail("gravity_feedforward",
-             "expected none, constant or tilt_compensated, got \"" + *ff + "\"");
+             "expected none, constant or tilt_compensated, got " + quoted_input(*ff));
   }
   if (auto a = c.string("allocation")) {
     if (*a == "prioritized")
@@ -48,7 +48,7 @@ ControllerConfig parse_controller(const nlohmann::json& value, const std::string
     else if (*a == "naive")
       base.drive.allocation = AllocationMode::kNaiveClamp;
     else
-      c.fail("allocation", "expected prioritized or naive, got \"" + *a + "\"");
+      c.fail("allocation", "expected prioritized or naive, got " + quoted_input(*a));
   }
   base.drive.speed_gain_per_s = c.positive("rotor_speed_gain_per_s", base.drive.speed_gain_per_s);
   base.drive.ideal_rotors = c.boolean("ideal_rotors", base.drive.ideal_rotors);
@@ -75,7 +75,7 @@ SimulationOptions parse_simulation(JsonObject& s, SimulationOptions o) {
     else if (*i == "dormand_prince")
       o.integrator = Integrator::kDormandPrince;
     else
-      s.fail("integrator", "expected rk4 or dormand_prince, got \"" + *i + "\"");
+      s.fail("integrator", "expected rk4 or dormand_prince, got " + quoted_input(*i));
   }
   o.oracle_relative_tolerance =
       s.positive("oracle_relative_tolerance", o.oracle_relative_tolerance);
@@ -103,7 +103,7 @@ MassProfile parse_mass_profile(JsonObject& m, double nominal) {
   } else if (kind == "step") {
     p = MassProfile::step(m0, m.positive("final_kg", m0), m.non_negative("time_s", 0.0));
   } else if (kind != "constant") {
-    m.fail("profile", "expected constant, ramp or step, got \"" + kind + "\"");
+    m.fail("profile", "expected constant, ramp or step, got " + quoted_input(kind));
   }
   m.finish();
   return p;
@@ -160,9 +160,34 @@ VehicleParams parse_vehicle(JsonObject& obj, const VehicleParams& base) {
   return v;
 }
 
+// A reference's numbers are bounded so that every sample, rate and acceleration is finite
+// (|a|·ω² and |slope|·duration_s stay far inside the doubles): far beyond any mission.
+constexpr double kMaxReferenceValue = 1e9;      // [m], [rad], [m/s], [s]
+constexpr double kMaxReferenceFrequency = 1e5;  // [rad/s], beyond the 1e-5 s step's Nyquist
+
 Signal parse_signal(const nlohmann::json& value, const std::string& file, const std::string& path) {
-  if (value.is_number()) return Signal::constant(value.get<double>());
+  if (value.is_number()) {
+    if (!(std::abs(value.get<double>()) <= kMaxReferenceValue))
+      throw_input_error(file, path,
+                        "expected a reference of at most 1e9 in magnitude, got " + describe(value));
+    return Signal::constant(value.get<double>());
+  }
   JsonObject s(value, file, path);
+  for (const char* key : {"value", "slope", "offset", "amplitude", "phase_rad", "period_s",
+                          "delay_s", "frequency_rad_s"})
+    if (const nlohmann::json* v = s.peek(key); v && v->is_number()) {
+      const double limit =
+          std::string(key) == "frequency_rad_s" ? kMaxReferenceFrequency : kMaxReferenceValue;
+      if (!(std::abs(v->get<double>()) <= limit))
+        s.fail(key, std::string("expected at most ") +
+                        (limit == kMaxReferenceValue ? "1e9" : "1e5") + " in magnitude, got " +
+                        describe(*v));
+    }
+  if (const auto vals = s.peek("values"); vals && vals->is_array())
+    for (size_t k = 0; k < vals->size(); ++k)
+      if ((*vals)[k].is_number() && !(std::abs((*vals)[k].get<double>()) <= kMaxReferenceValue))
+        throw_input_error(file, s.path_of("values") + "/" + std::to_string(k),
+                          "expected at most 1e9 in magnitude, got " + describe((*vals)[k]));
   const auto type = s.string("type");
   if (!type) s.fail("type", "missing: expected constant, ramp, sine, piecewise or pulse");
   Signal out;
@@ -190,8 +215,8 @@ Signal parse_signal(const nlohmann::json& value, const std::string& file, const 
     if (width >= 1.0) s.fail("width_fraction", "expected a fraction in (0, 1)");
     out = Signal::pulse(s.number("amplitude", 1.0), period, width, s.non_negative("delay_s", 0.0));
   } else {
-    s.fail("type",
-           "unknown signal \"" + *type + "\" (expected constant, ramp, sine, piecewise or pulse)");
+    s.fail("type", "unknown signal " + quoted_input(*type) +
+                       " (expected constant, ramp, sine, piecewise or pulse)");
   }
   s.finish();
   return out;
@@ -203,14 +228,14 @@ Scenario parse_scenario(const nlohmann::json& value, const std::string& file,
     const std::string name = value.get<std::string>();
     if (auto s = builtin_scenario(name)) return *s;
     throw_input_error(file, path,
-                      "unknown scenario \"" + name +
-                          "\" (built in: " + join_names(builtin_scenario_names()) + ")");
+                      "unknown scenario " + quoted_input(name) +
+                          " (built in: " + join_names(builtin_scenario_names()) + ")");
   }
   JsonObject o(value, file, path);
   Scenario s;
   if (auto base = o.string("base")) {
     auto b = builtin_scenario(*base);
-    if (!b) o.fail("base", "unknown scenario \"" + *base + "\"");
+    if (!b) o.fail("base", "unknown scenario " + quoted_input(*base));
     s = *b;
   }
   s.name = o.string("name", s.name.empty() ? "custom" : s.name);

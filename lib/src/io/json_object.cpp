@@ -6,7 +6,13 @@ namespace quadtune {
 
 void throw_input_error(const std::string& file, const std::string& path,
                        const std::string& message) {
-  throw InputError(file + ": " + (path.empty() ? "/" : path) + ": " + message);
+  // A path holds the user's keys, which may be any length: shown cut, as names are.
+  constexpr std::size_t kMaxPathChars = 120;
+  const std::string shown = path.empty() ? "/"
+                            : path.size() <= kMaxPathChars
+                                ? path
+                                : path.substr(0, kMaxPathChars - 3) + "...";
+  throw InputError(file + ": " + shown + ": " + message);
 }
 
 std::string describe(const nlohmann::json& value) {

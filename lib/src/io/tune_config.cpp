@@ -9,6 +9,11 @@
 #include "quadtune/tune/margin_constraints.hpp"
 
 namespace quadtune {
+
+// Cost weights and gain bounds are bounded so that J stays finite for any finite metrics.
+constexpr double kMaxWeight = 1e6;
+constexpr double kMaxGainBound = 1e6;
+
 namespace {
 
 std::string trim(const std::string& s) {
@@ -58,8 +63,8 @@ bool parse_constraint(const std::string& text, ConstraintSpec* out, std::string*
   if (std::find(q.begin(), q.end(), name) == q.end() && !parse_margin_quantity(name, &margin)) {
     std::string list;
     for (const std::string& n : q) list += (list.empty() ? "" : ", ") + n;
-    *why = "constraint \"" + text + "\": unknown quantity \"" + name + "\" (expected " + list +
-           ", " + margin_quantity_help() + ")";
+    *why = "constraint " + quoted_input(text) + ": unknown quantity " + quoted_input(name) +
+           " (expected " + list + ", " + margin_quantity_help() + ")";
     return false;
   }
   char* end = nullptr;
@@ -111,6 +116,9 @@ void parse_tuning(const nlohmann::json& tuning, const std::string& file, const s
     for (auto it = raw.begin(); it != raw.end(); ++it) {
       const auto pair = b->numbers(it.key(), 2);
       if ((*pair)[0] > (*pair)[1]) b->fail(it.key(), "lower bound above upper bound");
+      // Gains are non-negative; 1e6 is far above every law's default range (at most 1e4).
+      if (!((*pair)[0] >= 0.0 && (*pair)[1] <= kMaxGainBound))
+        b->fail(it.key(), "expected bounds within [0, 1e6]");
       p.bounds.push_back({it.key(), (*pair)[0], (*pair)[1]});
     }
     b->finish();
@@ -127,6 +135,15 @@ void parse_tuning(const nlohmann::json& tuning, const std::string& file, const s
     c.saturation = w->non_negative("saturation", c.saturation);
     c.max_tilt_deg = w->non_negative("max_tilt_deg", c.max_tilt_deg);
     c.failure_penalty = w->positive("failure_penalty", c.failure_penalty);
+    for (const char* key : {"position_itae", "position_ise", "position_iae", "yaw_itae", "yaw_ise",
+                            "yaw_iae", "effort", "saturation", "max_tilt_deg", "failure_penalty"})
+      if (w->has(key) && !(w->peek(key)->get<double>() <= kMaxWeight))
+        w->fail(key, "expected a weight of at most 1e6");
+    if (!(c.position_itae + c.position_ise + c.position_iae + c.yaw_itae + c.yaw_ise + c.yaw_iae +
+              c.effort + c.saturation + c.max_tilt_deg >
+          0.0))
+      throw_input_error(file, w->path(),
+                        "every cost weight is 0: the cost would not depend on the gains");
     w->finish();
   }
   if (auto sw = t.object("scenario_weights")) {
@@ -137,7 +154,12 @@ void parse_tuning(const nlohmann::json& tuning, const std::string& file, const s
                        [&](const TuningScenario& ts) { return ts.scenario.name == it.key(); });
       if (match == p.scenarios.end()) sw->fail(it.key(), "no scenario of this name is tuned on");
       match->weight = sw->non_negative(it.key(), 1.0);
+      if (!(match->weight <= kMaxWeight)) sw->fail(it.key(), "expected a weight of at most 1e6");
     }
+    double total = 0.0;
+    for (const TuningScenario& ts : p.scenarios) total += ts.weight;
+    if (!(total > 0.0))
+      throw_input_error(file, sw->path(), "every scenario weight is 0: nothing would be tuned");
     sw->finish();
   }
   if (auto r = t.object("robust")) {
@@ -159,7 +181,7 @@ void parse_tuning(const nlohmann::json& tuning, const std::string& file, const s
       else if (*a == "worst")
         ro.aggregate = RobustAggregate::kWorst;
       else
-        r->fail("aggregate", "expected \"mean\" or \"worst\", got \"" + *a + "\"");
+        r->fail("aggregate", "expected \"mean\" or \"worst\", got " + quoted_input(*a));
     }
     r->finish();
   }
@@ -180,7 +202,7 @@ void parse_tuning(const nlohmann::json& tuning, const std::string& file, const s
   }
   if (auto a = t.string("aggregate")) {
     if (*a != "mean" && *a != "worst")
-      t.fail("aggregate", "expected \"mean\" or \"worst\", got \"" + *a + "\"");
+      t.fail("aggregate", "expected \"mean\" or \"worst\", got " + quoted_input(*a));
     p.scenario_aggregate = *a == "mean" ? RobustAggregate::kMean : RobustAggregate::kWorst;
   }
   if (auto n = t.string("normalize")) {

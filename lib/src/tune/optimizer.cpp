@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "backends.hpp"
+#include "quadtune/io/input_error.hpp"
 
 namespace quadtune {
 
@@ -53,15 +54,16 @@ bool parse_optimizer(const std::string& text, OptimizerOptions* o, std::string* 
     const std::string a = text.substr(6);
     // nlopt_algorithm_from_string returns -1 for a name it does not know.
     if (static_cast<int>(nlopt_algorithm_from_string(a.c_str())) < 0) {
-      *why = "unknown NLopt algorithm \"" + a + "\" (e.g. LN_BOBYQA, LN_COBYLA, GN_CRS2_LM, " +
-             "GN_ISRES, LD_SLSQP, LD_MMA)";
+      *why = "unknown NLopt algorithm " + quoted_input(a) +
+             " (e.g. LN_BOBYQA, LN_COBYLA, GN_CRS2_LM, " + "GN_ISRES, LD_SLSQP, LD_MMA)";
       return false;
     }
     o->backend = Backend::kNlopt;
     o->algorithm = a;
     return true;
   }
-  *why = "unknown optimizer \"" + text + "\" (expected nlopt:<ALGORITHM>, ceres or ipopt)";
+  *why =
+      "unknown optimizer " + quoted_input(text) + " (expected nlopt:<ALGORITHM>, ceres or ipopt)";
   return false;
 }
 

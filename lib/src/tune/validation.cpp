@@ -1,5 +1,6 @@
 #include "quadtune/tune/validation.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace quadtune {
@@ -46,15 +47,24 @@ std::vector<ScenarioValidation> validate_gains(const Mission& base,
   const size_t P = plants.size(), S = scenarios.size();
   std::vector<ValidationFlight> flights(S * P);
   const long total = static_cast<long>(2 * S * P);
+  std::vector<char> flown(static_cast<size_t>(total), 0);
 #pragma omp parallel for schedule(dynamic, 1)
   for (long k = 0; k < total; ++k) {
+    if (o.stop && o.stop->load(std::memory_order_relaxed)) continue;
     const size_t i = static_cast<size_t>(k / 2);
     const bool tuned = k % 2 == 1;
     const Mission m = with_gains(base, scenarios[i / P], plants[i % P], tuned ? best : initial);
     (tuned ? flights[i].best : flights[i].initial) = run_mission(m);
+    flown[static_cast<size_t>(k)] = 1;
   }
-  std::vector<ScenarioValidation> out(S);
-  for (size_t s = 0; s < S; ++s) {
+  // The leading scenarios whose every flight was flown (all of them unless stopped).
+  size_t complete = 0;
+  while (complete < S && std::all_of(flown.begin() + static_cast<long>(2 * P * complete),
+                                     flown.begin() + static_cast<long>(2 * P * (complete + 1)),
+                                     [](char f) { return f != 0; }))
+    ++complete;
+  std::vector<ScenarioValidation> out(complete);
+  for (size_t s = 0; s < complete; ++s) {
     out[s].scenario = scenarios[s];
     for (size_t p = 0; p < P; ++p) {
       ValidationFlight f = std::move(flights[s * P + p]);

@@ -24,6 +24,11 @@ class JsonObject {
   bool has(const std::string& key) const { return j_.contains(key); }
   // The raw value of a key (marks it read), or nullptr.
   const nlohmann::json* get(const std::string& key);
+  // The raw value of a key without marking it read (a check before the typed read), or nullptr.
+  const nlohmann::json* peek(const std::string& key) const {
+    const auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+  }
   // A nested object.
   std::optional<JsonObject> object(const std::string& key);
 

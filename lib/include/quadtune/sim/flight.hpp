@@ -51,7 +51,9 @@ RunStatus fly(const QuadrotorPlant& plant, Law& law, const Scenario& scenario,
     sink(t, s, u, dt);
     if (std::abs(value_of(s[idx::phi])) >= max_att || std::abs(value_of(s[idx::theta])) >= max_att)
       return FailureKind::kAttitudeLimit;
-    if (acc.last_position_error_m() > opt.max_position_error_m) return FailureKind::kPositionError;
+    // Written so that a NaN error (a reference or state gone non-finite) counts as a failure.
+    if (!(acc.last_position_error_m() <= opt.max_position_error_m))
+      return FailureKind::kPositionError;
     return FailureKind::kNone;
   };
   // The references at t, sampled once a step for the law and the metrics.

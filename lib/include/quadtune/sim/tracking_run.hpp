@@ -58,8 +58,8 @@ TrackingRun simulate_tracking(const Plant& plant, Controller& controller, const 
       run.trajectory.add_row(row);
     }
     ++sample;
-    return std::abs(e) > opt.max_position_error_m ? FailureKind::kPositionError
-                                                  : FailureKind::kNone;
+    return !(std::abs(e) <= opt.max_position_error_m) ? FailureKind::kPositionError
+                                                      : FailureKind::kNone;
   };
   run.status = run_closed_loop(plant, controller, x, s.duration_s, opt, observe);
   run.trajectory.flush();

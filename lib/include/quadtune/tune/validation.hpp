@@ -12,6 +12,7 @@
 //   bool any = any_regressed(v);
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -36,9 +37,13 @@ struct ScenarioValidation {
 
 struct ValidationOptions {
   double tolerance = 1e-9;  // relative ITAE increase that still counts as "no worse"
+  // Not owned. Once it reads true no further flight starts, and only the scenarios whose every
+  // flight was done are returned (an interrupted tuning reports what it verified).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // Flies every scenario × plant with both gain sets (OpenMP; results in a fixed order).
+// Scenarios come back in their order; after a stop, the first ones that were flown whole.
 std::vector<ScenarioValidation> validate_gains(const Mission& base,
                                                const std::vector<PlantSample>& plants,
                                                const std::vector<Scenario>& scenarios,

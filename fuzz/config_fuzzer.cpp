@@ -1,4 +1,4 @@
-// libFuzzer target (issue 12): any bytes as a --config file. The strict reader, the config and
+// libFuzzer target: any bytes as a --config file. The strict reader, the config and
 // the tuning parsers must either accept them or throw InputError — never crash, hang, leak or
 // throw anything else (which aborts the run and is a finding).
 #include <cstddef>

@@ -1,4 +1,4 @@
-// libFuzzer target (issue 12): any bytes as a report handed to quadtune-report. Every reader
+// libFuzzer target: any bytes as a report handed to quadtune-report. Every reader
 // (report_readers.hpp), and the loop analysis of each loop transfer it accepts, must either
 // accept the document or throw InputError (and so must the trajectory CSV reader) — never crash,
 // hang or throw anything else.

@@ -1,4 +1,4 @@
-// The gradient flight compiled for one wider instruction set (issue 15): this file, the ensemble
+// The gradient flight compiled for one wider instruction set: this file, the ensemble
 // flight (ensemble_entry.cpp) and the three quadrotor laws' gradient and ensemble instantiations,
 // built with -march=x86-64-v3 (AVX2, FMA) or -march=x86-64-v4 (AVX-512) and -ffp-contract=off,
 // so that each operation rounds as in the portable build and only the packet width changes

@@ -1,4 +1,4 @@
-// An ensemble scalar (issue 15): K doubles that fly K sampled plants in lockstep through one
+// An ensemble scalar: K doubles that fly K sampled plants in lockstep through one
 // instruction stream. The plant, the controllers and the accumulator take it as they take double
 // or a Jet; arithmetic is lane by lane in SIMD registers, a comparison gives a LaneMask, and
 // branches become selects (select, cut_above, ...). Arithmetic, division and sqrt are the IEEE
@@ -60,7 +60,7 @@ struct Vectors<8> {
 // intrinsics. Written as generic vector operations, GCC turns a | b of masks into `b ? -1 : a`
 // and (a & m) | (b & ~m) into `m ? a : b`, and SSE2 has no 64-bit compare for the m != 0 these
 // take: it lowered each lane by lane (a move to a general register, a test and a cmov), and the
-// portable build's law ran 1.1x faster in two lanes than the scalar law, not 1.5x (issue 15).
+// portable build's law ran 1.1x faster in two lanes than the scalar law, not 1.5x.
 // The builtins behind the intrinsics are not rewritten so. kBitwise<K>: K lanes select, keep and
 // zero by these (other widths by vector conditionals, which AVX and AVX-512 blend in one).
 #if defined(__SSE2__) && !defined(__SSE4_1__)
@@ -230,7 +230,7 @@ Lanes<K> min(const Lanes<K>& a, const Lanes<K>& b) {
 }
 // The cut value as one MINPD (MAXPD), whose operand order gives select(a > hi, hi, a) for every
 // a, NaN and signed zeros included; the comparison only marks `cut`, off the value's dependency
-// chain (a select there put four dependent instructions on the allocation's path; issue 15).
+// chain (a select there put four dependent instructions on the allocation's path).
 template <int K, typename L>
 void cut_above(Lanes<K>& a, const L& hi, LaneMask<K>& cut) {
   const Lanes<K> h(hi);
@@ -341,9 +341,8 @@ inline EnsembleScalar sin(const EnsembleScalar& x) {
 inline EnsembleScalar cos(const EnsembleScalar& x) {
   return EnsembleScalar(QUADTUNE_MVEC(cos)(x.v));
 }
-// libmvec's SSE4 asin took 14.6 ns a call of two lanes on an AMD Zen 5, two calls of libm's
-// 9.6 ns (perf, the portable ensemble flight; issue 15): two lanes take libm's, lane by lane.
-// Its AVX2 and AVX-512 forms beat four and eight calls of libm's.
+// Two lanes take libm's asin lane by lane: libmvec's SSE4 form measured slower than two libm
+// calls (docs/benchmarks.md); its AVX2 and AVX-512 forms beat four and eight calls of libm's.
 inline EnsembleScalar asin(const EnsembleScalar& x) {
 #if defined(__AVX__)
   return EnsembleScalar(QUADTUNE_MVEC(asin)(x.v));
@@ -368,9 +367,7 @@ inline EnsembleScalar acos(const EnsembleScalar& x) {
 }
 
 // sin and cos of each lane: two vector calls. libmvec's sincos (whose vector-ABI form takes a
-// vector of addresses per result) was 1.3-4.1 % faster for the two-lane ensemble flights on an
-// AMD Zen 1, but 0.8-3.5 % slower on a Zen 5 (the PID flight 12.15 against 12.54 ms), and
-// slower in AVX2 on both (issue 15).
+// vector of addresses per result) measured slower on the processors tried (docs/benchmarks.md).
 inline void sin_cos(const EnsembleScalar& x, EnsembleScalar& s, EnsembleScalar& c) {
   s = sin(x);
   c = cos(x);
@@ -379,7 +376,7 @@ inline void sin_cos(const EnsembleScalar& x, EnsembleScalar& s, EnsembleScalar& 
 namespace lanes_detail {
 // The lanes of `a` outside (−π, π] wrapped as wrap_angle(double) does it (fmod): out of line
 // and cold, so that the common case inlines without a call (a call made the law save every
-// live vector register around it; issue 15).
+// live vector register around it).
 template <int K>
 [[gnu::noinline, gnu::cold]] Lanes<K> wrap_lanes_outside(Lanes<K> a, LaneMask<K> inside) {
   constexpr double kPi = 3.14159265358979323846;

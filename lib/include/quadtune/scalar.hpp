@@ -60,7 +60,7 @@ T select(bool when, const T& a, const T& b) {
   return when ? a : b;
 }
 // A ceres::Jet (of any width): the scalar whose values are costly to build and copy (all its
-// derivative parts are written), so some hot paths take another form for it (issue 15).
+// derivative parts are written), so some hot paths take another form for it.
 template <typename T>
 inline constexpr bool kIsJet = false;
 template <typename T, int N>
@@ -190,10 +190,9 @@ void sin_cos(const ceres::Jet<T, N>& x, ceres::Jet<T, N>& s, ceres::Jet<T, N>& c
 // sin(a + d) and cos(a + d) from s0 = sin a and c0 = cos a: the angle-addition formulas with
 // sin d and cos d − 1 from their Taylor series to d⁹ and d¹⁰. For |d| <= kMaxAngleStepRad the
 // next terms are below 3e-20 relative, so the result is within a few ulp of libm's sine and
-// cosine of a + d (tests/kinematics_test.cpp), for about thirty flops where a sincos call takes
-// 10–20 ns. An RK4 stage's attitude lies such a step d = h·η̇ from the step's own (rk4.hpp,
-// EulerTrig's stepping constructor, which takes sin_cos for larger steps).
-// R: double, or an ensemble's lanes.
+// cosine of a + d (tests/kinematics_test.cpp), for about thirty flops, a fraction of a sincos call.
+// An RK4 stage's attitude lies such a step d = h·η̇ from the step's own (rk4.hpp, EulerTrig's
+// stepping constructor, which takes sin_cos for larger steps). R: double, or an ensemble's lanes.
 inline constexpr double kMaxAngleStepRad = 1.0 / 16.0;
 template <typename R>
 void sin_cos_after_step(const R& s0, const R& c0, const R& d, R& s, R& c) {

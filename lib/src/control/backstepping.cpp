@@ -32,7 +32,7 @@ BacksteppingGainsT<T> BacksteppingGainsT<T>::from(const std::array<T, 12>& g) {
 template <typename T>
 NamedGains BacksteppingT<T>::default_gains() {
   // The thesis gives none. Error dynamics per channel: s² + (kA + kB) s + kA kB + 1.
-  // Attitude at kA = kB = 8 (poles −8 ± 1j), well inside the 20 ms rotor speed loop; yaw at 3
+  // Attitude at kA = kB = 8 (poles −8 ± 1j), well inside the 0.02 s rotor speed loop; yaw at 3
   // (its torque authority is 15x smaller); position at 1 (−1 ± 1j, settles in about 4 s);
   // altitude at 2 (−2 ± 1j).
   const double ka[6] = {8.0, 8.0, 3.0, 1.0, 1.0, 2.0};

@@ -6,9 +6,9 @@
 namespace quadtune {
 
 NamedGains RotorAsmc::default_gains() {
-  // kD sets the sliding-variable time constant h/kD ≈ 3.6e-3/0.05 = 71 ms; η = 0.2 V of switching;
-  // Φ = 2 rad/s boundary layer. γ per parameter: 1 / f², f ≈ (100, 1, 200, 4e4), so every
-  // normalised parameter adapts at the same rate (10x faster than 0.1/f² halves the RMS error
+  // kD sets the sliding-variable time constant h/kD ≈ 3.6e-3/0.05 = 0.071 s; η = 0.2 V of
+  // switching; Φ = 2 rad/s boundary layer. γ per parameter: 1 / f², f ≈ (100, 1, 200, 4e4), so
+  // every normalised parameter adapts at the same rate (10x faster than 0.1/f² halves the RMS error
   // on rotor-asmc; 100x starts to excite the switching).
   return NamedGains({{"k_d", 0.05, 0.0, 10.0, "V s/rad"},
                      {"eta", 0.2, 0.0, 5.0, "V"},

@@ -1,5 +1,5 @@
 // An ensemble flight behind an interface of plain data that does not depend on the instruction
-// set (internal, issue 15), so that the same code compiled for AVX2 or AVX-512
+// set (internal), so that the same code compiled for AVX2 or AVX-512
 // (lib/gradient_module/) can fly it in a portable build, as gradient_flight.hpp does for the
 // gradients; ensemble_kernels.cpp picks the kernel at run time.
 #pragma once

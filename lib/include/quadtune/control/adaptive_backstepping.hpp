@@ -14,7 +14,7 @@
 // The adaptation is driven by *compensated* tracking errors z̄ = z − ξ (command-filtered
 // backstepping, Farrell, Polycarpou, Sharma & Dong, IEEE TAC 2009): ξ follows the error dynamics
 // driven by δ = (input the rotors delivered) − (input the law asked for), so the part of the
-// error caused by rotor lag and saturation does not bias the estimates. Without it the 20 ms
+// error caused by rotor lag and saturation does not bias the estimates. Without it the 0.02 s
 // rotor speed loop reads as extra inertia and Iz drifts to its bound. Adaptation also pauses
 // beyond 20° of roll or pitch, where the small-angle synthesis model (3.1) no longer holds.
 //

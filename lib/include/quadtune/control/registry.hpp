@@ -1,4 +1,4 @@
-// The one table of control laws (DESIGN principle 8, issue 11): which laws exist, what the
+// The one table of control laws (DESIGN principle 8): which laws exist, what the
 // command line calls them, their named gains with defaults and bounds, which scenarios they fly,
 // how they are linearized and differentiated, and the one place where a law's concrete class is
 // chosen and built. Simulation, tuning, linearization, the batch comparison and the reports ask
@@ -180,7 +180,7 @@ decltype(auto) with_gradient_jet(ControllerKind kind, std::size_t free_gains, F&
   return with_gradient_jet(kind, std::forward<F>(f));
 }
 
-// Builds the ensemble instance (issue 15: plants in SIMD lanes, sim/ensemble_flight.hpp) of c's
+// Builds the ensemble instance (plants in SIMD lanes, sim/ensemble_flight.hpp) of c's
 // law with `gains` in every lane and returns f(law). Every quadrotor law has one.
 template <typename F>
 decltype(auto) with_ensemble_law(const ControllerConfig& c, const VehicleParams& nominal,

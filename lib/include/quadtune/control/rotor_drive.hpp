@@ -3,7 +3,7 @@
 // a dynamic inversion of the rotor model (SPEC §4):
 //   Vi = ( ω̇i,d + kω (ωi,d − ωi) + β0 + β1 ωi + β2 ωi² ) / b,   clamped to [0, Vmax],
 // with ω̇i,d = 0 (the commanded speeds are held between controller ticks; a filtered derivative
-// would anticipate the 91 ms rotor lag but amplifies the allocation's switching). It uses the
+// would anticipate the 0.091 s rotor lag but amplifies the allocation's switching). It uses the
 // controller's nominal motor parameters, not the plant's.
 #pragma once
 
@@ -40,7 +40,7 @@ class RotorDriveT {
     // The loop's constants as locals, in the primal scalar (an ensemble's broadcast once): read
     // through v_, they were read again after each store to commanded_ (which the compiler must
     // assume may alias them), and an ensemble broadcast each again, five loads and broadcasts a
-    // rotor (issue 15).
+    // rotor.
     using P = PrimalOf<T>;
     const P beta0(v_.motor.beta0), beta1(v_.motor.beta1), beta2(v_.motor.beta2);
     const P max_voltage(v_.motor.max_voltage), speed_gain(opt_.speed_gain_per_s);
@@ -57,8 +57,7 @@ class RotorDriveT {
       const T w = positive_part(x[idx::w1 + i]);
       const T v = (speed_gain * (wd - w) + beta0 + beta1 * w + beta2 * w * w) * inverse_b;
       // Whether it clamped is the observer's to read from the output (the accumulator's
-      // saturated time): flagged here as well, the native PID mission took 8.88 against 8.56 ms
-      // (issue 15).
+      // saturated time), not flagged here: the flag cost the hot loop more than its one reader.
       out[i] = clamp_value(v, 0.0, max_voltage);
     }
     return out;
@@ -80,7 +79,7 @@ class RotorDriveT {
   RotorDriveOptions opt_;
   double max_speed_;
   AllocationFactors factors_;
-  double inverse_b_;  // 1/b [V s^2/rad] of the nominal motor: a tick multiplies (issue 15)
+  double inverse_b_;  // 1/b [V s^2/rad] of the nominal motor: a tick multiplies
   MaskOf<T> limited_{};
   RotorVector<T> commanded_ = RotorVector<T>::Zero();
 };

@@ -20,7 +20,7 @@ struct SynthesisModel {
   double a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11;
   double b1, b2, b3;
   // 1/b1, 1/b2, 1/b3: a law that inverts the input gain multiplies by them rather than divides
-  // (a division takes several multiplications' time; issue 15).
+  // (a division takes several multiplications' time).
   double inverse_b1, inverse_b2, inverse_b3;
   double mass;  // [kg]
 

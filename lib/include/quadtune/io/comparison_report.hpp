@@ -11,7 +11,7 @@
 //    "runs": [{"entry", "scenario", "plant", "failed", "failure_time_s", "itae",
 //              "position_rms_m", "yaw_rms_rad", "effort_voltage", "max_tilt_deg",
 //              "saturation_fraction", "final_position_error_m"}]}
-// Statistics over no flown run are null. Version 2 (issue 13): "plants" became the count, the
+// Statistics over no flown run are null. Version 2: "plants" became the count, the
 // percentiles came in, the per-run records became optional.
 #pragma once
 

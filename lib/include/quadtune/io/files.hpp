@@ -16,7 +16,7 @@ namespace quadtune {
 inline constexpr int kMaxJsonDepth = 64;
 
 // The largest input file a tool reads (a config, report or trajectory CSV): a 50 s flight
-// logged at every 1 ms step is about 20 MiB of CSV; the cap keeps a tool's memory bounded
+// logged at every 0.001 s step is about 20 MiB of CSV; the cap keeps a tool's memory bounded
 // whatever path it is given (/dev/zero, a FIFO).
 inline constexpr std::size_t kMaxInputBytes = std::size_t{64} << 20;
 

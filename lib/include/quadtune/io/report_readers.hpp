@@ -1,4 +1,4 @@
-// Readers of the reports the tools write (issue 11: the edges share the library's definitions):
+// Readers of the reports the tools write (the edges share the library's definitions):
 // each report's schema is written in one io/*_report.cpp and read back here, into plain views,
 // with every error naming the file and JSON path. quadtune-report draws from these views only;
 // the unit tests round-trip each writer through its reader.

@@ -1,4 +1,4 @@
-// Frequency-response data of a SISO loop for Bode and Nyquist plots (issue 11, item 6: computed
+// Frequency-response data of a SISO loop for Bode and Nyquist plots (computed
 // here, drawn by the report tool — python-control's *_response / *_plot split).
 //
 //   LoopResponse r = loop_response(L);       // 400 points, 1e-2 rad/s .. min(1e3, π/T)

@@ -1,4 +1,4 @@
-// The one accumulator of a quadrotor mission, for any scalar (issue 11): the tuner's cost terms
+// The one accumulator of a quadrotor mission, for any scalar: the tuner's cost terms
 // (in T, so a Jet run yields exact gradients of J) and the SPEC §6 metrics quadtune-sim reports
 // come from the same sums, sampled on the simulation grid (left rectangle rule).
 //
@@ -220,7 +220,7 @@ class MissionAccumulatorT {
   }
 
   // Out of line: inlined into add(), it made the cost flight, which never calls it, take 1.3 M
-  // more instructions (issue 15).
+  // more instructions.
   [[gnu::noinline]] void add_spec(double t, const QuadState<double>& x, const double* e,
                                   bool allocation_limited, double dt) {
     // ErrorIntegrals::add of the three axes at once, each operation as there (the same bits);
@@ -231,8 +231,7 @@ class MissionAccumulatorT {
     axis_itae_ += t * abs_e * dt;
     axis_max_abs_ = axis_max_abs_.max(abs_e);  // std::max(max, |e|) in each lane
     // The steps measured (one an axis) in SIMD lanes (step_lanes.hpp): loaded and stored back
-    // only where the set changes. One scalar update a step and sample took 0.57 ms of the native
-    // PID mission's 9.2; the lanes took it to 8.8 (issue 15).
+    // only where the set changes (docs/benchmarks.md has what this saves).
     if (schedule_.changes_at(t)) {
       step_lanes_.store(m_.steps);
       schedule_.select(t, m_.steps);

@@ -1,5 +1,5 @@
 // The step-response metrics of the steps a mission measures at once — at most one an axis: x, y,
-// z and ψ — updated together in SIMD lanes, one lane an axis (issue 15). Each lane performs
+// z and ψ — updated together in SIMD lanes, one lane an axis. Each lane performs
 // StepMetrics::add_in_segment's operations on its step's accumulators, as selects where that
 // function branches, so every figure is the one add_in_segment gives, bit for bit
 // (tests/sim_test.cpp holds a mission's to their definition).

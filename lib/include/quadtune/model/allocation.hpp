@@ -45,7 +45,7 @@ VirtualInputs<T> virtual_inputs(const VehicleParams& v, const RotorVector<T>& om
 
 // What one rotor's squared speed takes of each virtual input, the factors of (2.41) inverted:
 // 1/(4 Kp) of U1, 1/(2 Kp) of U2 and U3, 1/(4 C_D) of U4 [rad^2/s^2 per N or N m]. A controller
-// takes them once (RotorDriveT), so that a tick multiplies rather than divides (issue 15).
+// takes them once (RotorDriveT), so that a tick multiplies rather than divides.
 struct AllocationFactors {
   double collective, roll_pitch, yaw;
   explicit AllocationFactors(const VehicleParams& v)

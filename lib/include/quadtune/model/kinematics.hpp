@@ -63,7 +63,7 @@ struct EulerTrig {
   }
   // Euler-angle rates from body rates (2.11), with one division: sec θ once, tan θ = sin θ sec θ
   // (a division takes several multiplications' time, and the plant's and the controller's chains
-  // wait on it; issue 15).
+  // wait on it).
   EulerRatesT<T> euler_rates(const T& p, const T& q, const T& r) const {
     const T sec = 1.0 / cth, tth = sth * sec;
     return {p + sphi * tth * q + cphi * tth * r, cphi * q - sphi * r, (sphi * q + cphi * r) * sec};

@@ -1,4 +1,4 @@
-// K plants in the lanes of one ensemble plant (issue 15): QuadrotorPlantT<Lanes<K>> carries each
+// K plants in the lanes of one ensemble plant: QuadrotorPlantT<Lanes<K>> carries each
 // plant's parameters, mass profile and motor efficiencies in its own lane, so that one derivative
 // evaluates all K.
 //

@@ -27,7 +27,7 @@ namespace detail {
 // nothing). The compiler assembles a derivative's rows 8–11 and 12–15 in two 256-bit registers
 // and stores them apart, but Eigen reads the state in 512-bit packets (an RK4 stage's x + h k),
 // and a load that spans two stores cannot be forwarded from the store buffer: every stage
-// stalled on it (issue 15). Written whole from the two registers, it is forwarded; the compiler
+// stalled on it. Written whole from the two registers, it is forwarded; the compiler
 // then drops the two narrower stores. The same values, so the same bits.
 inline void store_upper_rows_whole(QuadState<double>& s) {
 #if defined(__AVX512F__)
@@ -54,7 +54,7 @@ auto rotor_speed_squares(const RotorVector<T>& omega) {
 // What the rigid body's equations (2.39, 2.40) divide by, as reciprocals: 1/m [1/kg] and 1/Ix,
 // 1/Iy, 1/Iz [1/(kg m^2)]. A division takes several multiplications' time and each stage's
 // chain waits on it: multiplying by reciprocals taken once (the inertias' once a step,
-// QuadrotorPlantT::hold) made a stage's eight divisions one (issue 15).
+// QuadrotorPlantT::hold) made a stage's eight divisions one.
 template <typename P>
 struct BodyReciprocalsT {
   P mass, Ix, Iy, Iz;
@@ -71,7 +71,7 @@ QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const BodyRecipro
                                    const EulerTrig<T>& trig) {
   // References and named scalars rather than Eigen vectors of T: a Jet copy or a Jet built as
   // zero and then assigned writes all its derivative parts (the gradient's RK4 spent a third of
-  // its instructions on them, issue 15).
+  // its instructions on them).
   const T &p = s[idx::p], &q = s[idx::q], &r = s[idx::r];
   // Parameters stay double: a Jet times a double costs half a Jet times a Jet, and a double
   // run computes exactly the same expressions.
@@ -198,7 +198,7 @@ struct QuadrotorPlantT {
     // One named result for every path, so that it is built in the caller's state (NRVO): with a
     // second return of another object, the compiler built it aside and copied it out, and the
     // copy's wide load of rows 8–15 could not be forwarded from the narrower stores that had just
-    // written them (issue 15).
+    // written them.
     RotorVector<T> omega;
     if (ideal_rotors) {
       omega = held.u;  // the commanded rotor speeds, taken at once

@@ -27,8 +27,8 @@ class ReferenceCursor {
         attitude_mode_(reference.attitude_mode) {}
 
   // The references at t. phi and theta stay zero unless the reference is in attitude mode.
-  // Out of line: inlined into the Jet flights' step, it cost the AVX2 kernel's PID gradient 1 %
-  // more instructions (1,048.4 against 1,038.1 M); the double flights called it anyway.
+  // Out of line: inlined into the Jet flights' step it cost them instructions, and the double
+  // flights called it anyway.
   [[gnu::noinline]] const QuadReferenceSample& at(double t) {
     refresh(0, t, sample_.x);
     refresh(1, t, sample_.y);

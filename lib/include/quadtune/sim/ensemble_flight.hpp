@@ -1,4 +1,4 @@
-// Up to kLaneWidth sampled plants flown in lockstep by one law (issue 15): the plants ride in
+// Up to kLaneWidth sampled plants flown in lockstep by one law: the plants ride in
 // the lanes of an ensemble scalar (lanes.hpp), so the one kernel (run_closed_loop), the plant,
 // the law and the accumulator are the templates a scalar flight uses. Each lane keeps its own
 // failure: it stops counting at its failure time and the others fly on; every lane's figures

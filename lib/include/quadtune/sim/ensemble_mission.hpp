@@ -1,4 +1,4 @@
-// Missions that differ only in their plant, flown together in SIMD lanes (issue 15): the one
+// Missions that differ only in their plant, flown together in SIMD lanes: the one
 // place the batch comparison and robust tuning decide whether missions can share an ensemble
 // flight and fly it (plants, law, gains), as run_mission is for one mission.
 //

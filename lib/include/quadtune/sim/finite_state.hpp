@@ -16,9 +16,7 @@ namespace quadtune {
 // sum of zeros cannot overflow). A fixed, even number of rows is folded to half as many sums,
 // each compared with itself (a NaN is unordered), with no horizontal sum. The quadrotor's 16
 // rows in an AVX-512 build: one register of eight sums and one compare into a mask, one branch
-// in all. RK4 tests the state it has just formed, in its registers (rk4.hpp); the native PID
-// mission took 9.11 ms testing x loaded back after the step, 9.03 testing the registers with the
-// sums added down to one, 8.81 with the mask (one run; issue 15).
+// in all. RK4 tests the state it has just formed, in its registers (rk4.hpp).
 template <typename State>
 bool all_finite(const State& x) {
   constexpr int kRows = State::RowsAtCompileTime;

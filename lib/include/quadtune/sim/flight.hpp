@@ -1,4 +1,4 @@
-// The one flight kernel (issue 11): a quadrotor law of any scalar T flies a scenario on a plant.
+// The one flight kernel: a quadrotor law of any scalar T flies a scenario on a plant.
 // quadtune-sim (simulate_quadrotor), the tuner's case flights, the batch comparison and the
 // validation all go through fly(); they differ only in what they record per sample (a
 // trajectory row, residuals) through the `sink`.

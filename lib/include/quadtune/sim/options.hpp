@@ -10,7 +10,7 @@ enum class Integrator {
   kDormandPrince,  // adaptive 5(4) between controller ticks: the accuracy oracle
 };
 
-// Bounds on the work a user can ask for (issue 12): the smallest step, and the most
+// Bounds on the work a user can ask for: the smallest step, and the most
 // integration steps one run may take (about 7 s of one core at 3 M steps/s).
 inline constexpr double kMinStepS = 1e-5;       // [s]
 inline constexpr double kMaxStepsPerRun = 2e7;  // duration_s / dt_s

@@ -12,11 +12,10 @@ namespace quadtune {
 // x advanced by one classical fourth-order Runge–Kutta step of dx/dt = plant.derivative(t, x, u)
 // from t to t + dt with u held (zero-order hold), in place: x += dt/6 (k1 + 2 k2 + 2 k3 + k4).
 // `at_x`: what the caller already computed from x for the plant (the first stage's
-// plant.derivative(t, x, u, at_x...); closed_loop.hpp), none by default. In place rather than
-// into a new state copied back: 2.0 M of the PID mission's 154.7 M instructions (issue 15).
+// plant.derivative(t, x, u, at_x...); closed_loop.hpp), none by default; in place rather than
+// into a new state copied back.
 // Returns all_finite of the new x (finite_state.hpp) for a double state, else true: the caller
-// tests a Jet state (tested here, it made the AVX2 kernel's backstepping gradient 60.9 -> 69.1
-// ms) and an ensemble's observer its lanes.
+// tests a Jet state and an ensemble's observer its lanes.
 template <typename Plant, typename State, typename Input, typename... AtX>
 QUADTUNE_FLATTEN bool rk4_advance(const Plant& plant, double t, State& x, const Input& u, double dt,
                                   const AtX&... at_x) {
@@ -26,8 +25,8 @@ QUADTUNE_FLATTEN bool rk4_advance(const Plant& plant, double t, State& x, const 
   const State k1 = plant.derivative(t, x, held, at_x...);
   if constexpr (sizeof...(AtX) == 1 && requires { plant.stage_trig(at_x..., x, k1, dt); }) {
     // A plant that shares its trigonometry at x steps it to each stage: the quadrotor's attitude
-    // lies h η̇ from x's, and angle-addition series replace the stages' nine sincos (issue 15;
-    // QuadrotorPlantT::stage_trig; tests/kinematics_test.cpp holds it to the path below).
+    // lies h η̇ from x's, and angle-addition series replace the stages' nine sincos
+    // (QuadrotorPlantT::stage_trig; tests/kinematics_test.cpp holds it to the path below).
     // One stage state for the three stages: a new Jet state first builds its 16 Jets as zero.
     State stage = x + (0.5 * dt) * k1;
     const State k2 =
@@ -40,8 +39,7 @@ QUADTUNE_FLATTEN bool rk4_advance(const Plant& plant, double t, State& x, const 
         plant.derivative(t + dt, stage, held, plant.stage_trig(at_x..., stage, k3, dt));
     if constexpr (std::is_same_v<typename State::Scalar, double>) {
       // A double state is formed in `stage` and tested there, in the registers it was summed
-      // in, then written: tested as loaded back from x, the native PID mission took 9.11 ms
-      // against 8.81 (finite_state.hpp; issue 15).
+      // in, then written, rather than loaded back from x (finite_state.hpp).
       stage = x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
       x = stage;
       return all_finite(stage);

@@ -1,6 +1,6 @@
-// Batch comparison of controllers (issue 6): every entry (a controller with its gains: the
+// Batch comparison of controllers: every entry (a controller with its gains: the
 // thesis defaults or tuned ones) flies every scenario on every plant (the nominal one and
-// robust samples, as in tuning), in parallel with OpenMP, optionally over MPI ranks (issue 13).
+// robust samples, as in tuning), in parallel with OpenMP, optionally over MPI ranks.
 // The plants stream in blocks of kComparisonBlock: a block's flights are flown, then folded into
 // the cells in a fixed order (entry, scenario, plant), so memory does not grow with the sample
 // count and the results do not depend on the thread or rank count.

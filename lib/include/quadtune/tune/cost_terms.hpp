@@ -1,4 +1,4 @@
-// The weighted cost J of a run's cost terms (issue 4). The terms (CostTerms<T>, time averages
+// The weighted cost J of a run's cost terms. The terms (CostTerms<T>, time averages
 // so that weights are comparable across scenarios of any length) are accumulated in flight by
 // MissionAccumulatorT (metrics/mission_accumulator.hpp), the same sums as the SPEC §6 metrics.
 // A run that fails at t_f costs failure_penalty · (2 − t_f / T): more than any run that flies,

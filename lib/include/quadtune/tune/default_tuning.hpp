@@ -1,4 +1,4 @@
-// What quadtune-tune does when the user does not say (issue 10): which thesis scenarios it trains
+// What quadtune-tune does when the user does not say: which thesis scenarios it trains
 // on and validates on, and the limits the tuned gains must keep.
 //
 // Training set: `aerodrome` (steps in x, y, z: the set-point response), `helix` (smooth

@@ -1,4 +1,4 @@
-// The processes a tuning run's flights are spread over (issue 13). Rank 0 runs the optimizer;
+// The processes a tuning run's flights are spread over. Rank 0 runs the optimizer;
 // every evaluation's cases (scenario × plant, for every candidate of a batch) are split
 // k ≡ rank (mod size) and each rank returns its part in that fixed order, so the result is the
 // one-process result bit for bit. The library never starts processes:

@@ -1,4 +1,4 @@
-// The kernels the tuner's exact gradients can be flown in (issue 15). A portable build carries,
+// The kernels the tuner's exact gradients can be flown in. A portable build carries,
 // beside its own SSE2 Jets, the same gradient flight compiled for AVX2 (x86-64-v3) and for
 // AVX-512 (x86-64-v4), and flies the widest one this processor runs: every kernel gives the same
 // bits (each operation rounds as in the portable build; tests/gradient_kernel_test.cpp), only the

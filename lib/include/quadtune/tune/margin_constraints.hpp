@@ -1,4 +1,4 @@
-// Stability margins as tuning constraints (issue 5): "roll.phase_margin_deg>=45",
+// Stability margins as tuning constraints: "roll.phase_margin_deg>=45",
 // "z.gain_margin_db>=6", "x.delay_margin_s>=0.05", "pitch.disk_margin_alpha>=0.5",
 // "multiloop.disk_margin_alpha>=0.3", "max_real_eigenvalue<=-0.05" [1/s].
 // Loops: z (U1), roll (U2), pitch (U3), yaw (U4), x (ux), y (uy), each broken with the others

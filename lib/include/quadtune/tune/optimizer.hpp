@@ -1,4 +1,4 @@
-// Optimizer back ends behind one call (issue 4): NLopt (any algorithm by name, a global search
+// Optimizer back ends behind one call: NLopt (any algorithm by name, a global search
 // polished by a local one), Ceres (trust region on the residual form), Ipopt (interior point
 // with the problem's nonlinear constraints). Every back end sees the problem only through
 // TuningProblem, stops on the same budget (evaluations, time, interrupt) and returns the best

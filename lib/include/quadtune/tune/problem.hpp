@@ -1,4 +1,4 @@
-// The one interface every optimizer back end works through (issue 4: "back ends behind one
+// The one interface every optimizer back end works through ("back ends behind one
 // interface"). A TuningProblem is a bounded minimisation in n variables,
 //
 //   minimise J(x)  subject to  lower <= x <= upper,  c_i(x) <= b_i  (i = 1..m),

@@ -1,4 +1,4 @@
-// Percentiles of a stream in bounded memory (issue 13: `quadtune-bench --samples 10000` keeps no
+// Percentiles of a stream in bounded memory (`quadtune-bench --samples 10000` keeps no
 // per-run storage). A log-binned histogram with relative accuracy α: value v > 0 falls in bin
 // i = ⌈ln v / ln γ⌉, γ = (1 + α)/(1 − α), and the bin answers 2γ^i/(γ + 1), within α·v of every
 // value in it (the construction of DDSketch: Masson, Rim & Lee, VLDB 2019). Counts are

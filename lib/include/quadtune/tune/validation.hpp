@@ -1,4 +1,4 @@
-// Validation of tuned gains (issue 10, DESIGN principle 10): the start gains and the tuned ones
+// Validation of tuned gains (DESIGN principle 10): the start gains and the tuned ones
 // flown on scenarios that were not tuned on, on the nominal plant and on the tuning problem's
 // plant samples, and a regression flag wherever the tuned gains do worse than the start.
 //

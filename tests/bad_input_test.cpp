@@ -441,3 +441,40 @@ TEST_CASE("A signal during tune's validation phase is honoured", "[cli][signals]
   for (const auto& e : fs::directory_iterator(dir))
     CHECK(e.path().filename().string().rfind(".qt-", 0) != 0);
 }
+
+// Memory bounded by design (docs/robustness.md): every tool on its worst small input — a
+// trajectory of the most rows it may log (1e6, streamed), an input file without end, a robust
+// tuning, a comparison over sampled plants, a report of every kind — runs under a 1 GiB
+// address-space limit. Tagged [long]: the sanitizers' shadow memory needs more than that.
+TEST_CASE("Every tool runs its worst small input within 1 GiB of address space", "[cli][long]") {
+  const ScratchDir scratch("memory-bound");
+  const fs::path& dir = scratch.path();
+  write_text(dir / "hover.json",
+             R"({"scenario": {"name": "hover", "duration_s": 2000, "reference": {"z": 1}}})");
+  const std::string fixtures = std::string(QUADTUNE_FIXTURES_DIR) + "/report/";
+  struct Case {
+    std::string tool, args;
+    int exit_code;
+  };
+  const std::vector<Case> cases = {
+      {QUADTUNE_SIM_BINARY, "--config hover.json --trajectory t.csv --log-every 2 --out h.json", 0},
+      {QUADTUNE_SIM_BINARY, "--config /dev/zero", 2},
+      {QUADTUNE_TUNE_BINARY, "--max-evals 12 --samples 8 --threads 2 --out t.json", 0},
+      {QUADTUNE_LINEARIZE_BINARY, "--out l.json", 0},
+      {QUADTUNE_BENCH_BINARY, "--samples 4 --threads 2 --out c.json", 0},
+      {QUADTUNE_REPORT_BINARY,
+       fixtures + "sim.json " + fixtures + "sim.csv " + fixtures + "linearize.json " + fixtures +
+           "tune.json " + fixtures + "comparison.json --out rep",
+       0},
+  };
+  for (const Case& c : cases) {
+    const std::string cmd = "cd '" + dir.string() + "' && (ulimit -v 1048576; '" + c.tool + "' " +
+                            c.args + " >/dev/null 2>err.txt; echo $? > rc.txt)";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    INFO(c.tool << " " << c.args << " -> " << read_text(dir / "err.txt"));
+    CHECK(read_text(dir / "rc.txt") == std::to_string(c.exit_code) + "\n");
+  }
+  // The streamed trajectory is whole: a header and 1e6 rows (t = 0, 0.002, ..., 2000 s).
+  const std::string csv = read_text(dir / "t.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1000002);
+}

@@ -91,6 +91,9 @@ def margins(A, B, C, D, dt=None):
     margin [s], the symmetric disk margin alpha with the gain range and phase it guarantees,
     closed-loop stability, and every crossing as (frequency_rad_s, value). Infinite margins
     are inf, frequencies that do not exist nan — as in the linearize report."""
+    for name, m in (("A", A), ("B", B), ("C", C), ("D", D)):
+        if _np.iscomplexobj(m):
+            raise ValueError(f"margins: {name}: expected a real matrix, got complex entries")
     return _quadtune.margins(A, B, C, D, 0.0 if dt is None else float(dt))
 
 

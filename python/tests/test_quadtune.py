@@ -131,6 +131,13 @@ def test_margins_of_textbook_loops():
                                                    abs=1e-3)
     assert md["phase_margin_deg"] < pm
     assert md["gain_margin_db"] < m["gain_margin_db"]
+    # The same discrete matrices read at T = 1e10 s are the loop with time stretched 1e11-fold:
+    # the same margins at frequencies 1e11 times lower (the grid once ran backwards there).
+    slow = quadtune.margins(Ad, Bd, Cd, Dd, dt=1e10)
+    assert slow["phase_margin_deg"] == pytest.approx(md["phase_margin_deg"], abs=1e-6)
+    assert slow["gain_margin_db"] == pytest.approx(md["gain_margin_db"], abs=1e-6)
+    assert slow["gain_crossover_rad_s"] == pytest.approx(md["gain_crossover_rad_s"] * 1e-11,
+                                                         rel=1e-6)
     # A loop that never crosses: L = 0.5 / (s + 1) has infinite margins.
     inf = quadtune.margins([[-1.0]], [[1.0]], [[0.5]], [[0.0]])
     assert math.isinf(inf["gain_margin_db"]) and math.isinf(inf["phase_margin_deg"])
@@ -158,6 +165,13 @@ def test_bad_input_raises_value_error_naming_the_path():
         quadtune.margins([[-1.0]], [[1.0]], [[1.0]], [[0.0]], dt=-0.1)
     with pytest.raises(ValueError, match=r"not finite"):
         quadtune.margins([[float("nan")]], [[1.0]], [[1.0]], [[0.0]])
+    with pytest.raises(ValueError, match=r"A: expected a real matrix"):
+        quadtune.margins([[-1.0 + 1j]], [[1.0]], [[1.0]], [[0.0]])
+    with pytest.raises(ValueError, match=r"at most 500 states, got 501"):
+        quadtune.margins(-np.eye(501), np.ones((501, 1)), np.ones((1, 501)), [[0.0]])
+    with pytest.raises(ValueError, match=r"rows, more than the 1e6"):
+        quadtune.simulate({"scenario": {"name": "h", "duration_s": 20000, "reference": {"z": 1}}},
+                          log_every=1)
 
 
 def test_interrupting_a_tune_returns_the_best_so_far():

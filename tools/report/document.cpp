@@ -1,6 +1,7 @@
 #include "document.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 namespace quadtune::report {
@@ -72,7 +73,26 @@ void Document::table(const std::vector<std::string>& header,
   body_ += "</tbody></table>\n";
 }
 
-void Document::figure(const std::string& name, const std::string& svg, const std::string& caption) {
+namespace {
+
+// A figure's file name from its input's stem and what it shows: at most 100 bytes, a longer one
+// cut and told apart by an FNV-1a hash of the whole, so that NAME.svg fits any file system's
+// 255-byte limit and two long stems do not collide.
+std::string figure_file_name(const std::string& name) {
+  constexpr size_t kMaxName = 100;
+  if (name.size() <= kMaxName) return name;
+  std::uint64_t h = 14695981039346656037ULL;
+  for (unsigned char c : name) h = (h ^ c) * 1099511628211ULL;
+  char tail[20];
+  std::snprintf(tail, sizeof tail, "-%016llx", static_cast<unsigned long long>(h));
+  return name.substr(0, kMaxName - 17) + tail;
+}
+
+}  // namespace
+
+void Document::figure(const std::string& figure_name, const std::string& svg,
+                      const std::string& caption) {
+  const std::string name = figure_file_name(figure_name);
   files_.push_back({name + ".svg", svg});
   md_ += "![" + caption + "](" + name + ".svg)\n\n*" + caption + "*\n\n";
   // Inline the SVG without its XML prolog so that the page needs no other file.

@@ -41,6 +41,21 @@ int main(int argc, char** argv) {
       std::string csv_text;  // the embedded default's trajectory, in memory (no file)
     };
     std::vector<Input> list;
+    // Inputs are held together while the report is drawn: their number and size are bounded.
+    constexpr size_t kMaxInputs = 1000;
+    constexpr std::uintmax_t kMaxTotalBytes = std::uintmax_t{256} << 20;
+    if (inputs.size() > kMaxInputs)
+      throw InputError("quadtune-report reads at most 1000 files, got " +
+                       std::to_string(inputs.size()));
+    std::uintmax_t total = 0;
+    for (const std::string& f : inputs) {
+      std::error_code ec;
+      if (fs::is_regular_file(f, ec)) total += fs::file_size(f, ec);
+    }
+    if (total > kMaxTotalBytes)
+      throw InputError("the inputs hold " + std::to_string(total >> 20) +
+                       " MiB together; a report reads at most 256 MiB");
+    check_output_directory(out_dir);  // before reading and drawing
     for (const std::string& f : inputs) {
       Input in{f, fs::path(f).stem().string(), {}, fs::path(f).extension() == ".csv", {}};
       if (!in.is_csv) {
@@ -99,16 +114,11 @@ int main(int argc, char** argv) {
     } catch (const nlohmann::json::exception& e) {
       throw InputError(std::string("an input has a value of the wrong type: ") + e.what());
     }
-    std::error_code ec;
-    if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec))
-      throw InputError("--out: " + out_dir + " exists and is not a directory");
-    fs::create_directories(out_dir, ec);
-    if (ec) throw InputError("--out: cannot create the directory " + out_dir + ": " + ec.message());
-    AtomicOutputs outputs;  // every file of the report appears together or not at all
-    for (const auto& [name, content] : doc.files()) outputs.add(out_dir + "/" + name, content);
-    outputs.add(out_dir + "/report.md", doc.markdown());
-    outputs.add(out_dir + "/index.html", doc.html(title));
-    outputs.commit();
+    // Every file of the report appears together, in a directory made whole or not at all.
+    std::vector<std::pair<std::string, std::string>> files = doc.files();
+    files.emplace_back("report.md", doc.markdown());
+    files.emplace_back("index.html", doc.html(title));
+    write_directory_atomic(out_dir, files);
     std::fprintf(stderr, "quadtune-report: %zu figures -> %s/index.html, %s/report.md\n",
                  doc.files().size(), out_dir.c_str(), out_dir.c_str());
     return tools::kExitOk;

@@ -288,6 +288,11 @@ void add_linearize(Document& d, const json& j, const std::string& file, const st
   for (const LinearizeReportView::Loop& l : v.loops) {
     const std::string& name = l.margins.name;
     const StateSpace& L = l.loop_transfer;
+    if (!(L.A.allFinite() && L.B.allFinite() && L.C.allFinite() && L.D.allFinite())) {
+      d.paragraph("Loop " + name + ": its L(s) has entries that are not finite numbers (null in " +
+                  "the report), so it has no frequency response to draw.");
+      continue;
+    }
     const LoopResponse response = loop_response(L);
     const std::vector<double>&w = response.frequency_rad_s, &mag = response.magnitude_db,
           &phase = response.phase_deg, &re = response.real, &im = response.imag;

@@ -36,8 +36,40 @@ std::string quoted(const std::string& s) {
 
 }  // namespace
 
-std::string render_svg(const std::vector<Panel>& panels, int width, int height,
+namespace {
+
+// What gnuplot can draw of a panel: the points that are finite (and positive on a log axis);
+// a series with none left out (a diverged run's NaN, a failure's null statistics). A panel with
+// nothing left says so in place of its plot.
+Panel drawable(const Panel& p) {
+  auto ok = [&](double x, double y) {
+    return std::isfinite(x) && std::isfinite(y) && (!p.logx || x > 0.0) && (!p.logy || y > 0.0);
+  };
+  Panel out = p;
+  out.series.clear();
+  for (const Series& s : p.series) {
+    Series kept = s;
+    kept.x.clear();
+    kept.y.clear();
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
+      if (ok(s.x[i], s.y[i])) {
+        kept.x.push_back(s.x[i]);
+        kept.y.push_back(s.y[i]);
+      }
+    if (!kept.x.empty()) out.series.push_back(std::move(kept));
+  }
+  out.points.clear();
+  for (const auto& [x, y] : p.points)
+    if (ok(x, y)) out.points.emplace_back(x, y);
+  return out;
+}
+
+}  // namespace
+
+std::string render_svg(const std::vector<Panel>& given, int width, int height,
                        const std::string& title) {
+  std::vector<Panel> panels;
+  for (const Panel& p : given) panels.push_back(drawable(p));
   std::ostringstream g;
   g.precision(10);
   g << "set terminal svg size " << width << "," << height
@@ -87,6 +119,13 @@ std::string render_svg(const std::vector<Panel>& panels, int width, int height,
         << ", graph 0.95 left offset 0.5,0 tc rgb '#aa3333' font 'Helvetica,11'\n";
     }
     if (p.box_width > 0.0) g << "set boxwidth " << p.box_width << " absolute\n";
+    if (p.series.empty() && p.points.empty()) {
+      // Nothing finite to draw: an empty frame that says so (gnuplot refuses an empty plot).
+      g << "unset logscale\nset xrange [0:1]\nset yrange [0:1]\n"
+        << "set label 'no finite values to plot' at graph 0.5, graph 0.5 center\n"
+        << "plot 2 notitle\n";
+      continue;
+    }
     g << "plot ";
     bool first = true;
     for (const Series& s : p.series) {

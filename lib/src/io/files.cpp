@@ -1,8 +1,11 @@
 #include "quadtune/io/files.hpp"
 
+#include <fcntl.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -150,19 +153,58 @@ constexpr int kMaxStaged = 256;
 constexpr size_t kMaxStagedPath = 4096;
 char g_staged[kMaxStaged][kMaxStagedPath];
 std::atomic<bool> g_staged_used[kMaxStaged];
+std::atomic<bool> g_staged_is_dir[kMaxStaged];  // a staging directory: its files, then itself
 std::atomic<unsigned> g_stage_counter{0};
 
 }  // namespace
 
-int track_temporary(const std::string& tmp) {
+namespace {
+
+int track(const std::string& tmp, bool is_dir) {
   if (tmp.size() >= kMaxStagedPath) return -1;
   for (int i = 0; i < kMaxStaged; ++i) {
     if (g_staged_used[i].load()) continue;
     std::memcpy(g_staged[i], tmp.c_str(), tmp.size() + 1);
+    g_staged_is_dir[i].store(is_dir);
     g_staged_used[i].store(true);
     return i;
   }
   return -1;
+}
+
+// Removes the files of a flat directory, then the directory, with system calls only
+// (async-signal-safe: no opendir, whose stream is allocated).
+void remove_flat_directory(const char* dir) noexcept {
+  const int fd = ::open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    alignas(8) static char buffer[8192];  // only the signal handler and one thread use it
+    for (;;) {
+      const long n = ::syscall(SYS_getdents64, fd, buffer, sizeof buffer);
+      if (n <= 0) break;
+      for (long at = 0; at < n;) {
+        struct Entry {
+          std::uint64_t ino;
+          std::int64_t off;
+          unsigned short reclen;
+          unsigned char type;
+          char name[1];
+        };
+        const auto* e = reinterpret_cast<const Entry*>(buffer + at);
+        const bool dot =
+            e->name[0] == '.' && (e->name[1] == '\0' || (e->name[1] == '.' && e->name[2] == '\0'));
+        if (!dot) ::unlinkat(fd, e->name, 0);
+        at += e->reclen;
+      }
+    }
+    ::close(fd);
+  }
+  ::rmdir(dir);
+}
+
+}  // namespace
+
+int track_temporary(const std::string& tmp) {
+  return track(tmp, false);
 }
 
 void untrack_temporary(int slot) {
@@ -254,7 +296,12 @@ void check_output_directory(const std::string& path) {
 
 void remove_staged_outputs() noexcept {
   for (int i = 0; i < kMaxStaged; ++i)
-    if (g_staged_used[i].load()) ::unlink(g_staged[i]);
+    if (g_staged_used[i].load()) {
+      if (g_staged_is_dir[i].load())
+        remove_flat_directory(g_staged[i]);
+      else
+        ::unlink(g_staged[i]);
+    }
 }
 
 void write_file_atomic(const std::string& path, const std::string& content) {
@@ -351,6 +398,78 @@ AtomicOutputs::~AtomicOutputs() {
     std::remove(s.tmp.c_str());
     untrack_temporary(s.slot);
   }
+}
+
+namespace {
+
+// Whether every entry of `dir` is a regular file a report writes (so that the whole directory
+// may be swapped for the new one): index.html, report.md, *.svg.
+bool holds_only_report_files(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const bool ours = name == "index.html" || name == "report.md" ||
+                      (name.size() > 4 && name.compare(name.size() - 4, 4, ".svg") == 0);
+    if (!ours || !e.is_regular_file(ec)) return false;
+  }
+  return !ec;
+}
+
+}  // namespace
+
+void write_directory_atomic(const std::string& dir,
+                            const std::vector<std::pair<std::string, std::string>>& files) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path target = fs::absolute(dir, ec);
+  if (ec) throw InputError(dir + ": not a usable path");
+  const bool exists = fs::exists(fs::symlink_status(target, ec));
+  if (exists && !fs::is_directory(target, ec))
+    throw InputError(dir + ": exists and is not a directory");
+  for (const auto& [name, content] : files)
+    if (name.empty() || name.size() > 255 || name.find('/') != std::string::npos)
+      throw InputError(dir + ": " + quoted_input(name) + " is not a file name");
+  fs::path parent = target.parent_path();
+  if (!fs::is_directory(parent, ec))
+    throw InputError(dir + ": its directory " + parent.string() + " does not exist");
+  if (::access(parent.c_str(), W_OK | X_OK) != 0)
+    throw InputError(dir + ": its directory " + parent.string() + " cannot be written");
+  // Stage the whole directory beside its target (the same file system: rename is atomic).
+  const fs::path staging = parent / (".qt-" + std::to_string(::getpid()) + "-" +
+                                     std::to_string(g_stage_counter.fetch_add(1)) + ".tmpdir");
+  const int slot = track(staging.string(), true);
+  struct Cleanup {
+    const fs::path& path;
+    int slot;
+    bool armed = true;
+    ~Cleanup() {
+      if (!armed) return;
+      std::error_code e;
+      fs::remove_all(path, e);
+      untrack_temporary(slot);
+    }
+  } cleanup{staging, slot};
+  if (!fs::create_directory(staging, ec))
+    throw InputError(dir + ": cannot create a staging directory in " + parent.string());
+  for (const auto& [name, content] : files)
+    write_whole((staging / name).string(), dir + "/" + name, content);
+  const bool empty = exists && fs::is_empty(target, ec);
+  if (!exists || empty) {
+    // rename(2) moves a directory over a missing or empty one in one step.
+    if (::rename(staging.c_str(), target.c_str()) != 0)
+      throw InputError(dir + ": cannot move the staged report into place");
+    cleanup.armed = false;
+    untrack_temporary(slot);
+    return;
+  }
+  if (holds_only_report_files(target) &&
+      ::syscall(SYS_renameat2, AT_FDCWD, staging.c_str(), AT_FDCWD, target.c_str(),
+                2 /* RENAME_EXCHANGE */) == 0)
+    return;  // the old report is now at `staging`, which the cleanup removes
+  // A directory holding other files too: the report's files replace theirs one by one.
+  for (const auto& [name, content] : files)
+    if (::rename((staging / name).c_str(), (target / name).c_str()) != 0)
+      throw InputError(dir + "/" + name + ": cannot rename the staged file into place");
 }
 
 }  // namespace quadtune

@@ -66,9 +66,9 @@ class Reader {
       const std::string row = p + "/" + std::to_string(i);
       if (array(row) != c) fail(row, "ragged matrix (expected " + std::to_string(c) + " columns)");
       for (size_t k = 0; k < c; ++k) {
-        const double v = number(row + "/" + std::to_string(k));
-        if (!std::isfinite(v)) fail(row + "/" + std::to_string(k), "expected a finite number");
-        m(static_cast<int>(i), static_cast<int>(k)) = v;
+        // null: a NaN the writer could not put in JSON (a diverged linearization); the
+        // caller decides what a non-finite model can still show.
+        m(static_cast<int>(i), static_cast<int>(k)) = number(row + "/" + std::to_string(k));
       }
     }
     return m;

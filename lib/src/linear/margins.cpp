@@ -10,10 +10,15 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// A discrete-time loop is looked at up to just below its Nyquist frequency π/T.
+// A discrete-time loop is looked at up to just below its Nyquist frequency π/T, over at least
+// four decades: a sample time so long that π/T falls near or below the grid's lowest frequency
+// moves the grid down with it (else the grid ran backwards and the margins were nonsense).
 MarginOptions for_system(MarginOptions o, const StateSpace& L) {
-  if (L.sample_time_s > 0.0)
+  if (L.sample_time_s > 0.0) {
     o.max_frequency_rad_s = std::min(o.max_frequency_rad_s, 0.999 * kPi / L.sample_time_s);
+    if (o.min_frequency_rad_s > 1e-4 * o.max_frequency_rad_s)
+      o.min_frequency_rad_s = 1e-8 * o.max_frequency_rad_s;
+  }
   return o;
 }
 

@@ -51,6 +51,14 @@ void check_output_directory(const std::string& path);
 // AtomicOutputs does for one file). Throws InputError when the path cannot be written.
 void write_file_atomic(const std::string& path, const std::string& content);
 
+// A directory of outputs (a report: `files` are name and content) that appears whole or not at
+// all: staged as a new directory beside `dir`, then renamed into place when `dir` is missing or
+// empty, or swapped with it in one step (RENAME_EXCHANGE) when it holds only a report's files
+// (index.html, report.md, *.svg). A `dir` holding other files too gets the report's files
+// renamed into it one by one. No staging directory remains after an error or a signal.
+void write_directory_atomic(const std::string& dir,
+                            const std::vector<std::pair<std::string, std::string>>& files);
+
 // Several outputs that appear together or not at all: every file is staged to its temporary
 // first, and only when all are staged are they renamed into place. Temporaries left by a
 // failure are removed. add() refuses a path named twice (e.g. --out and --trajectory the same

@@ -113,6 +113,12 @@ int main(int argc, char** argv) {
     tools::check_batch_size(o.base.simulation, o.scenarios,
                             static_cast<double>(o.entries.size()) * (samples + 1.0),
                             "quadtune-bench: the comparison");
+    // A cell (entry x scenario) keeps its statistics for the whole run: their number is bounded.
+    constexpr double kMaxCells = 1e5;
+    if (static_cast<double>(o.entries.size()) * static_cast<double>(o.scenarios.size()) > kMaxCells)
+      throw InputError("quadtune-bench: " + std::to_string(o.entries.size()) + " controller(s) x " +
+                       std::to_string(o.scenarios.size()) +
+                       " scenario(s) is more than the 100000 cells a comparison holds");
     if (!out_path.empty()) check_output_directory(out_path);  // before the batch, not after
     threads = tools::usable_threads(threads, "quadtune-bench");
     omp_set_num_threads(threads);

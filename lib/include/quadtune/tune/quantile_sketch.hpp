@@ -34,8 +34,14 @@ class QuantileSketch {
   double value_of(int bin) const;
 
   double log_gamma_, gamma_;
-  int offset_;                  // bin index of kMinValue
-  std::vector<uint32_t> bins_;  // bins_[0]: values below kMinValue (zero)
+  int offset_;  // bin index of kMinValue
+  int top_;     // the highest bin (values at or above kMaxValue)
+  // Bin 0 counts the values below kMinValue (zero); bins_[k] counts bin first_ + k, over the
+  // range of bins seen so far only: a cell's sketch takes the memory its values' spread needs
+  // (at most about 6200 bins, 25 kB, for values from kMinValue to kMaxValue).
+  long zeros_ = 0;
+  int first_ = 0;
+  std::vector<uint32_t> bins_;
   long count_ = 0;
   double smallest_ = 0.0, largest_ = 0.0;
 };

@@ -293,14 +293,16 @@ TEST_CASE("Colliding or impossible output paths are refused before anything is w
   const fs::path& dir = scratch.path();
   write_text(dir / "a-file", "keep me");
   fs::create_directories(dir / "a-dir");
+  fs::create_symlink("same.txt", dir / "link.txt");  // dangling: same.txt does not exist yet
   struct Case {
     std::string tool, args, message;
   };
   const std::vector<Case> cases = {
       {QUADTUNE_SIM_BINARY, "--out same.txt --trajectory same.txt", "same.txt: named twice"},
       {QUADTUNE_SIM_BINARY, "--out same.txt --trajectory ./same.txt", "named twice"},
+      {QUADTUNE_SIM_BINARY, "--out same.txt --trajectory link.txt", "same.txt: named twice"},
       {QUADTUNE_SIM_BINARY, "--out a-dir", "a-dir: is a directory, not an output file"},
-      {QUADTUNE_REPORT_BINARY, "--out a-file", "--out: a-file exists and is not a directory"},
+      {QUADTUNE_REPORT_BINARY, "--out a-file", "a-file: exists and is not a directory"},
       {QUADTUNE_TUNE_BINARY,
        "--scenario aerodrome --limits none --max-evals 2 --out t.json --gains-out t.json",
        "t.json: named twice"},

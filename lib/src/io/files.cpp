@@ -312,9 +312,12 @@ void write_file_atomic(const std::string& path, const std::string& content) {
 
 void AtomicOutputs::check(const std::string& path) const {
   std::error_code ec;
+  // The file each name will write: links followed hop by hop, a dangling one too (its target
+  // is the file that would be created), so two names of one file are caught.
   auto resolved = [](const std::string& p) {
     std::error_code e;
-    return std::filesystem::weakly_canonical(std::filesystem::absolute(p, e), e);
+    return std::filesystem::weakly_canonical(std::filesystem::absolute(output_target(p).path, e),
+                                             e);
   };
   const std::filesystem::path key = resolved(path);
   auto clash = [&](const std::string& other) { return resolved(other) == key || other == path; };

@@ -19,11 +19,11 @@ option(QUADTUNE_FUZZ "Build the libFuzzer targets (clang; ASan + UBSan)" OFF)
 find_package(MPI COMPONENTS CXX QUIET)
 option(QUADTUNE_MPI "Spread quadtune-bench and quadtune-tune over MPI ranks (mpirun, srun)"
        ${MPI_CXX_FOUND})
-# -march=native (issue 15): for a build that runs where it was built (AVX2/AVX-512 on this
+# -march=native: for a build that runs where it was built (AVX2/AVX-512 on this
 # machine); the portable default runs on any x86-64 and is what CI tests.
 option(QUADTUNE_NATIVE "Optimise for this machine's processor (-march=native)" OFF)
 # The tuner's exact gradients also compiled for AVX2 and AVX-512 and picked at run time
-# (lib/gradient_module/, issue 15): x86-64 with GCC and GNU binutils, in a portable build without
+# (lib/isa_objects/): x86-64 with GCC and GNU binutils, in a portable build without
 # the sanitizers (a native build's own Jets are already as wide as its registers).
 set(QUADTUNE_GRADIENT_KERNELS_DEFAULT OFF)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"

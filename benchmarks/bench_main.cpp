@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   bool progress = false, keep_runs = false;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller options, ...)");
   app.add_option("--controller", controllers,
-                 "pid | backstepping | adaptive with default gains (repeatable)");
+                 controller_names_help() + ", with default gains (repeatable)");
   app.add_option("--tuned", tuned,
                  "a tune report or gains fragment: its controller with those gains (repeatable)");
   app.add_option("--scenario", scenarios, "scenario name or JSON file (repeatable)");

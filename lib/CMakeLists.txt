@@ -20,58 +20,21 @@ if(QUADTUNE_MVEC_LIBRARY AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_link_libraries(quadtune PUBLIC mvec)
 endif()
 
-# The kernels (QUADTUNE_GRADIENT_KERNELS; lib/gradient_module/): the gradient flight, the
-# ensemble flight (4 or 8 lanes) and the laws' gradient and ensemble instantiations compiled for
-# x86-64-v3 (AVX2, FMA) and x86-64-v4 (AVX-512), without FMA contraction so that every operation
-# rounds as in the portable build. Each level's objects become one relocatable object (ld -r;
-# --force-group-allocation turns the COMDAT groups of inline functions into plain sections) in
-# which every symbol but the two entries is made local (objcopy), so no function compiled for
-# AVX2 or AVX-512 can be chosen by the linker for the portable code's calls. The object goes into
-# libquadtune.a; gradient_kernels.cpp and ensemble_kernels.cpp call its entries on a processor
-# that has the instructions.
+# The per-ISA objects (QUADTUNE_GRADIENT_KERNELS; lib/isa_objects/, cmake/QuadtuneIsaObject.cmake):
+# the gradient flight, the ensemble flight and the quadrotor laws' gradient and ensemble
+# instances compiled for x86-64-v3 (AVX2, FMA) and x86-64-v4 (AVX-512), picked at run time by
+# gradient_kernels.cpp and ensemble_kernels.cpp on a processor that has the instructions.
+# The quadrotor laws' sources: compiled into the library and into each per-ISA object.
+set(QUADTUNE_QUADROTOR_LAW_SOURCES src/control/cascade_pid.cpp src/control/backstepping.cpp
+                                   src/control/adaptive_backstepping.cpp)
 if(QUADTUNE_GRADIENT_KERNELS)
   if(NOT CMAKE_LINKER OR NOT CMAKE_OBJCOPY)
     message(FATAL_ERROR "QUADTUNE_GRADIENT_KERNELS needs GNU ld and objcopy (binutils)")
   endif()
   target_compile_definitions(quadtune PRIVATE QUADTUNE_GRADIENT_KERNELS)
+  include(${PROJECT_SOURCE_DIR}/cmake/QuadtuneIsaObject.cmake)
   foreach(level v3 v4)
-    set(kernel quadtune_gradient_x86_64_${level})
-    add_library(${kernel} OBJECT gradient_module/gradient_module.cpp
-                                 gradient_module/ensemble_entry.cpp src/control/cascade_pid.cpp
-                                 src/control/backstepping.cpp src/control/adaptive_backstepping.cpp)
-    target_include_directories(${kernel} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-    target_link_libraries(${kernel} PRIVATE Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json)
-    target_compile_options(${kernel} PRIVATE -march=x86-64-${level} -mtune=generic
-                                             -ffp-contract=off -fno-gnu-unique)
-    target_compile_definitions(${kernel} PRIVATE QUADTUNE_GRADIENT_MODULE
-                                                 QUADTUNE_GRADIENT_ENTRY=quadtune_fly_gradient_x86_64_${level}
-                                                 QUADTUNE_ENSEMBLE_ENTRY=quadtune_fly_ensemble_x86_64_${level})
-    # The library's public definitions (QUADTUNE_LIBMVEC, ...): the kernels see the headers as
-    # every user of the library does.
-    target_compile_definitions(${kernel}
-                               PRIVATE $<TARGET_PROPERTY:quadtune,INTERFACE_COMPILE_DEFINITIONS>)
-    if(CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-      target_compile_options(${kernel} PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)
-    endif()
-    set(partial ${CMAKE_CURRENT_BINARY_DIR}/${kernel}.partial.o)
-    set(object ${CMAKE_CURRENT_BINARY_DIR}/${kernel}.o)
-    add_custom_command(
-      OUTPUT ${object}
-      COMMAND ${CMAKE_LINKER} -r --force-group-allocation -o ${partial} $<TARGET_OBJECTS:${kernel}>
-      COMMAND ${CMAKE_OBJCOPY} --keep-global-symbol=quadtune_fly_gradient_x86_64_${level}
-              --keep-global-symbol=quadtune_fly_ensemble_x86_64_${level} ${partial} ${object}
-      DEPENDS ${kernel} $<TARGET_OBJECTS:${kernel}>
-      COMMAND_EXPAND_LISTS
-      COMMENT "Kernel ${level}: one object, every symbol but its two entries local")
-    set_source_files_properties(${object} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
-    target_sources(quadtune PRIVATE ${object})
-    if(QUADTUNE_BUILD_TESTS)
-      # Its only global symbols are the two entries, and the static initialisers the loader runs
-      # (<iostream>'s, from ceres/jet.h) use no instruction of the wider set.
-      add_test(NAME gradient-kernel-${level}-isolated
-               COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DOBJDUMP=${CMAKE_OBJDUMP}
-                       -DOBJECT=${object} -DENTRIES=quadtune_fly_gradient_x86_64_${level},quadtune_fly_ensemble_x86_64_${level}
-                       -P ${PROJECT_SOURCE_DIR}/cmake/check_gradient_kernel.cmake)
-    endif()
+    quadtune_add_isa_object(${level} isa_objects/gradient_entry.cpp isa_objects/ensemble_entry.cpp
+                            ${QUADTUNE_QUADROTOR_LAW_SOURCES})
   endforeach()
 endif()

@@ -1,5 +1,5 @@
 // The ensemble kernels (issue 15): a portable build flies groups of plants in the widest lane
-// kernel its processor runs (4 lanes with AVX2, 8 with AVX-512: lib/gradient_module/), so every
+// kernel its processor runs (4 lanes with AVX2, 8 with AVX-512: lib/isa_objects/), so every
 // kernel available here must give each plant what its own scalar mission gives. The oracle is
 // run_mission, the path quadtune-sim takes, plant by plant; the kernels round every operation as
 // the portable build does, and only libmvec's sin, cos and asin of their width differ (4 ulp),
@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "gentle_scenario.hpp"
-#include "quadtune/lanes.hpp"
 #include "quadtune/sim/ensemble_mission.hpp"
 #include "quadtune/sim/mission.hpp"
+#include "quadtune/simd/lane_math.hpp"
 #include "quadtune/tune/cost_terms.hpp"
 #include "quadtune/tune/plant_sampling.hpp"
 

@@ -10,10 +10,10 @@
 
 #include "gentle_scenario.hpp"
 #include "quadtune/control/registry.hpp"
-#include "quadtune/lanes.hpp"
 #include "quadtune/sim/ensemble_flight.hpp"
 #include "quadtune/sim/flight.hpp"
 #include "quadtune/sim/mission.hpp"
+#include "quadtune/simd/lane_math.hpp"
 #include "quadtune/tune/comparison.hpp"
 #include "quadtune/tune/gain_problem.hpp"
 

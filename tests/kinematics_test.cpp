@@ -5,11 +5,11 @@
 #include <numbers>
 
 #include "quadtune/autodiff.hpp"
-#include "quadtune/lanes.hpp"
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/model/quadrotor.hpp"
 #include "quadtune/model/trim.hpp"
 #include "quadtune/sim/rk4.hpp"
+#include "quadtune/simd/lane_math.hpp"
 
 using namespace quadtune;
 

@@ -32,7 +32,8 @@ TEST_CASE("The registry names every controller once and resolves adaptive by sce
 }
 
 TEST_CASE("Every law in the registry has named, bounded default gains", "[registry]") {
-  REQUIRE(laws().size() == 5);
+  // The quadrotor laws of their one list, then the two single-state examples.
+  REQUIRE(laws().size() == kQuadrotorLawCount + 2);
   for (const LawEntry& law : laws()) {
     INFO(law.name);
     const NamedGains g = law.default_gains();

@@ -11,9 +11,9 @@
 #include <limits>
 
 #include "quadtune/autodiff.hpp"
-#include "quadtune/lanes.hpp"
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/scalar.hpp"
+#include "quadtune/simd/lane_math.hpp"
 
 using namespace quadtune;
 

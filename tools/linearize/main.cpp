@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   int threads = 1;
   unsigned long seed = 0;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller, gains, ...)");
-  app.add_option("--controller", controller, "pid | backstepping | adaptive (estimates frozen)");
+  app.add_option("--controller", controller,
+                 controller_names_help() + " (adaptive estimates frozen)");
   app.add_option("--gains", gains_path, "gains JSON: a gains object or a tune report");
   app.add_option("--scenario", scenario,
                  "linearize the plant of this scenario (its perturbation; default: nominal)");

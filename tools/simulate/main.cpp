@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   int threads = 1, log_every = 0;
   unsigned long seed = 0;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller, gains, ...)");
-  app.add_option("--controller", controller, "pid | backstepping | adaptive");
+  app.add_option("--controller", controller,
+                 "the controller that flies: " + controller_names_help());
   app.add_option("--scenario", scenarios,
                  "built-in scenario name or a scenario JSON file (one for quadtune-sim)");
   app.add_option("--gains", gains_path, "gains JSON: a gains object or a tune report");

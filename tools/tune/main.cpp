@@ -64,7 +64,8 @@ int main(int argc, char** argv) {
   unsigned long seed = 0;
   bool progress = false;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller, tuning, ...)");
-  app.add_option("--controller", a.controller, "pid | backstepping | adaptive");
+  app.add_option("--controller", a.controller,
+                 "the controller to tune: " + controller_names_help());
   app.add_option("--scenario", a.scenarios,
                  "train on this scenario (name or JSON file); repeat for several "
                  "(default: aerodrome, helix, adaptive-yaw)");

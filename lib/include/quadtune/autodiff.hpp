@@ -3,8 +3,8 @@
 
 #include <ceres/jet.h>
 
-#include "quadtune/lanes.hpp"
 #include "quadtune/model/state.hpp"
+#include "quadtune/simd/lane_math.hpp"
 
 namespace quadtune {
 

@@ -5,8 +5,8 @@
 #include <numbers>
 
 #include "quadtune/autodiff.hpp"
-#include "quadtune/lanes.hpp"
 #include "quadtune/model/kinematics.hpp"
+#include "quadtune/simd/lane_math.hpp"
 
 namespace quadtune {
 namespace {
@@ -299,8 +299,8 @@ std::vector<T> AdaptiveBacksteppingT<T>::loop_state_rate() const {
 template class AdaptiveBacksteppingT<GradientJet<AdaptiveBacksteppingT>>;
 template class AdaptiveBacksteppingT<FewGainsJet>;
 template class AdaptiveBacksteppingT<EnsembleScalar>;  // of kLaneWidth lanes, 4 or 8 in
-                                                       // lib/gradient_module/
-#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jets and ensembles alone
+                                                       // lib/isa_objects/
+#ifndef QUADTUNE_ISA_OBJECT  // lib/isa_objects/: the gradient Jets and ensembles alone
 template class AdaptiveBacksteppingT<double>;
 template class AdaptiveBacksteppingT<ClosedLoopJet>;
 #endif

@@ -4,8 +4,8 @@
 #include <numbers>
 
 #include "quadtune/autodiff.hpp"
-#include "quadtune/lanes.hpp"
 #include "quadtune/model/kinematics.hpp"
+#include "quadtune/simd/lane_math.hpp"
 
 namespace quadtune {
 namespace {
@@ -201,8 +201,8 @@ std::vector<T> BacksteppingT<T>::loop_state_rate() const {
 template class BacksteppingT<GradientJet<BacksteppingT>>;
 template class BacksteppingT<FewGainsJet>;
 template class BacksteppingT<EnsembleScalar>;  // of kLaneWidth lanes, 4 or 8 in
-                                               // lib/gradient_module/
-#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jets and ensembles alone
+                                               // lib/isa_objects/
+#ifndef QUADTUNE_ISA_OBJECT  // lib/isa_objects/: the gradient Jets and ensembles alone
 template struct BacksteppingGainsT<double>;
 template class BacksteppingT<double>;
 template class BacksteppingT<ClosedLoopJet>;

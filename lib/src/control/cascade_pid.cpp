@@ -5,8 +5,8 @@
 
 #include "quadtune/autodiff.hpp"
 #include "quadtune/control/attitude_command.hpp"
-#include "quadtune/lanes.hpp"
 #include "quadtune/model/kinematics.hpp"
+#include "quadtune/simd/lane_math.hpp"
 
 namespace quadtune {
 namespace {
@@ -151,8 +151,8 @@ QuadInput<T> CascadePidT<T>::control_law(const QuadState<T>& s, double dt, const
 
 template class CascadePidT<GradientJet<CascadePidT>>;
 template class CascadePidT<FewGainsJet>;
-template class CascadePidT<EnsembleScalar>;  // of kLaneWidth lanes, 4 or 8 in lib/gradient_module/
-#ifndef QUADTUNE_GRADIENT_MODULE  // lib/gradient_module/: the gradient Jets and ensembles alone
+template class CascadePidT<EnsembleScalar>;  // of kLaneWidth lanes, 4 or 8 in lib/isa_objects/
+#ifndef QUADTUNE_ISA_OBJECT  // lib/isa_objects/: the gradient Jets and ensembles alone
 template class CascadePidT<double>;
 template class CascadePidT<ClosedLoopJet>;
 #endif

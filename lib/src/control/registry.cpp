@@ -8,43 +8,36 @@
 namespace quadtune {
 
 const std::vector<LawEntry>& laws() {
-  static const std::vector<LawEntry> table = {
-      {"cascade-pid",
-       ControllerKind::kPid,
-       ScenarioKind::kQuadrotor,
-       &CascadePid::default_gains,
-       Linearization::kContinuousJet,
-       true,
-       {}},
-      {"backstepping",
-       ControllerKind::kBackstepping,
-       ScenarioKind::kQuadrotor,
-       &Backstepping::default_gains,
-       Linearization::kContinuousJet,
-       true,
-       {}},
-      {"adaptive-backstepping",
-       ControllerKind::kAdaptive,
-       ScenarioKind::kQuadrotor,
-       &AdaptiveBackstepping::default_gains,
-       Linearization::kContinuousJet,
-       true,
-       {"gamma.phi", "gamma.theta", "gamma.psi", "gamma.z"}},
-      {"mrac",
-       ControllerKind::kAdaptive,
-       ScenarioKind::kMrac,
-       &Mrac::default_gains,
-       Linearization::kNone,
-       false,
-       {}},
-      {"rotor-asmc",
-       ControllerKind::kAdaptive,
-       ScenarioKind::kRotor,
-       &RotorAsmc::default_gains,
-       Linearization::kNone,
-       false,
-       {}},
-  };
+  static const std::vector<LawEntry> table = [] {
+    std::vector<LawEntry> t;
+    // The quadrotor laws from their one list (quadrotor_laws.hpp): linearized through Jets and
+    // tuned with Jet gradients.
+    for_each_quadrotor_law([&]<typename Entry>(std::type_identity<Entry>) {
+      t.push_back({Entry::kName,
+                   Entry::kController,
+                   ScenarioKind::kQuadrotor,
+                   &Entry::template Class<double>::default_gains,
+                   Linearization::kContinuousJet,
+                   true,
+                   {Entry::kAdaptationGains.begin(), Entry::kAdaptationGains.end()}});
+    });
+    // The single-state examples of the adaptive controller (with_tracking_law).
+    t.push_back({"mrac",
+                 ControllerKind::kAdaptive,
+                 ScenarioKind::kMrac,
+                 &Mrac::default_gains,
+                 Linearization::kNone,
+                 false,
+                 {}});
+    t.push_back({"rotor-asmc",
+                 ControllerKind::kAdaptive,
+                 ScenarioKind::kRotor,
+                 &RotorAsmc::default_gains,
+                 Linearization::kNone,
+                 false,
+                 {}});
+    return t;
+  }();
   return table;
 }
 

@@ -1,10 +1,11 @@
 // Which kernel flies an ensemble (quadtune/sim/ensemble_mission.hpp): the build's own lanes, or
-// one of the wider kernels of lib/gradient_module/ when the build has them
+// one of the wider kernels of lib/isa_objects/ when the build has them
 // (QUADTUNE_GRADIENT_KERNELS) and the processor has their instructions.
 #include <algorithm>
 #include <stdexcept>
 #include <string>
 
+#include "../simd/isa_dispatch.hpp"
 #include "ensemble_request.hpp"
 
 #ifdef QUADTUNE_GRADIENT_KERNELS
@@ -18,29 +19,18 @@ namespace quadtune {
 namespace {
 
 using KernelEntry = int (*)(const EnsembleFlightRequest*, std::uint64_t) noexcept;
+using Kernel = IsaKernel<KernelEntry>;
 
-struct Kernel {
-  const char* isa;
-  int lanes;
-  KernelEntry fly;  // nullptr: the build's own lanes
-};
-
-// The kernels this processor runs, widest first (__builtin_cpu_supports checks the operating
-// system's support of the wider registers too), each kept only if it was built from the same
-// interface layout.
+// x86-64-v4 is AVX-512 (8 doubles a register), v3 AVX2 (4); a null request checks the layout.
 std::vector<Kernel> detect_kernels() {
-  std::vector<Kernel> k;
+  std::vector<Kernel> wider;
 #ifdef QUADTUNE_GRADIENT_KERNELS
-  __builtin_cpu_init();
-  const std::uint64_t layout = ensemble_interface_layout();
-  // x86-64-v4 is AVX-512 (8 doubles a register), v3 AVX2 (4); a null request checks the layout.
-  if (__builtin_cpu_supports("x86-64-v4") && quadtune_fly_ensemble_x86_64_v4(nullptr, layout) == 0)
-    k.push_back({"x86-64-v4", 8, &quadtune_fly_ensemble_x86_64_v4});
-  if (__builtin_cpu_supports("x86-64-v3") && quadtune_fly_ensemble_x86_64_v3(nullptr, layout) == 0)
-    k.push_back({"x86-64-v3", 4, &quadtune_fly_ensemble_x86_64_v3});
+  wider = {{"x86-64-v4", 8, &quadtune_fly_ensemble_x86_64_v4},
+           {"x86-64-v3", 4, &quadtune_fly_ensemble_x86_64_v3}};
 #endif
-  k.push_back({"portable", kLaneWidth, nullptr});
-  return k;
+  const std::uint64_t layout = ensemble_interface_layout();
+  return runnable_kernels(wider, Kernel{"portable", kLaneWidth, nullptr},
+                          [&](KernelEntry fly) { return fly(nullptr, layout) == 0; });
 }
 
 const std::vector<Kernel>& kernels() {

@@ -1,6 +1,6 @@
 // An ensemble flight behind an interface of plain data that does not depend on the instruction
 // set (internal), so that the same code compiled for AVX2 or AVX-512
-// (lib/gradient_module/) can fly it in a portable build, as gradient_flight.hpp does for the
+// (lib/isa_objects/) can fly it in a portable build, as gradient_flight.hpp does for the
 // gradients; ensemble_kernels.cpp picks the kernel at run time.
 #pragma once
 
@@ -9,7 +9,7 @@
 #include <span>
 #include <vector>
 
-#include "../kernel_layout.hpp"
+#include "../simd/kernel_layout.hpp"
 #include "quadtune/control/registry.hpp"
 #include "quadtune/sim/ensemble_flight.hpp"
 #include "quadtune/sim/ensemble_mission.hpp"

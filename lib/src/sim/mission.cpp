@@ -41,11 +41,4 @@ TrackingRun run_tracking_mission(const Mission& m) {
                            });
 }
 
-template QuadrotorRun simulate_quadrotor(const QuadrotorPlant&, CascadePid&, const Scenario&,
-                                         const SimulationOptions&);
-template QuadrotorRun simulate_quadrotor(const QuadrotorPlant&, Backstepping&, const Scenario&,
-                                         const SimulationOptions&);
-template QuadrotorRun simulate_quadrotor(const QuadrotorPlant&, AdaptiveBackstepping&,
-                                         const Scenario&, const SimulationOptions&);
-
 }  // namespace quadtune

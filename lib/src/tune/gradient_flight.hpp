@@ -1,6 +1,6 @@
 // The tuner's gradient flight of one case (internal): the mission flown in the Jet of its law's
 // gradient, behind an interface of plain data that does not depend on the instruction set, so
-// that the same code compiled for AVX2 or AVX-512 (lib/gradient_module/) can fly it in a
+// that the same code compiled for AVX2 or AVX-512 (lib/isa_objects/) can fly it in a
 // portable build (gradient_kernels.cpp picks the kernel at run time).
 #pragma once
 
@@ -12,7 +12,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "../kernel_layout.hpp"
+#include "../simd/kernel_layout.hpp"
 #include "case_flight.hpp"
 #include "quadtune/autodiff.hpp"
 
@@ -132,7 +132,7 @@ struct LeadingGainsFree {
 void fly_gradient_case_portable(const GradientFlightRequest& rq, GradientFlightResult& out);
 
 // The gradient flight in the fastest kernel this processor runs (gradient_kernels.cpp): a wider
-// kernel's (lib/gradient_module/) when the build has it and the processor has its instructions,
+// kernel's (lib/isa_objects/) when the build has it and the processor has its instructions,
 // otherwise fly_gradient_case_portable. Every kernel gives the same bits (tested).
 void fly_gradient_case(const GradientFlightRequest& rq, GradientFlightResult& out);
 

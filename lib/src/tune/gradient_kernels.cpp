@@ -1,8 +1,9 @@
 // Which kernel flies a gradient (quadtune/tune/gradient_kernels.hpp): the portable build's own
-// Jets, or one of the wider kernels of lib/gradient_module/ when the build has them
+// Jets, or one of the wider kernels of lib/isa_objects/ when the build has them
 // (QUADTUNE_GRADIENT_KERNELS) and the processor has their instructions.
 #include "quadtune/tune/gradient_kernels.hpp"
 
+#include "../simd/isa_dispatch.hpp"
 #include "gradient_flight.hpp"
 
 #ifdef QUADTUNE_GRADIENT_KERNELS
@@ -19,29 +20,18 @@ namespace {
 
 using KernelEntry = int (*)(const GradientFlightRequest*, GradientFlightResult*,
                             std::uint64_t) noexcept;
+using Kernel = IsaKernel<KernelEntry>;
 
-struct Kernel {
-  const char* isa;
-  KernelEntry fly;  // nullptr: the portable kernel
-};
-
-// The kernels this processor runs, fastest first (__builtin_cpu_supports checks the operating
-// system's support of the wider registers too, XCR0), each kept only if it was built from the
-// same interface layout.
+// Fastest first; a null request checks the interface layout.
 std::vector<Kernel> detect_kernels() {
-  std::vector<Kernel> k;
+  std::vector<Kernel> wider;
 #ifdef QUADTUNE_GRADIENT_KERNELS
-  __builtin_cpu_init();
-  const std::uint64_t layout = gradient_interface_layout();
-  if (__builtin_cpu_supports("x86-64-v4") &&
-      quadtune_fly_gradient_x86_64_v4(nullptr, nullptr, layout) == 0)
-    k.push_back({"x86-64-v4", &quadtune_fly_gradient_x86_64_v4});
-  if (__builtin_cpu_supports("x86-64-v3") &&
-      quadtune_fly_gradient_x86_64_v3(nullptr, nullptr, layout) == 0)
-    k.push_back({"x86-64-v3", &quadtune_fly_gradient_x86_64_v3});
+  wider = {{"x86-64-v4", 8, &quadtune_fly_gradient_x86_64_v4},
+           {"x86-64-v3", 4, &quadtune_fly_gradient_x86_64_v3}};
 #endif
-  k.push_back({"portable", nullptr});
-  return k;
+  const std::uint64_t layout = gradient_interface_layout();
+  return runnable_kernels(wider, Kernel{"portable", 0, nullptr},
+                          [&](KernelEntry fly) { return fly(nullptr, nullptr, layout) == 0; });
 }
 
 const std::vector<Kernel>& kernels() {

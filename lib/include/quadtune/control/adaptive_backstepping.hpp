@@ -28,9 +28,9 @@
 #include <vector>
 
 #include "quadtune/control/backstepping.hpp"
-#include "quadtune/flatten.hpp"
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/model/quadrotor.hpp"
+#include "quadtune/simd/flatten.hpp"
 
 namespace quadtune {
 

@@ -26,8 +26,8 @@
 #include "quadtune/control/quadrotor_controller.hpp"
 #include "quadtune/control/reference_shaper.hpp"
 #include "quadtune/control/synthesis_model.hpp"
-#include "quadtune/flatten.hpp"
 #include "quadtune/model/kinematics.hpp"
+#include "quadtune/simd/flatten.hpp"
 
 namespace quadtune {
 

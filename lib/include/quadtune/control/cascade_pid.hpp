@@ -20,9 +20,9 @@
 #include "quadtune/control/named_gains.hpp"
 #include "quadtune/control/pid_axis.hpp"
 #include "quadtune/control/quadrotor_controller.hpp"
-#include "quadtune/flatten.hpp"
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/reference/scenario.hpp"
+#include "quadtune/simd/flatten.hpp"
 
 namespace quadtune {
 

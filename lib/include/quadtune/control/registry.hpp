@@ -21,31 +21,19 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "quadtune/autodiff.hpp"
-#include "quadtune/control/adaptive_backstepping.hpp"
-#include "quadtune/control/backstepping.hpp"
-#include "quadtune/control/cascade_pid.hpp"
 #include "quadtune/control/mrac.hpp"
 #include "quadtune/control/named_gains.hpp"
+#include "quadtune/control/quadrotor_laws.hpp"
 #include "quadtune/control/rotor_asmc.hpp"
-#include "quadtune/lanes.hpp"
 #include "quadtune/model/scalar_plants.hpp"
 #include "quadtune/reference/scenario.hpp"
+#include "quadtune/simd/lane_math.hpp"
 
 namespace quadtune {
-
-enum class ControllerKind { kPid, kBackstepping, kAdaptive };
-
-// What a mission says about its controller; the law-specific options and the rotor drive that
-// every quadrotor law shares (merged into the law's options by with_quadrotor_law, nowhere else).
-struct ControllerConfig {
-  ControllerKind kind = ControllerKind::kPid;
-  CascadePidOptions pid;             // PID-specific options (tilt limit, gravity feed-forward)
-  BacksteppingOptions backstepping;  // backstepping; also the adaptive controller's outer loops
-  RotorDriveOptions drive;           // shared: allocation mode, rotor speed loop gain, ideal rotors
-};
 
 // How the linear analysis at hover treats a law.
 enum class Linearization {
@@ -85,45 +73,42 @@ std::string controller_names_help();  // "pid, backstepping or adaptive"
 // own adaptive law, quadrotor scenarios the cascade PID.
 ControllerKind default_controller(ScenarioKind scenario);
 
-// A law's options with the shared rotor drive merged in (the one place that does it).
-inline CascadePidOptions pid_options(const ControllerConfig& c) {
-  CascadePidOptions o = c.pid;
-  o.drive = c.drive;
-  return o;
-}
-inline BacksteppingOptions backstepping_options(const ControllerConfig& c) {
-  BacksteppingOptions o = c.backstepping;
-  o.drive = c.drive;
-  return o;
-}
-
 // Builds the quadrotor law of `c` (its options with c.drive merged in) for `reference` with
 // `gains`, and returns f(law). The one place where the concrete class of a law is chosen.
 template <typename F>
 decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams& nominal,
                                   const QuadReference& reference, const NamedGains& gains, F&& f) {
-  if (c.kind == ControllerKind::kPid) {
-    CascadePid law(nominal, reference, gains, pid_options(c));
+  return with_quadrotor_law_entry(c.kind, [&]<typename Entry>(std::type_identity<Entry>) {
+    typename Entry::template Class<double> law(nominal, reference, gains, Entry::options(c));
     return f(law);
-  }
-  if (c.kind == ControllerKind::kBackstepping) {
-    Backstepping law(nominal, reference, gains, backstepping_options(c));
-    return f(law);
-  }
-  AdaptiveBackstepping law(nominal, reference, gains, backstepping_options(c));
-  return f(law);
+  });
 }
 
-// Whether Law has an instance in scalar T (its .cpp's explicit instances): double, the ensemble
-// lanes, ClosedLoopJet and FewGainsJet for every law, a gradient's Jet only for the law it is
-// sized for.
+// Whether T is a quadrotor law's own gradient Jet (GradientJet<Law>, sized for its gains). A law
+// has instances in double, the ensemble lanes, ClosedLoopJet and FewGainsJet, and in its own
+// gradient Jet only (its .cpp's explicit instances).
 template <typename T>
-inline constexpr bool kIsGradientJet =
-    std::is_same_v<T, GradientJet<CascadePidT>> || std::is_same_v<T, GradientJet<BacksteppingT>> ||
-    std::is_same_v<T, GradientJet<AdaptiveBacksteppingT>>;
-template <template <typename> class Law, typename T>
-inline constexpr bool kLawBuiltFor = !kIsGradientJet<T> || std::is_same_v<T, GradientJet<Law>>;
+inline constexpr bool kIsGradientJet = []<std::size_t... I>(std::index_sequence<I...>) {
+  return (std::is_same_v<T, GradientJet<std::tuple_element_t<I, QuadrotorLaws>::template Class>> ||
+          ...);
+}
+(std::make_index_sequence<kQuadrotorLawCount>{});
+template <typename Entry, typename T>
+inline constexpr bool kLawBuiltFor =
+    !kIsGradientJet<T> || std::is_same_v<T, GradientJet<Entry::template Class>>;
 static_assert(!kIsGradientJet<FewGainsJet>, "FewGainsJet must not be a law's own gradient Jet");
+
+// The first entry of QuadrotorLaws with an instance in T.
+template <typename T, std::size_t I = 0>
+auto first_law_built_for_impl() {
+  using Entry = std::tuple_element_t<I, QuadrotorLaws>;
+  if constexpr (kLawBuiltFor<Entry, T> || I + 1 == kQuadrotorLawCount)
+    return std::type_identity<Entry>{};
+  else
+    return first_law_built_for_impl<T, I + 1>();
+}
+template <typename T>
+using first_law_built_for = typename decltype(first_law_built_for_impl<T>())::type;
 
 // The same for any scalar T: `gains` are the law's gains in its default_gains() order (all of
 // them), as T — with T = GradientJet<Law> they carry the derivative directions of a gradient.
@@ -131,44 +116,32 @@ static_assert(!kIsGradientJet<FewGainsJet>, "FewGainsJet must not be a law's own
 template <typename T, typename F>
 decltype(auto) with_quadrotor_law(const ControllerConfig& c, const VehicleParams& nominal,
                                   const QuadReference& reference, std::span<const T> gains, F&& f) {
-  auto first = [&]<size_t N>(std::integral_constant<size_t, N>) {
-    if (gains.size() != N) throw std::invalid_argument("with_quadrotor_law: wrong gain count");
-    std::array<T, N> a;
-    std::copy_n(gains.begin(), N, a.begin());
-    return a;
-  };
-  if (c.kind == ControllerKind::kPid) {
-    if constexpr (kLawBuiltFor<CascadePidT, T>) {
-      CascadePidT<T> law(nominal, reference,
-                         first(std::integral_constant<size_t, CascadePidT<T>::kGains>{}),
-                         pid_options(c));
-      return f(law);
-    }
-  } else if (c.kind == ControllerKind::kBackstepping) {
-    if constexpr (kLawBuiltFor<BacksteppingT, T>) {
-      BacksteppingT<T> law(nominal, reference,
-                           first(std::integral_constant<size_t, BacksteppingT<T>::kGains>{}),
-                           backstepping_options(c));
-      return f(law);
-    }
-  } else if constexpr (kLawBuiltFor<AdaptiveBacksteppingT, T>) {
-    AdaptiveBacksteppingT<T> law(
-        nominal, reference,
-        first(std::integral_constant<size_t, AdaptiveBacksteppingT<T>::kGains>{}),
-        backstepping_options(c));
+  auto build = [&]<typename Entry>(std::type_identity<Entry>) -> decltype(auto) {
+    using Law = typename Entry::template Class<T>;
+    if (gains.size() != static_cast<std::size_t>(Law::kGains))
+      throw std::invalid_argument("with_quadrotor_law: wrong gain count");
+    std::array<T, Law::kGains> a;
+    std::copy_n(gains.begin(), Law::kGains, a.begin());
+    Law law(nominal, reference, a, Entry::options(c));
     return f(law);
-  }
-  throw std::invalid_argument("with_quadrotor_law: a gradient Jet sized for another law");
+  };
+  // The type f returns, from a law that has an instance in T.
+  using R = decltype(build(std::type_identity<first_law_built_for<T>>{}));
+  return with_quadrotor_law_entry(c.kind, [&]<typename Entry>(std::type_identity<Entry> e) -> R {
+    if constexpr (kLawBuiltFor<Entry, T>)
+      return build(e);
+    else
+      throw std::invalid_argument("with_quadrotor_law: a gradient Jet sized for another law");
+  });
 }
 
 // Calls f(std::type_identity<J>{}) with J = GradientJet<Law> for the quadrotor law of `kind`:
 // the Jet its gains' gradient is flown in (autodiff.hpp).
 template <typename F>
 decltype(auto) with_gradient_jet(ControllerKind kind, F&& f) {
-  if (kind == ControllerKind::kPid) return f(std::type_identity<GradientJet<CascadePidT>>{});
-  if (kind == ControllerKind::kBackstepping)
-    return f(std::type_identity<GradientJet<BacksteppingT>>{});
-  return f(std::type_identity<GradientJet<AdaptiveBacksteppingT>>{});
+  return with_quadrotor_law_entry(kind, [&]<typename Entry>(std::type_identity<Entry>) {
+    return f(std::type_identity<GradientJet<Entry::template Class>>{});
+  });
 }
 
 // The same for a gradient with respect to `free_gains` of the law's gains: FewGainsJet when
@@ -185,16 +158,11 @@ decltype(auto) with_gradient_jet(ControllerKind kind, std::size_t free_gains, F&
 template <typename F>
 decltype(auto) with_ensemble_law(const ControllerConfig& c, const VehicleParams& nominal,
                                  const QuadReference& reference, const NamedGains& gains, F&& f) {
-  if (c.kind == ControllerKind::kPid) {
-    CascadePidT<EnsembleScalar> law(nominal, reference, gains, pid_options(c));
+  return with_quadrotor_law_entry(c.kind, [&]<typename Entry>(std::type_identity<Entry>) {
+    typename Entry::template Class<EnsembleScalar> law(nominal, reference, gains,
+                                                       Entry::options(c));
     return f(law);
-  }
-  if (c.kind == ControllerKind::kBackstepping) {
-    BacksteppingT<EnsembleScalar> law(nominal, reference, gains, backstepping_options(c));
-    return f(law);
-  }
-  AdaptiveBacksteppingT<EnsembleScalar> law(nominal, reference, gains, backstepping_options(c));
-  return f(law);
+  });
 }
 
 // Builds the single-state example law of scenario s — MRAC on mrac-* (plant ẏ = y + 3u,

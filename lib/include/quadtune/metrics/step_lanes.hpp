@@ -14,8 +14,8 @@
 #include <limits>
 #include <vector>
 
-#include "quadtune/lanes.hpp"
 #include "quadtune/metrics/step_metrics.hpp"
+#include "quadtune/simd/lane_math.hpp"
 
 namespace quadtune {
 

@@ -10,8 +10,8 @@
 #include <span>
 #include <stdexcept>
 
-#include "quadtune/lanes.hpp"
 #include "quadtune/model/quadrotor.hpp"
+#include "quadtune/simd/lane_math.hpp"
 
 namespace quadtune {
 

@@ -9,9 +9,6 @@
 
 #include <array>
 #include <type_traits>
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/model/mass_profile.hpp"
@@ -19,26 +16,9 @@
 #include "quadtune/model/state.hpp"
 #include "quadtune/model/vehicle.hpp"
 #include "quadtune/scalar.hpp"
+#include "quadtune/simd/state_store.hpp"
 
 namespace quadtune {
-
-namespace detail {
-// Rows 8–15 of a double state written again as one 512-bit store, in an AVX-512 build (else
-// nothing). The compiler assembles a derivative's rows 8–11 and 12–15 in two 256-bit registers
-// and stores them apart, but Eigen reads the state in 512-bit packets (an RK4 stage's x + h k),
-// and a load that spans two stores cannot be forwarded from the store buffer: every stage
-// stalled on it. Written whole from the two registers, it is forwarded; the compiler
-// then drops the two narrower stores. The same values, so the same bits.
-inline void store_upper_rows_whole(QuadState<double>& s) {
-#if defined(__AVX512F__)
-  double* upper = s.data() + 8;
-  _mm512_storeu_pd(upper, _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(upper)),
-                                             _mm256_loadu_pd(upper + 4), 1));
-#else
-  (void)s;
-#endif
-}
-}  // namespace detail
 
 // ω_i² of the four rotors: one vector product for a double or lanes (2 SSE multiplies), four
 // Jets built in place for a Jet (a vector of Jets first builds each as zero, then copies).
@@ -223,7 +203,7 @@ struct QuadrotorPlantT {
       for (int i = 0; i < 4; ++i)
         ds[idx::w1 + i] = rotor_acceleration_from_drive(params.motor, omega[i], held.drive[i]);
     }
-    if constexpr (std::is_same_v<T, double>) detail::store_upper_rows_whole(ds);
+    if constexpr (std::is_same_v<T, double>) simd::store_upper_rows_whole(ds);
     return ds;
   }
 

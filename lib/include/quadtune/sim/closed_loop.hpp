@@ -31,9 +31,9 @@
 #include "quadtune/scalar.hpp"
 
 #include "quadtune/sim/dormand_prince.hpp"
-#include "quadtune/sim/finite_state.hpp"
 #include "quadtune/sim/options.hpp"
 #include "quadtune/sim/rk4.hpp"
+#include "quadtune/simd/finite_state.hpp"
 
 namespace quadtune {
 

@@ -17,13 +17,13 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "quadtune/lanes.hpp"
 #include "quadtune/metrics/mission_accumulator.hpp"
 #include "quadtune/model/plant_lanes.hpp"
 #include "quadtune/model/trim.hpp"
 #include "quadtune/reference/reference_cursor.hpp"
 #include "quadtune/reference/scenario.hpp"
 #include "quadtune/sim/closed_loop.hpp"
+#include "quadtune/simd/lane_math.hpp"
 
 namespace quadtune {
 

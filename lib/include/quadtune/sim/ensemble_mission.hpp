@@ -4,7 +4,7 @@
 //
 // A portable x86-64 build carries, beside its own two-lane (SSE2) ensemble, the same ensemble
 // flight compiled for AVX2 (x86-64-v3, 4 lanes) and AVX-512 (x86-64-v4, 8 lanes), and flies the
-// widest one this processor runs (lib/gradient_module/, the kernels the gradients use too). Each
+// widest one this processor runs (lib/isa_objects/, the kernels the gradients use too). Each
 // operation rounds as in the portable build (no FMA contraction); only libmvec's sin, cos and
 // asin of that width differ, within 4 ulp, so a lane equals its plant's scalar flight to about
 // 1e-14 in every kernel (tests/ensemble_kernel_test.cpp).

@@ -3,9 +3,9 @@
 
 #include <type_traits>
 
-#include "quadtune/flatten.hpp"
-#include "quadtune/sim/finite_state.hpp"
 #include "quadtune/sim/held_input.hpp"
+#include "quadtune/simd/finite_state.hpp"
+#include "quadtune/simd/flatten.hpp"
 
 namespace quadtune {
 

@@ -1,5 +1,5 @@
 // The ensemble flight compiled for one wider instruction set, in the same object as
-// the gradient flight (gradient_module.cpp says how it is built and kept apart): kLaneWidth is 4
+// the gradient flight (gradient_entry.cpp says how it is built and kept apart): kLaneWidth is 4
 // here with -march=x86-64-v3 and 8 with x86-64-v4, and sin, cos and asin are libmvec's of that
 // width. ensemble_kernels.cpp calls the entry only on a processor that has the instructions.
 #include "../src/sim/ensemble_request.hpp"

@@ -1,6 +1,6 @@
-// The layout check of what crosses a kernel's interface (internal; lib/gradient_module/): a
-// number that differs when the sizes and alignments listed differ (a kernel built from other
-// headers, or with another alignment, is then not used).
+// The layout check of what crosses a kernel's interface (internal; the per-ISA objects of
+// lib/isa_objects/): a number that differs when the sizes and alignments listed differ (a kernel
+// built from other headers, or with another alignment, is then not used).
 #pragma once
 
 #include <cstddef>

@@ -66,7 +66,7 @@ AdaptiveBacksteppingT<T>::AdaptiveBacksteppingT(const VehicleParams& nominal,
                                                 const QuadReference& reference,
                                                 const std::array<T, kGains>& gains,
                                                 BacksteppingOptions options)
-    : QuadrotorControllerBaseT<T>(nominal, options.drive),
+    : QuadrotorLawT<AdaptiveBacksteppingT<T>, T>(nominal, options.drive),
       nominal_(nominal),
       model_(SynthesisModel::from(nominal)),
       opt_(options),

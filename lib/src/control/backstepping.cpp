@@ -51,7 +51,7 @@ BacksteppingT<T>::BacksteppingT(const VehicleParams& nominal, const QuadReferenc
 template <typename T>
 BacksteppingT<T>::BacksteppingT(const VehicleParams& nominal, const QuadReference& reference,
                                 const std::array<T, kGains>& gains, BacksteppingOptions options)
-    : QuadrotorControllerBaseT<T>(nominal, options.drive),
+    : QuadrotorLawT<BacksteppingT<T>, T>(nominal, options.drive),
       model_(SynthesisModel::from(nominal)),
       k_(BacksteppingGainsT<T>::from(gains)),
       opt_(options),

@@ -50,7 +50,7 @@ CascadePidT<T>::CascadePidT(const VehicleParams& nominal, const QuadReference& r
 template <typename T>
 CascadePidT<T>::CascadePidT(const VehicleParams& nominal, const QuadReference& reference,
                             const std::array<T, kGains>& g, CascadePidOptions options)
-    : QuadrotorControllerBaseT<T>(nominal, options.drive),
+    : QuadrotorLawT<CascadePidT<T>, T>(nominal, options.drive),
       v_(nominal),
       ref_(reference),
       opt_(options) {

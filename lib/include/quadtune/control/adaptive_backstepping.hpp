@@ -38,8 +38,11 @@ namespace quadtune {
 // Explicit instances: double, its GradientJet (autodiff.hpp; 16 derivatives), ClosedLoopJet,
 // EnsembleScalar.
 template <typename T>
-class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
+class AdaptiveBacksteppingT : public QuadrotorLawT<AdaptiveBacksteppingT<T>, T> {
+  friend class QuadrotorLawT<AdaptiveBacksteppingT<T>, T>;
+
  public:
+  using QuadrotorLawT<AdaptiveBacksteppingT<T>, T>::update;
   static constexpr int kEstimates = 13;
   static constexpr int kGains = 16;
   static NamedGains default_gains();
@@ -50,20 +53,6 @@ class AdaptiveBacksteppingT : public QuadrotorControllerBaseT<T> {
                         const std::array<T, kGains>& gains, BacksteppingOptions options = {});
 
   void reset(double t0, const QuadState<T>& x0);
-  QuadInput<T> update(double t, const QuadState<T>& x, double dt) {
-    return update(t, x, dt, EulerTrig<T>(x[idx::phi], x[idx::theta]), sample_references(ref_, t));
-  }
-  // The same, given the attitude's trigonometry at x (the plant's) and the references at t (the
-  // flight kernel's): closed_loop.hpp.
-  QuadInput<T> update(double /*t*/, const QuadState<T>& x, double dt, const EulerTrig<T>& trig,
-                      const QuadReferenceSample& r) {
-    // A Jet law runs flattened (no out-of-line Eigen kernels for its derivative parts); a
-    // double law is left to the compiler, which inlines well on its own.
-    if constexpr (std::is_same_v<T, double>)
-      return control_law(x, dt, trig, r);
-    else
-      return control_law_flattened(x, dt, trig, r);
-  }
 
   // The states of the loop for linearization: the φd, θd command filters, the compensators ξ
   // and the law's previous output (the estimates are parameters there, frozen with γ = 0).

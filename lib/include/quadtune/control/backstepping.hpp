@@ -63,8 +63,11 @@ T rotor_speed_sum(const QuadState<T>& s) {
 }
 
 template <typename T>
-class BacksteppingT : public QuadrotorControllerBaseT<T> {
+class BacksteppingT : public QuadrotorLawT<BacksteppingT<T>, T> {
+  friend class QuadrotorLawT<BacksteppingT<T>, T>;
+
  public:
+  using QuadrotorLawT<BacksteppingT<T>, T>::update;
   static constexpr int kGains = 12;
   static NamedGains default_gains();
 
@@ -74,22 +77,6 @@ class BacksteppingT : public QuadrotorControllerBaseT<T> {
                 const std::array<T, kGains>& gains, BacksteppingOptions options = {});
 
   void reset(double t0, const QuadState<T>& x0);
-  // Plant input for state x at time t; dt is the controller period [s]. With dt = 0 the
-  // filters hold and the output is that of their current state (continuous linearization).
-  QuadInput<T> update(double t, const QuadState<T>& x, double dt) {
-    return update(t, x, dt, EulerTrig<T>(x[idx::phi], x[idx::theta]), sample_references(ref_, t));
-  }
-  // The same, given the attitude's trigonometry at x (the plant's) and the references at t (the
-  // flight kernel's): closed_loop.hpp.
-  QuadInput<T> update(double /*t*/, const QuadState<T>& x, double dt, const EulerTrig<T>& trig,
-                      const QuadReferenceSample& r) {
-    // A Jet law runs flattened (no out-of-line Eigen kernels for its derivative parts); a
-    // double law is left to the compiler, which inlines well on its own.
-    if constexpr (std::is_same_v<T, double>)
-      return control_law(x, dt, trig, r);
-    else
-      return control_law_flattened(x, dt, trig, r);
-  }
 
   // The states of the loop for linearization: the command filters of φd and θd (the reference
   // pre-filters are driven by the reference alone), and their continuous-time derivative at

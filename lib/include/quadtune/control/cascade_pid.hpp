@@ -43,8 +43,11 @@ struct CascadePidOptions {
 // gains. CascadePid is the double instance; explicit instances: double, its GradientJet
 // (autodiff.hpp; 18 derivatives), ClosedLoopJet, EnsembleScalar.
 template <typename T>
-class CascadePidT : public QuadrotorControllerBaseT<T> {
+class CascadePidT : public QuadrotorLawT<CascadePidT<T>, T> {
+  friend class QuadrotorLawT<CascadePidT<T>, T>;
+
  public:
+  using QuadrotorLawT<CascadePidT<T>, T>::update;
   static constexpr int kGains = 18;  // in default_gains() order: x, y, U1, U2, U3, U4 × kp ki kd
   // Table 3.3.
   static NamedGains default_gains();
@@ -56,21 +59,6 @@ class CascadePidT : public QuadrotorControllerBaseT<T> {
 
   // Resets integrators (call before a run).
   void reset(double t0, const QuadState<T>& x0);
-  // Plant input (voltages) for state x at time t; dt is the controller period [s].
-  QuadInput<T> update(double t, const QuadState<T>& x, double dt) {
-    return update(t, x, dt, EulerTrig<T>(x[idx::phi], x[idx::theta]), sample_references(ref_, t));
-  }
-  // The same, given the attitude's trigonometry at x (the plant's) and the references at t (the
-  // flight kernel's): closed_loop.hpp.
-  QuadInput<T> update(double /*t*/, const QuadState<T>& x, double dt, const EulerTrig<T>& trig,
-                      const QuadReferenceSample& r) {
-    // A Jet law runs flattened (no out-of-line Eigen kernels for its derivative parts); a
-    // double law is left to the compiler, which inlines well on its own.
-    if constexpr (std::is_same_v<T, double>)
-      return control_law(x, dt, trig, r);
-    else
-      return control_law_flattened(x, dt, trig, r);
-  }
 
   // Linearization (linear/closed_loop_model.hpp): the six integrators x, y, U1 … U4 as states,
   // and the errors they integrate at the last update (their time derivatives). update() with

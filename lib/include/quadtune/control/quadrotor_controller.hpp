@@ -5,8 +5,11 @@
 #pragma once
 
 #include <array>
+#include <type_traits>
 
 #include "quadtune/control/rotor_drive.hpp"
+#include "quadtune/model/kinematics.hpp"
+#include "quadtune/reference/scenario.hpp"
 
 namespace quadtune {
 
@@ -54,5 +57,36 @@ class QuadrotorControllerBaseT {
   std::array<T, kLoopPoints> injected_{}, signal_{};
 };
 using QuadrotorControllerBase = QuadrotorControllerBaseT<double>;
+
+// What every quadrotor law shares beyond the base: the two forms of update(), written once. A
+// law `Law` derives from QuadrotorLawT<Law, T> (CRTP) and provides, to this class as a friend,
+// ref_ (its reference) and control_law / control_law_flattened (the same law; the flattened
+// form, QUADTUNE_FLATTEN, is what a Jet flies: no out-of-line Eigen kernels for its
+// derivative parts, while a double law is left to the compiler, which inlines well on its own).
+template <typename Law, typename T>
+class QuadrotorLawT : public QuadrotorControllerBaseT<T> {
+ public:
+  // Plant input for state x at time t; dt is the controller period [s].
+  QuadInput<T> update(double t, const QuadState<T>& x, double dt) {
+    return update(t, x, dt, EulerTrig<T>(x[idx::phi], x[idx::theta]),
+                  sample_references(law().ref_, t));
+  }
+  // The same, given the attitude's trigonometry at x (the plant's) and the references at t (the
+  // flight kernel's): closed_loop.hpp.
+  QuadInput<T> update(double /*t*/, const QuadState<T>& x, double dt, const EulerTrig<T>& trig,
+                      const QuadReferenceSample& r) {
+    if constexpr (std::is_same_v<T, double>)
+      return law().control_law(x, dt, trig, r);
+    else
+      return law().control_law_flattened(x, dt, trig, r);
+  }
+
+ protected:
+  QuadrotorLawT(const VehicleParams& nominal, const RotorDriveOptions& drive)
+      : QuadrotorControllerBaseT<T>(nominal, drive) {}
+
+ private:
+  Law& law() { return static_cast<Law&>(*this); }
+};
 
 }  // namespace quadtune

@@ -17,9 +17,10 @@ struct IsaKernel {
   Entry fly;
 };
 
-// Whether this processor (and its operating system: XCR0) runs `isa`.
+// Whether this processor (and its operating system: XCR0) runs `isa`. Only a build with the
+// per-ISA objects asks (GCC: clang 14 knows no x86-64-vN feature strings).
 inline bool processor_runs([[maybe_unused]] std::string_view isa) {
-#if defined(__x86_64__) && defined(__GNUC__)
+#if defined(QUADTUNE_GRADIENT_KERNELS)
   __builtin_cpu_init();
   if (isa == "x86-64-v4") return __builtin_cpu_supports("x86-64-v4");
   if (isa == "x86-64-v3") return __builtin_cpu_supports("x86-64-v3");

@@ -161,8 +161,9 @@ py::dict margins(const py::array_t<double, py::array::c_style | py::array::force
   if (L.A.cols() != n || L.B.rows() != n || L.B.cols() != 1 || L.C.rows() != 1 || L.C.cols() != n ||
       L.D.size() != 1)
     throw InputError("margins: expected A n x n, B n x 1, C 1 x n, D 1 x 1 (a SISO loop)");
-  // Eigenvalues and a frequency sweep: O(n^3) work; the toolbox's loops have at most ~40 states.
-  if (n > 500) throw InputError("margins: at most 500 states, got " + std::to_string(n));
+  if (n > kMaxLoopStates)
+    throw InputError("margins: at most " + std::to_string(kMaxLoopStates) + " states, got " +
+                     std::to_string(n));
   if (!(dt >= 0.0) || !std::isfinite(dt))
     throw InputError("margins: dt: expected a sample time >= 0 (0 or None: continuous)");
   L.sample_time_s = dt;

@@ -127,6 +127,20 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
              "{\"controller\": {\"type\": \"" + std::string(1000000, 'z') + "\"}}");
   write_text(dir / "long-key.json", "{\"" + std::string(1000000, 'k') + "\": 1}");
   fs::create_symlink("/dev/zero", dir / "zero.csv");
+  {  // A linearize report whose loop transfer has 501 states: more than a report analyses.
+    nlohmann::json big = nlohmann::json::parse(read_text(dir / "empty-d.json"));
+    const size_t n = 501;
+    nlohmann::json A = nlohmann::json::array(), B = nlohmann::json::array(), C = {{}};
+    for (size_t i = 0; i < n; ++i) {
+      nlohmann::json row = nlohmann::json::array();
+      for (size_t k = 0; k < n; ++k) row.push_back(i == k ? -1.0 : 0.0);
+      A.push_back(row);
+      B.push_back({1.0});
+      C[0].push_back(1.0);
+    }
+    big["loops"][0]["loop_transfer"] = {{"A", A}, {"B", B}, {"C", C}, {"D", {{0.0}}}};
+    write_text(dir / "big-loop.json", big.dump());
+  }
   const std::string sim = QUADTUNE_SIM_BINARY, tune = QUADTUNE_TUNE_BINARY,
                     bench = QUADTUNE_BENCH_BINARY, report = QUADTUNE_REPORT_BINARY,
                     lin = QUADTUNE_LINEARIZE_BINARY;
@@ -228,6 +242,8 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {sim, "--config huge-step.json", "/scenario/reference/z/values/1: expected at most 1e9"},
       {sim, "--config /dev/zero", "/dev/zero: larger than the 64 MiB input limit"},
       {report, "zero.csv", "zero.csv: larger than the 64 MiB input limit"},
+      {report, "big-loop.json",
+       "big-loop.json: /loops/0/loop_transfer/A: a loop transfer of 501 states; at most 500"},
       {bench, "--mass -1", "--mass: expected a fraction in [0, 1)"},
       {tune, "--weak-motor -1", "--weak-motor: expected a fraction in [0, 1)"},
       {tune, "--config huge-bounds.json", "/tuning/bounds/x.kp: expected bounds within [0, 1e6]"},

@@ -233,6 +233,7 @@ LinearizeReportView read_linearize_report(const json& j, const std::string& file
     v.damping_ratios.push_back(r.number(item("/closed_loop/damping_ratios", k)));
   }
   const size_t nl = r.array("/loops");
+  if (nl > 64) r.fail("/loops", "expected at most 64 loops, got " + std::to_string(nl));
   for (size_t k = 0; k < nl; ++k) {
     const std::string p = item("/loops", k);
     LinearizeReportView::Loop l;
@@ -249,6 +250,9 @@ LinearizeReportView read_linearize_report(const json& j, const std::string& file
     if (L.A.cols() != n || L.B.rows() != n || L.B.cols() != 1 || L.C.rows() != 1 ||
         L.C.cols() != n || L.D.rows() != 1 || L.D.cols() != 1)
       r.fail(t, "inconsistent sizes (expected A n x n, B n x 1, C 1 x n, D 1 x 1)");
+    if (n > kMaxLoopStates)
+      r.fail(t + "/A", "a loop transfer of " + std::to_string(n) + " states; at most " +
+                           std::to_string(kMaxLoopStates) + " are analysed");
     v.loops.push_back(std::move(l));
   }
   return v;

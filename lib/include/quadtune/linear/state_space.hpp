@@ -16,6 +16,10 @@
 
 namespace quadtune {
 
+// The most states a loop transfer given from outside may have (a report read back, Python's
+// margins()): its analysis is O(n^3); quadtune's own loops have at most about 40.
+inline constexpr long kMaxLoopStates = 500;
+
 struct StateSpace {
   Eigen::MatrixXd A, B, C, D;
   std::vector<std::string> state_names, input_names, output_names;  // optional

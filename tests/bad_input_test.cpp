@@ -461,8 +461,9 @@ TEST_CASE("A signal during tune's validation phase is honoured", "[cli][signals]
 }
 
 // Memory bounded by design (docs/robustness.md): every tool on its worst small input — a
-// trajectory of the most rows it may log (1e6, streamed), an input file without end, a robust
-// tuning, a comparison over sampled plants, a report of every kind — runs under a 1 GiB
+// trajectory of the most rows it may log (1e6, streamed) and a report of it, an input file
+// without end, a robust tuning, a comparison over sampled plants, a report of every kind — runs
+// under a 1 GiB
 // address-space limit. Tagged [long]: the sanitizers' shadow memory needs more than that.
 TEST_CASE("Every tool runs its worst small input within 1 GiB of address space", "[cli][long]") {
   const ScratchDir scratch("memory-bound");
@@ -484,6 +485,8 @@ TEST_CASE("Every tool runs its worst small input within 1 GiB of address space",
        fixtures + "sim.json " + fixtures + "sim.csv " + fixtures + "linearize.json " + fixtures +
            "tune.json " + fixtures + "comparison.json --out rep",
        0},
+      // The 1e6-row trajectory just written, streamed: every fifth row kept.
+      {QUADTUNE_REPORT_BINARY, "h.json t.csv --out rep-long", 0},
   };
   for (const Case& c : cases) {
     const std::string cmd = "cd '" + dir.string() + "' && (ulimit -v 1048576; '" + c.tool + "' " +

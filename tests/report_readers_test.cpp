@@ -4,6 +4,7 @@
 // a key renamed on one side, or a path spelled differently, fails here.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
 
 #include "gentle_scenario.hpp"
 #include "quadtune/io/comparison_report.hpp"
@@ -197,4 +198,26 @@ TEST_CASE("Report readers name the file and JSON path of what is wrong", "[io][r
   j["metrics"].erase("yaw");
   j["metrics"]["position"]["itae"] = 1.0;
   CHECK_THROWS_WITH(read_sim_report(j, "s.json"), "s.json: /metrics/yaw/rms: missing");
+}
+
+// A long trajectory is read as a stream and thinned: of N rows every k-th is kept, k = ⌈N /
+// kMaxCsvRowsKept⌉ from the size (all rows here are alike in length), and the last row always.
+TEST_CASE("A long trajectory CSV keeps every k-th row and the last", "[report]") {
+  const size_t n = 2 * kMaxCsvRowsKept + 1001;  // k = 3
+  std::string text = "t,x\n";
+  for (size_t i = 0; i < n; ++i) {
+    char row[40];
+    std::snprintf(row, sizeof row, "%07zu,%07zu\n", i, 2 * i);
+    text += row;
+  }
+  const TrajectoryCsvView c = read_trajectory_csv(text, "long.csv");
+  const size_t kept = (n + 2) / 3;  // rows 0, 3, 6, ... below n
+  REQUIRE(c.data[0].size() == kept + ((n - 1) % 3 != 0 ? 1 : 0));
+  CHECK(c.data[0][1] == 3.0);
+  CHECK(c.data[1][1] == 6.0);
+  CHECK(c.data[0].back() == static_cast<double>(n - 1));  // the last row, kept
+  // A short one is kept whole.
+  const TrajectoryCsvView s = read_trajectory_csv("t,x\n0,1\n0.5,2\n1,3\n", "short.csv");
+  CHECK(s.data[0].size() == 3);
+  CHECK(s.data[1][2] == 3.0);
 }

@@ -47,14 +47,15 @@ int main(int argc, char** argv) {
     if (inputs.size() > kMaxInputs)
       throw InputError("quadtune-report reads at most 1000 files, got " +
                        std::to_string(inputs.size()));
-    std::uintmax_t total = 0;
+    std::uintmax_t total = 0;  // JSON is held whole; a CSV is streamed (report_readers.hpp)
     for (const std::string& f : inputs) {
       std::error_code ec;
-      if (fs::is_regular_file(f, ec)) total += fs::file_size(f, ec);
+      if (fs::path(f).extension() != ".csv" && fs::is_regular_file(f, ec))
+        total += fs::file_size(f, ec);
     }
     if (total > kMaxTotalBytes)
-      throw InputError("the inputs hold " + std::to_string(total >> 20) +
-                       " MiB together; a report reads at most 256 MiB");
+      throw InputError("the JSON inputs hold " + std::to_string(total >> 20) +
+                       " MiB together; a report reads at most 256 MiB of them");
     check_output_directory(out_dir);  // before reading and drawing
     for (const std::string& f : inputs) {
       Input in{f, fs::path(f).stem().string(), {}, fs::path(f).extension() == ".csv", {}};

@@ -34,7 +34,7 @@ Series series(const std::string& title, const std::vector<double>& x, const std:
 }  // namespace
 
 Csv read_csv(const std::string& path) {
-  return read_trajectory_csv(read_input_file(path), path);
+  return read_trajectory_csv_file(path);
 }
 
 void add_sim(Document& d, const json& sim, const std::string& file, const Csv* traj,

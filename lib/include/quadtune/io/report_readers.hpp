@@ -9,6 +9,8 @@
 
 #include <array>
 #include <complex>
+#include <cstdint>
+#include <istream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -127,9 +129,17 @@ TuneReportView read_tune_report(const nlohmann::ordered_json& j, const std::stri
 LinearizeReportView read_linearize_report(const nlohmann::ordered_json& j, const std::string& file);
 ComparisonReportView read_comparison_report(const nlohmann::ordered_json& j,
                                             const std::string& file);
-// InputError names the file and line: no header, a bad number, a short or long row, more than
-// kMaxCsvCells values.
+// A trajectory CSV is read as a stream: of a long one every k-th row is kept (and the last), k
+// such that at most kMaxCsvRowsKept are, so its memory is bounded whatever its length; one of
+// at most that many rows is kept whole. InputError names the file and line: no header, a bad
+// number, a short or long row, a line beyond kMaxCsvLineBytes, a file beyond kMaxCsvBytes.
+inline constexpr size_t kMaxCsvRowsKept = 200'000;
+inline constexpr size_t kMaxCsvLineBytes = 1 << 16;
+inline constexpr std::uintmax_t kMaxCsvBytes = std::uintmax_t{1} << 30;  // 1e6 rows: ~300 MB
+TrajectoryCsvView read_trajectory_csv_file(const std::string& path);
+// The same from text or a stream of `size_bytes` (which sets the rows kept).
 TrajectoryCsvView read_trajectory_csv(const std::string& text, const std::string& file);
-inline constexpr size_t kMaxCsvCells = 200'000'000;  // 1.6 GB of doubles
+TrajectoryCsvView read_trajectory_csv(std::istream& in, const std::string& file,
+                                      std::uintmax_t size_bytes);
 
 }  // namespace quadtune

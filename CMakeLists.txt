@@ -15,6 +15,7 @@ option(QUADTUNE_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(QUADTUNE_PYTHON "Build the Python package (pybind11; Debian pybind11-dev)" ON)
 option(QUADTUNE_BUILD_TOOLS "Build the command-line tools and quadtune-bench" ON)
 option(QUADTUNE_FUZZ "Build the libFuzzer targets (clang; ASan + UBSan)" OFF)
+option(QUADTUNE_TEST_LAW "Build the test-only law of tests/laws/ into the library and tools" OFF)
 # MPI (Open MPI: Debian libopenmpi-dev, openmpi-bin): on when found, unless switched off.
 find_package(MPI COMPONENTS CXX QUIET)
 option(QUADTUNE_MPI "Spread quadtune-bench and quadtune-tune over MPI ranks (mpirun, srun)"

@@ -18,9 +18,15 @@
 //                  lanes in it (portable 2, x86-64-v3 4, x86-64-v4 8): what quadtune-bench and
 //                  robust tuning fly
 //
+// Every law of the registry is measured on the scenario it is shown on (its LawEntry's
+// showcase_scenario), so a law added to the list is benchmarked with no line here; a few
+// further cases follow each family.
+//
 // Counters: steps_per_s (integration steps per second of wall time) and mission_ms.
 #include <benchmark/benchmark.h>
 
+#include <cctype>
+#include <string>
 #include <type_traits>
 
 #include "handwritten_baseline.hpp"
@@ -34,6 +40,45 @@
 #include "tune/gradient_flight.hpp"
 
 using namespace quadtune;
+
+namespace {
+
+// "Pid_aerodrome", "Adaptive_adaptive_yaw", "RotorAsmc_rotor_asmc": the law's --controller name
+// (a quadrotor law) or its own name (a single-state example) and the scenario, in identifier
+// case.
+std::string case_name(std::string_view law, std::string_view scenario) {
+  std::string out;
+  bool upper = true;
+  for (char ch : law) {
+    if (ch == '-') {
+      upper = true;
+      continue;
+    }
+    out += upper ? static_cast<char>(std::toupper(static_cast<unsigned char>(ch))) : ch;
+    upper = false;
+  }
+  out += '_';
+  for (char ch : scenario) out += ch == '-' ? '_' : ch;
+  return out;
+}
+
+// Registers fn(state, kind, scenario) as <family>/<Law>_<scenario> for every law (the
+// quadrotor laws only, unless `examples`), in the registry's order.
+template <typename Fn>
+bool for_every_law(const std::string& family, bool examples, Fn fn) {
+  for (const LawEntry& law : laws()) {
+    const bool quad = law.scenarios == ScenarioKind::kQuadrotor;
+    if (!quad && !examples) continue;
+    const std::string name =
+        family + "/" +
+        case_name(quad ? controller_name(law.controller) : law.name, law.showcase_scenario);
+    benchmark::RegisterBenchmark(name.c_str(), fn, law.controller, law.showcase_scenario.data())
+        ->Unit(benchmark::kMillisecond);
+  }
+  return true;
+}
+
+}  // namespace
 
 static void Handwritten(benchmark::State& state) {
   long steps = 0;
@@ -104,25 +149,19 @@ static void mission(benchmark::State& state, ControllerKind kind, const char* sc
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 
-// The thesis PID on the 50 s aerodrome mission at 1 ms (the headline figure).
-BENCHMARK_CAPTURE(mission, Pid_aerodrome, ControllerKind::kPid, "aerodrome", 0)
-    ->Unit(benchmark::kMillisecond);
+// Every law on its scenario (the thesis PID on the 50 s aerodrome mission at 1 ms first), then
+// the PID with a trajectory logged and the other thesis scenarios of its laws.
+static const bool kMissions = for_every_law(
+    "mission", true, [](benchmark::State& st, ControllerKind kind, const char* scenario) {
+      mission(st, kind, scenario, 0);
+    });
 BENCHMARK_CAPTURE(mission, Pid_aerodrome_logged, ControllerKind::kPid, "aerodrome", 10)
     ->Unit(benchmark::kMillisecond);
-// Every other controller on its thesis scenario.
 BENCHMARK_CAPTURE(mission, Backstepping_helix_climb, ControllerKind::kBackstepping, "helix-climb",
                   0)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(mission, Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome", 0)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(mission, Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw", 0)
-    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(mission, Adaptive_adaptive_altitude, ControllerKind::kAdaptive,
                   "adaptive-altitude", 0)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(mission, Mrac_mrac_sine, ControllerKind::kAdaptive, "mrac-sine", 0)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(mission, RotorAsmc_rotor_asmc, ControllerKind::kAdaptive, "rotor-asmc", 0)
     ->Unit(benchmark::kMillisecond);
 
 // The tuner's flight of a mission: the cost terms alone (ISE, IAE, ITAE of position and yaw,
@@ -173,18 +212,8 @@ static void gradient(benchmark::State& state, ControllerKind kind, const char* s
     state.counters["jet_width"] = Jet::DIMENSION;
   });
 }
-BENCHMARK_CAPTURE(cost, Pid_aerodrome, ControllerKind::kPid, "aerodrome")
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(cost, Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome")
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(cost, Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw")
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(gradient, Pid_aerodrome, ControllerKind::kPid, "aerodrome")
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(gradient, Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome")
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(gradient, Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw")
-    ->Unit(benchmark::kMillisecond);
+static const bool kCosts = for_every_law("cost", false, cost);
+static const bool kGradients = for_every_law("gradient", false, gradient);
 
 // The tuner's gradient flight (tune/gradient_flight.hpp: the cost flight in the law's Jet, all
 // its gains free, with the constraint quantities) in one gradient kernel (gradient_kernels.hpp):
@@ -213,19 +242,26 @@ static void kernel_gradient(benchmark::State& state, ControllerKind kind, const 
   state.counters["gains"] = static_cast<double>(f.values.size());
   state.counters["free"] = static_cast<double>(f.free.size());
 }
-// benchmark/<Law>_<kernel> for each kernel: portable, x86-64-v3 and x86-64-v4.
-#define QUADTUNE_PER_KERNEL(benchmark_fn, Law, kind, scenario)                  \
-  BENCHMARK_CAPTURE(benchmark_fn, Law##_portable, kind, scenario, "portable")   \
-      ->Unit(benchmark::kMillisecond);                                          \
-  BENCHMARK_CAPTURE(benchmark_fn, Law##_x86_64_v3, kind, scenario, "x86-64-v3") \
-      ->Unit(benchmark::kMillisecond);                                          \
-  BENCHMARK_CAPTURE(benchmark_fn, Law##_x86_64_v4, kind, scenario, "x86-64-v4") \
-      ->Unit(benchmark::kMillisecond)
-QUADTUNE_PER_KERNEL(kernel_gradient, Pid_aerodrome, ControllerKind::kPid, "aerodrome");
-QUADTUNE_PER_KERNEL(kernel_gradient, Backstepping_aerodrome, ControllerKind::kBackstepping,
-                    "aerodrome");
-QUADTUNE_PER_KERNEL(kernel_gradient, Adaptive_adaptive_yaw, ControllerKind::kAdaptive,
-                    "adaptive-yaw");
+// <family>/<Law>_<scenario>_<kernel> for every quadrotor law and each kernel: portable,
+// x86-64-v3 and x86-64-v4.
+template <typename Fn>
+bool for_every_law_and_kernel(const std::string& family, Fn fn) {
+  for (const LawEntry* law : quadrotor_laws())
+    for (const char* isa : {"portable", "x86-64-v3", "x86-64-v4"}) {
+      std::string name = family + "/" +
+                         case_name(controller_name(law->controller), law->showcase_scenario) + "_" +
+                         isa;
+      for (char& ch : name)
+        if (ch == '-') ch = '_';
+      benchmark::RegisterBenchmark(name.c_str(), fn, law->controller, law->showcase_scenario.data(),
+                                   isa)
+          ->Unit(benchmark::kMillisecond);
+    }
+  return true;
+}
+static const bool kKernelGradients = for_every_law_and_kernel(
+    "kernel_gradient", [](benchmark::State& st, ControllerKind kind, const char* scenario,
+                          const char* isa) { kernel_gradient(st, kind, scenario, isa); });
 // One loop's gains (x.kp, x.ki, x.kd) free, as `--free x.kp x.ki x.kd` tunes them: FewGainsJet.
 BENCHMARK_CAPTURE(kernel_gradient, Pid_aerodrome_3free_portable, ControllerKind::kPid, "aerodrome",
                   "portable", 3)
@@ -262,12 +298,7 @@ static void ensemble(benchmark::State& state, ControllerKind kind, const char* s
       benchmark::Counter(static_cast<double>(missions), benchmark::Counter::kIsRate);
   state.counters["lanes"] = kLaneWidth;
 }
-BENCHMARK_CAPTURE(ensemble, Pid_aerodrome, ControllerKind::kPid, "aerodrome")
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(ensemble, Backstepping_aerodrome, ControllerKind::kBackstepping, "aerodrome")
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(ensemble, Adaptive_adaptive_yaw, ControllerKind::kAdaptive, "adaptive-yaw")
-    ->Unit(benchmark::kMillisecond);
+static const bool kEnsembles = for_every_law("ensemble", false, ensemble);
 
 // The same missions through an ensemble kernel (sim/ensemble_mission.hpp: the path of
 // quadtune-bench and robust tuning), as many as its lanes; skipped on a processor without it.
@@ -297,10 +328,6 @@ static void ensemble_kernel(benchmark::State& state, ControllerKind kind, const 
       benchmark::Counter(static_cast<double>(flown), benchmark::Counter::kIsRate);
   state.counters["lanes"] = lanes;
 }
-QUADTUNE_PER_KERNEL(ensemble_kernel, Pid_aerodrome, ControllerKind::kPid, "aerodrome");
-QUADTUNE_PER_KERNEL(ensemble_kernel, Backstepping_aerodrome, ControllerKind::kBackstepping,
-                    "aerodrome");
-QUADTUNE_PER_KERNEL(ensemble_kernel, Adaptive_adaptive_yaw, ControllerKind::kAdaptive,
-                    "adaptive-yaw");
+static const bool kEnsembleKernels = for_every_law_and_kernel("ensemble_kernel", ensemble_kernel);
 
 BENCHMARK_MAIN();

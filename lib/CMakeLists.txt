@@ -24,9 +24,19 @@ endif()
 # the gradient flight, the ensemble flight and the quadrotor laws' gradient and ensemble
 # instances compiled for x86-64-v3 (AVX2, FMA) and x86-64-v4 (AVX-512), picked at run time by
 # gradient_kernels.cpp and ensemble_kernels.cpp on a processor that has the instructions.
-# The quadrotor laws' sources: compiled into the library and into each per-ISA object.
-set(QUADTUNE_QUADROTOR_LAW_SOURCES src/control/cascade_pid.cpp src/control/backstepping.cpp
-                                   src/control/adaptive_backstepping.cpp)
+# The quadrotor laws' sources (src/control/laws/, one per law): compiled into the library and
+# into each per-ISA object.
+file(GLOB QUADTUNE_QUADROTOR_LAW_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/control/laws/*.cpp)
+# The test-only law (tests/laws/): a law added with its own files and one list entry, built into
+# the library and the tools of a build that asks for it (the asan preset), never a release.
+if(QUADTUNE_TEST_LAW)
+  file(GLOB test_law_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/laws/*.cpp)
+  target_sources(quadtune PRIVATE ${test_law_sources})
+  list(APPEND QUADTUNE_QUADROTOR_LAW_SOURCES ${test_law_sources})
+  target_include_directories(quadtune PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/tests>)
+  target_compile_definitions(quadtune PUBLIC QUADTUNE_TEST_LAW)
+endif()
 if(QUADTUNE_GRADIENT_KERNELS)
   if(NOT CMAKE_LINKER OR NOT CMAKE_OBJCOPY)
     message(FATAL_ERROR "QUADTUNE_GRADIENT_KERNELS needs GNU ld and objcopy (binutils)")

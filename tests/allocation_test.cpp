@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "quadtune/control/registry.hpp"
 #include "quadtune/sim/mission.hpp"
 
 namespace {
@@ -82,19 +83,28 @@ long allocations_for(ControllerKind kind, const char* scenario, double duration_
 }  // namespace
 
 TEST_CASE("A mission allocates the same whether it lasts 2 s or 40 s", "[sim][heap]") {
+  // Every law of the registry: the quadrotor laws on helix and helix-climb (no steps, whose
+  // step-response metrics grow with the steps a run holds), the examples on their scenarios.
   struct Case {
     ControllerKind kind;
-    const char* scenario;
+    std::string scenario;
   };
-  for (const Case& c :
-       {Case{ControllerKind::kPid, "helix"}, Case{ControllerKind::kBackstepping, "helix-climb"},
-        Case{ControllerKind::kAdaptive, "helix"}, Case{ControllerKind::kAdaptive, "mrac-sine"},
-        Case{ControllerKind::kAdaptive, "rotor-asmc"}}) {
+  std::vector<Case> cases;
+  for (const LawEntry& law : laws()) {
+    if (law.scenarios == ScenarioKind::kQuadrotor) {
+      cases.push_back({law.controller, "helix"});
+      cases.push_back({law.controller, "helix-climb"});
+    } else {
+      cases.push_back({law.controller, std::string(law.showcase_scenario)});
+    }
+  }
+  for (const Case& c : cases) {
     for (int log_every : {0, 10}) {
-      INFO(c.scenario << ", log every " << log_every);
-      allocations_for(c.kind, c.scenario, 1.0, log_every);  // first-call statics (name tables)
-      const long short_run = allocations_for(c.kind, c.scenario, 2.0, log_every);
-      const long long_run = allocations_for(c.kind, c.scenario, 40.0, log_every);
+      INFO(c.scenario << ", " << controller_name(c.kind) << ", log every " << log_every);
+      allocations_for(c.kind, c.scenario.c_str(), 1.0,
+                      log_every);  // first-call statics (name tables)
+      const long short_run = allocations_for(c.kind, c.scenario.c_str(), 2.0, log_every);
+      const long long_run = allocations_for(c.kind, c.scenario.c_str(), 40.0, log_every);
       CHECK(short_run > 0);  // the counter works: set-up allocates
       CHECK(long_run == short_run);
     }

@@ -169,14 +169,13 @@ void check_lanes(ControllerKind kind, const char* scenario = "aerodrome", double
 
 }  // namespace
 
-TEST_CASE("Every lane of an ensemble PID flight equals the scalar flight of its plant",
+TEST_CASE("Every lane of an ensemble flight of a law without adaptation equals its plant's",
           "[ensemble]") {
-  check_lanes(ControllerKind::kPid);
-}
-
-TEST_CASE("Every lane of an ensemble backstepping flight equals the scalar flight of its plant",
-          "[ensemble]") {
-  check_lanes(ControllerKind::kBackstepping);
+  for (const LawEntry* law : quadrotor_laws())
+    if (law->adaptation_gains.empty()) {
+      INFO(law->name);
+      check_lanes(law->controller);
+    }
 }
 
 TEST_CASE("Every lane of an ensemble adaptive backstepping flight equals the scalar flight",

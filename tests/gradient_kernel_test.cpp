@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "quadtune/control/registry.hpp"
 #include "quadtune/reference/scenario.hpp"
 #include "quadtune/tune/gradient_kernels.hpp"
 #include "tune/gradient_flight.hpp"
@@ -70,16 +71,10 @@ TEST_CASE("Every gradient kernel flies every law to the portable kernel's bits",
   CHECK((std::find(isas.begin(), isas.end(), "x86-64-v4") != isas.end()) ==
         static_cast<bool>(__builtin_cpu_supports("x86-64-v4")));
 #endif
-  struct Case {
-    ControllerKind kind;
-    const char* scenario;
-  };
-  for (const Case c :
-       {Case{ControllerKind::kPid, "aerodrome"}, Case{ControllerKind::kBackstepping, "aerodrome"},
-        Case{ControllerKind::kAdaptive, "adaptive-yaw"}}) {
+  for (const LawEntry* law : quadrotor_laws()) {
     Mission m;
-    m.controller.kind = c.kind;
-    m.scenario = *builtin_scenario(c.scenario);
+    m.controller.kind = law->controller;
+    m.scenario = *builtin_scenario(std::string(law->showcase_scenario));
     m.scenario.duration_s = 10.0;  // the climb and the first turns of each
     ResidualLayout layout;
     layout.rows = 200;  // every 50 steps of 10 s at 1 kHz
@@ -88,7 +83,7 @@ TEST_CASE("Every gradient kernel flies every law to the portable kernel's bits",
     layout.yaw_scale = 1.0;
     const auto portable_flight = fly_with("portable", m, layout);
     const LeadingGainsFree& portable = *portable_flight;
-    INFO(c.scenario << ", law " << static_cast<int>(c.kind));
+    INFO(law->showcase_scenario << ", law " << law->name);
     CHECK(!portable.result.status.failed);
     CHECK(std::any_of(portable.grad.begin(), portable.grad.end(),  // derivatives were carried
                       [](double d) { return d != 0.0; }));
@@ -122,12 +117,10 @@ TEST_CASE("Every gradient kernel flies every law to the portable kernel's bits",
 // flight; bit-equal in the AVX-512 native build).
 TEST_CASE("A gradient of a few free gains equals the full flight's, bit for bit",
           "[tune][autodiff]") {
-  for (const ControllerKind kind :
-       {ControllerKind::kPid, ControllerKind::kBackstepping, ControllerKind::kAdaptive}) {
+  for (const LawEntry* law : quadrotor_laws()) {
     Mission m;
-    m.controller.kind = kind;
-    m.scenario =
-        *builtin_scenario(kind == ControllerKind::kAdaptive ? "adaptive-yaw" : "aerodrome");
+    m.controller.kind = law->controller;
+    m.scenario = *builtin_scenario(std::string(law->showcase_scenario));
     m.scenario.duration_s = 10.0;
     ResidualLayout layout;
     layout.rows = 200;
@@ -137,7 +130,7 @@ TEST_CASE("A gradient of a few free gains equals the full flight's, bit for bit"
     const std::size_t N = full->free.size(), n = 3, rows = full->r.size();
     REQUIRE(N >= 12);
     for (const std::string& isa : gradient_kernel_isas()) {
-      INFO("law " << static_cast<int>(kind) << ", kernel " << isa);
+      INFO("law " << law->name << ", kernel " << isa);
       const auto few = fly_with(isa, m, layout, n);
       REQUIRE(few->free.size() == n);
       CHECK(same_or_near(few->r, full->r));

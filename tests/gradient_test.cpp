@@ -7,7 +7,7 @@
 #include "gentle_scenario.hpp"
 
 #include "quadtune/autodiff.hpp"
-#include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/control/laws/cascade_pid.hpp"
 #include "quadtune/sim/closed_loop.hpp"
 
 using namespace quadtune;

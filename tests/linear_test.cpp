@@ -6,7 +6,7 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "quadtune/control/backstepping.hpp"
+#include "quadtune/control/laws/backstepping.hpp"
 #include "quadtune/linear/loop_analysis.hpp"
 #include "quadtune/linear/sampled_closed_loop.hpp"
 #include "quadtune/sim/closed_loop.hpp"

@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "quadtune/control/backstepping.hpp"
+#include "quadtune/control/laws/backstepping.hpp"
 #include "quadtune/sim/rk4.hpp"
 
 using namespace quadtune;

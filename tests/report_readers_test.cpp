@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "gentle_scenario.hpp"
+#include "quadtune/control/registry.hpp"
 #include "quadtune/io/comparison_report.hpp"
 #include "quadtune/io/linearize_report.hpp"
 #include "quadtune/io/report_readers.hpp"
@@ -64,7 +65,8 @@ TEST_CASE("The sim report reads back as the run's metrics and estimates", "[io][
 
 TEST_CASE("The linearize report reads back as the analysis, loop transfers included",
           "[io][report][linear]") {
-  for (ControllerKind kind : {ControllerKind::kPid, ControllerKind::kBackstepping}) {
+  for (const LawEntry* law : quadrotor_laws()) {
+    const ControllerKind kind = law->controller;
     Mission m;
     m.controller.kind = kind;
     const NamedGains g = mission_gains(m);

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "quadtune/control/attitude_command.hpp"
-#include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/control/laws/cascade_pid.hpp"
 #include "quadtune/control/registry.hpp"
 #include "quadtune/model/trim.hpp"
 #include "quadtune/sim/closed_loop.hpp"
@@ -210,11 +210,11 @@ TEST_CASE(
   for (int i = 0; i < 4; ++i) x[idx::w1 + i] = 400.0 + 10.0 * i;
   for (const char* name : {"aerodrome", "helix", "adaptive-altitude"}) {
     const Scenario s = *builtin_scenario(name);
-    for (ControllerKind kind :
-         {ControllerKind::kPid, ControllerKind::kBackstepping, ControllerKind::kAdaptive}) {
+    for (const LawEntry* law : quadrotor_laws()) {
+      const ControllerKind kind = law->controller;
       ControllerConfig c;
       c.kind = kind;
-      const NamedGains g = law_of(kind, ScenarioKind::kQuadrotor).default_gains();
+      const NamedGains g = law->default_gains();
       with_quadrotor_law(c, v, s.reference, g, [&](auto& own) {
         with_quadrotor_law(c, v, s.reference, g, [&](auto& shared) {
           own.reset(0.0, x);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include "gentle_scenario.hpp"
 
+#include "quadtune/control/registry.hpp"
 #include "quadtune/tune/gain_problem.hpp"
 #include "quadtune/tune/optimizer.hpp"
 
@@ -96,19 +97,16 @@ void check_exact_gradient(ControllerKind kind, int gains, int informative_at_lea
 
 }  // namespace
 
-TEST_CASE("Exact gradients of J equal central differences", "[tune][autodiff]") {
-  check_exact_gradient(ControllerKind::kPid, 18, 16);
-}
-
-// Issue 11: every quadrotor law is one template over the scalar, so backstepping's 12 gains and
-// adaptive backstepping's 12 design + 4 adaptation gains are differentiated exactly too.
-TEST_CASE("Exact gradients of J for backstepping equal central differences", "[tune][autodiff]") {
-  check_exact_gradient(ControllerKind::kBackstepping, 12, 12);
-}
-
-TEST_CASE("Exact gradients of J for adaptive backstepping equal central differences",
-          "[tune][autodiff]") {
-  check_exact_gradient(ControllerKind::kAdaptive, 16, 14);
+// Every quadrotor law is one template over the scalar: the PID's 18 gains, backstepping's 12,
+// adaptive backstepping's 12 design + 4 adaptation gains, and any law of the list, are
+// differentiated exactly. At least three in four gains move J measurably on the gentle
+// scenario (the PID: 16 of 18, its x and y integral gains start at 0; adaptive: 14 of 16).
+TEST_CASE("Exact gradients of J equal central differences for every law", "[tune][autodiff]") {
+  for (const LawEntry* law : quadrotor_laws()) {
+    const int n = static_cast<int>(law->default_gains().size());
+    INFO(law->name);
+    check_exact_gradient(law->controller, n, (3 * n + 3) / 4);
+  }
 }
 
 TEST_CASE("Residual Jacobians equal central differences, and Σr² approximates the ISE",

@@ -1,7 +1,5 @@
 #include "quadtune/control/registry.hpp"
 
-#include <iterator>
-
 #include "quadtune/control/mrac.hpp"
 #include "quadtune/control/rotor_asmc.hpp"
 
@@ -12,14 +10,15 @@ const std::vector<LawEntry>& laws() {
     std::vector<LawEntry> t;
     // The quadrotor laws from their one list (quadrotor_laws.hpp): linearized through Jets and
     // tuned with Jet gradients.
-    for_each_quadrotor_law([&]<typename Entry>(std::type_identity<Entry>) {
+    for_each_quadrotor_law([&]<typename Entry>(std::type_identity<Entry>, ControllerKind kind) {
       t.push_back({Entry::kName,
-                   Entry::kController,
+                   kind,
                    ScenarioKind::kQuadrotor,
                    &Entry::template Class<double>::default_gains,
                    Linearization::kContinuousJet,
                    true,
-                   {Entry::kAdaptationGains.begin(), Entry::kAdaptationGains.end()}});
+                   {Entry::kAdaptationGains.begin(), Entry::kAdaptationGains.end()},
+                   Entry::kShowcaseScenario});
     });
     // The single-state examples of the adaptive controller (with_tracking_law).
     t.push_back({"mrac",
@@ -28,17 +27,26 @@ const std::vector<LawEntry>& laws() {
                  &Mrac::default_gains,
                  Linearization::kNone,
                  false,
-                 {}});
+                 {},
+                 "mrac-sine"});
     t.push_back({"rotor-asmc",
                  ControllerKind::kAdaptive,
                  ScenarioKind::kRotor,
                  &RotorAsmc::default_gains,
                  Linearization::kNone,
                  false,
-                 {}});
+                 {},
+                 "rotor-asmc"});
     return t;
   }();
   return table;
+}
+
+std::vector<const LawEntry*> quadrotor_laws() {
+  std::vector<const LawEntry*> out;
+  for (const LawEntry& e : laws())
+    if (e.scenarios == ScenarioKind::kQuadrotor) out.push_back(&e);
+  return out;
 }
 
 namespace {
@@ -49,13 +57,21 @@ const LawEntry* find_law(ControllerKind kind, ScenarioKind scenario) {
   return nullptr;
 }
 
+// The controllers' command-line names, in QuadrotorLaws order (its entries' kController).
 struct ControllerName {
   ControllerKind kind;
   std::string_view name;
 };
-constexpr ControllerName kControllerNames[] = {{ControllerKind::kPid, "pid"},
-                                               {ControllerKind::kBackstepping, "backstepping"},
-                                               {ControllerKind::kAdaptive, "adaptive"}};
+const std::vector<ControllerName>& controller_names() {
+  static const std::vector<ControllerName> names = [] {
+    std::vector<ControllerName> n;
+    for_each_quadrotor_law([&]<typename Entry>(std::type_identity<Entry>, ControllerKind kind) {
+      n.push_back({kind, Entry::kController});
+    });
+    return n;
+  }();
+  return names;
+}
 
 }  // namespace
 
@@ -73,20 +89,20 @@ bool controller_flies(ControllerKind kind, const Scenario& s) {
 const std::vector<ControllerKind>& controller_kinds() {
   static const std::vector<ControllerKind> kinds = [] {
     std::vector<ControllerKind> k;
-    for (const ControllerName& c : kControllerNames) k.push_back(c.kind);
+    for (const ControllerName& c : controller_names()) k.push_back(c.kind);
     return k;
   }();
   return kinds;
 }
 
 std::string_view controller_name(ControllerKind k) {
-  for (const ControllerName& c : kControllerNames)
+  for (const ControllerName& c : controller_names())
     if (c.kind == k) return c.name;
   return "?";
 }
 
 bool parse_controller_name(std::string_view name, ControllerKind* out) {
-  for (const ControllerName& c : kControllerNames)
+  for (const ControllerName& c : controller_names())
     if (c.name == name) {
       *out = c.kind;
       return true;
@@ -96,12 +112,10 @@ bool parse_controller_name(std::string_view name, ControllerKind* out) {
 
 std::string controller_names_help() {
   std::string s;
-  const size_t n = std::size(kControllerNames);
+  const std::vector<ControllerName>& names = controller_names();
+  const size_t n = names.size();
   for (size_t i = 0; i < n; ++i)
-    s += std::string(i == 0       ? ""
-                     : i + 1 == n ? " or "
-                                  : ", ") +
-         std::string(kControllerNames[i].name);
+    s += std::string(i == 0 ? "" : i + 1 == n ? " or " : ", ") + std::string(names[i].name);
   return s;
 }
 

@@ -6,6 +6,8 @@
 //   double kp = g.get("x.kp");
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -40,5 +42,13 @@ class NamedGains {
  private:
   std::vector<GainSpec> specs_;
 };
+
+// The gains of `g` in the order of `defaults` (a law's default_gains()), as scalars T.
+template <typename T, std::size_t N>
+std::array<T, N> named_gain_array(const NamedGains& g, const NamedGains& defaults) {
+  std::array<T, N> out;
+  for (std::size_t i = 0; i < N; ++i) out[i] = T(g.get(defaults.specs()[i].name));
+  return out;
+}
 
 }  // namespace quadtune

@@ -7,9 +7,11 @@
 #include <array>
 #include <type_traits>
 
+#include "quadtune/control/named_gains.hpp"
 #include "quadtune/control/rotor_drive.hpp"
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/reference/scenario.hpp"
+#include "quadtune/simd/flatten.hpp"
 
 namespace quadtune {
 
@@ -58,11 +60,15 @@ class QuadrotorControllerBaseT {
 };
 using QuadrotorControllerBase = QuadrotorControllerBaseT<double>;
 
-// What every quadrotor law shares beyond the base: the two forms of update(), written once. A
-// law `Law` derives from QuadrotorLawT<Law, T> (CRTP) and provides, to this class as a friend,
-// ref_ (its reference) and control_law / control_law_flattened (the same law; the flattened
-// form, QUADTUNE_FLATTEN, is what a Jet flies: no out-of-line Eigen kernels for its
-// derivative parts, while a double law is left to the compiler, which inlines well on its own).
+// What every quadrotor law shares beyond the base, written once: the two forms of update(), the
+// gains from named ones, and the flattened form of the law. A law `Law` derives from
+// QuadrotorLawT<Law, T> (CRTP) and provides, to this class as a friend, ref_ (its reference),
+// kGains, default_gains() and control_law(x, dt, trig, r). A Jet flies control_law_flattened,
+// the same law with every call inlined (QUADTUNE_FLATTEN: no out-of-line Eigen kernels for its
+// derivative parts); a double law is left to the compiler, which inlines well on its own.
+// control_law_flattened is defined in quadrotor_law_impl.hpp, which only the law's own source
+// includes: it is emitted there, beside the body of control_law it inlines, by the law's
+// instantiation macro (law_instances.hpp).
 template <typename Law, typename T>
 class QuadrotorLawT : public QuadrotorControllerBaseT<T> {
  public:
@@ -78,14 +84,22 @@ class QuadrotorLawT : public QuadrotorControllerBaseT<T> {
     if constexpr (std::is_same_v<T, double>)
       return law().control_law(x, dt, trig, r);
     else
-      return law().control_law_flattened(x, dt, trig, r);
+      return control_law_flattened(x, dt, trig, r);
   }
 
  protected:
   QuadrotorLawT(const VehicleParams& nominal, const RotorDriveOptions& drive)
       : QuadrotorControllerBaseT<T>(nominal, drive) {}
 
+  // Named gains as the law's gain array (default_gains() order), for its NamedGains constructor.
+  static auto gains_from(const NamedGains& g) {
+    return named_gain_array<T, Law::kGains>(g, Law::default_gains());
+  }
+
  private:
+  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(const QuadState<T>& x, double dt,
+                                                      const EulerTrig<T>& trig,
+                                                      const QuadReferenceSample& r);
   Law& law() { return static_cast<Law&>(*this); }
 };
 

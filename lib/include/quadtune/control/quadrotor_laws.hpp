@@ -1,26 +1,56 @@
-// The one list of quadrotor control laws and their traits. Every dispatcher on the law (which
-// class flies for a controller, in which scalar, with which options and gradient Jet) is a fold
-// over QuadrotorLaws (registry.hpp); registry.cpp's table reads the names from here.
+// The one list of quadrotor control laws. Every dispatcher on the law (which class flies for a
+// controller, in which scalar, with which options and gradient Jet), the registry's table, the
+// controllers' command-line names and help, the benchmarks and the tests' law lists are folds
+// over QuadrotorLaws (registry.hpp, registry.cpp).
 //
-// A law's entry: the controller that flies it, its name in reports, its class template over the
-// scalar, the options it is built with (the mission's, with the shared rotor drive merged in)
-// and the adaptation gains frozen (set to 0) to linearize it.
+// A law is its own header and source (laws/*.hpp, laws/*.cpp) plus its entry below. The entry is
+// a struct beside the law's class (e.g. CascadePidLaw in laws/cascade_pid.hpp):
+//   kController        its --controller name ("pid")
+//   kName              its name in reports ("cascade-pid")
+//   Class<T>           its class template over the scalar (a QuadrotorLawT; law_instances.hpp)
+//   options(config)    its options from a mission's ControllerConfig (the rotor drive merged in)
+//   kAdaptationGains   the gains set to 0 to linearize it with its adaptation frozen
+//   kShowcaseScenario  the scenario the benchmarks and tests fly it on
+// Its default gains, bounds and units are the class's default_gains(); it flies the quadrotor
+// scenarios and breaks its loops at the LoopPoints of quadrotor_controller.hpp.
 #pragma once
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string_view>
 #include <tuple>
 #include <type_traits>
 #include <utility>
 
-#include "quadtune/control/adaptive_backstepping.hpp"
-#include "quadtune/control/backstepping.hpp"
-#include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/control/laws/adaptive_backstepping.hpp"
+#include "quadtune/control/laws/backstepping.hpp"
+#include "quadtune/control/laws/cascade_pid.hpp"
+#ifdef QUADTUNE_TEST_LAW        // a build with the test-only law of tests/laws/ (CMake option)
+#include "laws/cascade_pd.hpp"  // tests/laws/cascade_pd.hpp
+#define QUADTUNE_TEST_LAW_ENTRY , CascadePdLaw
+#else
+#define QUADTUNE_TEST_LAW_ENTRY
+#endif
 
 namespace quadtune {
 
-enum class ControllerKind { kPid, kBackstepping, kAdaptive };
+// The quadrotor laws, in the registry's order.
+using QuadrotorLaws =
+    std::tuple<CascadePidLaw, BacksteppingLaw, AdaptiveBacksteppingLaw QUADTUNE_TEST_LAW_ENTRY>;
+inline constexpr std::size_t kQuadrotorLawCount = std::tuple_size_v<QuadrotorLaws>;
+
+// A controller is its law's position in QuadrotorLaws. The thesis's three have names for the
+// code that picks one; a law added to the list is known by its index or --controller name
+// (parse_controller_name, registry.hpp). `adaptive` also flies the single-state examples.
+enum class ControllerKind : std::uint8_t { kPid = 0, kBackstepping = 1, kAdaptive = 2 };
+
+template <std::size_t I>
+inline constexpr ControllerKind kControllerOf = static_cast<ControllerKind>(I);
+static_assert(std::tuple_element_t<0, QuadrotorLaws>::kController == "pid" &&
+                  std::tuple_element_t<1, QuadrotorLaws>::kController == "backstepping" &&
+                  std::tuple_element_t<2, QuadrotorLaws>::kController == "adaptive",
+              "ControllerKind's names are the first three entries of QuadrotorLaws");
 
 // What a mission says about its controller; the law-specific options and the rotor drive that
 // every quadrotor law shares (merged into the law's options by its entry, nowhere else).
@@ -31,50 +61,6 @@ struct ControllerConfig {
   RotorDriveOptions drive;           // shared: allocation mode, rotor speed loop gain, ideal rotors
 };
 
-// A law's options with the shared rotor drive merged in (the one place that does it).
-inline CascadePidOptions pid_options(const ControllerConfig& c) {
-  CascadePidOptions o = c.pid;
-  o.drive = c.drive;
-  return o;
-}
-inline BacksteppingOptions backstepping_options(const ControllerConfig& c) {
-  BacksteppingOptions o = c.backstepping;
-  o.drive = c.drive;
-  return o;
-}
-
-struct CascadePidLaw {
-  static constexpr ControllerKind kController = ControllerKind::kPid;
-  static constexpr std::string_view kName = "cascade-pid";
-  template <typename T>
-  using Class = CascadePidT<T>;
-  static CascadePidOptions options(const ControllerConfig& c) { return pid_options(c); }
-  static constexpr std::array<std::string_view, 0> kAdaptationGains{};
-};
-
-struct BacksteppingLaw {
-  static constexpr ControllerKind kController = ControllerKind::kBackstepping;
-  static constexpr std::string_view kName = "backstepping";
-  template <typename T>
-  using Class = BacksteppingT<T>;
-  static BacksteppingOptions options(const ControllerConfig& c) { return backstepping_options(c); }
-  static constexpr std::array<std::string_view, 0> kAdaptationGains{};
-};
-
-struct AdaptiveBacksteppingLaw {
-  static constexpr ControllerKind kController = ControllerKind::kAdaptive;
-  static constexpr std::string_view kName = "adaptive-backstepping";
-  template <typename T>
-  using Class = AdaptiveBacksteppingT<T>;
-  static BacksteppingOptions options(const ControllerConfig& c) { return backstepping_options(c); }
-  static constexpr std::array<std::string_view, 4> kAdaptationGains{"gamma.phi", "gamma.theta",
-                                                                    "gamma.psi", "gamma.z"};
-};
-
-// The quadrotor laws, in the registry's order.
-using QuadrotorLaws = std::tuple<CascadePidLaw, BacksteppingLaw, AdaptiveBacksteppingLaw>;
-inline constexpr std::size_t kQuadrotorLawCount = std::tuple_size_v<QuadrotorLaws>;
-
 // f(std::type_identity<Entry>{}) for the entry of `kind` (the last entry for a kind no entry
 // has: callers pass only quadrotor controllers).
 template <std::size_t I = 0, typename F>
@@ -83,16 +69,16 @@ decltype(auto) with_quadrotor_law_entry(ControllerKind kind, F&& f) {
   if constexpr (I + 1 == kQuadrotorLawCount) {
     return f(std::type_identity<Entry>{});
   } else {
-    if (kind == Entry::kController) return f(std::type_identity<Entry>{});
+    if (kind == kControllerOf<I>) return f(std::type_identity<Entry>{});
     return with_quadrotor_law_entry<I + 1>(kind, std::forward<F>(f));
   }
 }
 
-// f(std::type_identity<Entry>{}) for every entry, in order.
+// f(std::type_identity<Entry>{}, kind) for every entry, in order.
 template <typename F>
 void for_each_quadrotor_law(F&& f) {
   [&]<std::size_t... I>(std::index_sequence<I...>) {
-    (f(std::type_identity<std::tuple_element_t<I, QuadrotorLaws>>{}), ...);
+    (f(std::type_identity<std::tuple_element_t<I, QuadrotorLaws>>{}, kControllerOf<I>), ...);
   }
   (std::make_index_sequence<kQuadrotorLawCount>{});
 }

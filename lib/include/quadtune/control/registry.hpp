@@ -51,11 +51,14 @@ struct LawEntry {
   bool jet_gradient;  // the tuner's J is differentiated exactly through ceres::Jet
   // Adaptation gains set to 0 to linearize with the estimates frozen at their values.
   std::vector<std::string_view> adaptation_gains;
+  std::string_view showcase_scenario;  // the built-in scenario benchmarks and tests fly it on
 };
 
-// Every law, in a fixed order: cascade-pid, backstepping, adaptive-backstepping, mrac,
-// rotor-asmc.
+// Every law, in a fixed order: the quadrotor laws of QuadrotorLaws (cascade-pid, backstepping,
+// adaptive-backstepping, ...), then mrac and rotor-asmc.
 const std::vector<LawEntry>& laws();
+// The quadrotor laws alone (the entries of QuadrotorLaws), in the same order.
+std::vector<const LawEntry*> quadrotor_laws();
 
 // The law that `kind` flies on scenarios of `scenario` kind (the one resolution of "adaptive").
 // For a controller that does not fly them (controller_flies is false; the tools refuse it),
@@ -63,7 +66,8 @@ const std::vector<LawEntry>& laws();
 const LawEntry& law_of(ControllerKind kind, ScenarioKind scenario);
 bool controller_flies(ControllerKind kind, const Scenario& s);
 
-// The controllers and their command-line names: pid, backstepping, adaptive.
+// The controllers and their command-line names, one per entry of QuadrotorLaws: pid,
+// backstepping, adaptive, ...
 const std::vector<ControllerKind>& controller_kinds();
 std::string_view controller_name(ControllerKind k);
 bool parse_controller_name(std::string_view name, ControllerKind* out);  // false if unknown

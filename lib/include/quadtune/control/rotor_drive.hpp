@@ -85,4 +85,11 @@ class RotorDriveT {
 };
 using RotorDrive = RotorDriveT<double>;
 
+// A law's options with the shared rotor drive in place (every quadrotor law's options have one).
+template <typename Options>
+Options with_drive(Options o, const RotorDriveOptions& drive) {
+  o.drive = drive;
+  return o;
+}
+
 }  // namespace quadtune

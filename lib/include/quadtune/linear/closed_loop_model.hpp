@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/control/laws/cascade_pid.hpp"
 #include "quadtune/control/registry.hpp"
 #include "quadtune/linear/hover_model.hpp"
 

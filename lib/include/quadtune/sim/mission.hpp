@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "quadtune/control/adaptive_backstepping.hpp"
-#include "quadtune/control/backstepping.hpp"
-#include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/control/laws/adaptive_backstepping.hpp"
+#include "quadtune/control/laws/backstepping.hpp"
+#include "quadtune/control/laws/cascade_pid.hpp"
 #include "quadtune/control/mrac.hpp"
 #include "quadtune/control/named_gains.hpp"
 #include "quadtune/control/registry.hpp"

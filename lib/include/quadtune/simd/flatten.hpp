@@ -1,6 +1,6 @@
 // QUADTUNE_FLATTEN: inline every call inside a function (the GCC/Clang `flatten` attribute),
 // for the Jet hot paths: the RK4 step and each law's Jet update, where otherwise each Eigen
-// kernel over a Jet's derivative parts is a call (the gradient 2x faster).
+// kernel over a Jet's derivative parts is an out-of-line call.
 //
 // Off without optimisation and under AddressSanitizer: inlining a whole Jet mission into one
 // instrumented function takes the compiler tens of minutes and buys nothing there.

@@ -42,8 +42,8 @@ struct Vectors<8> {
 // With SSE2 alone (the portable build) a 16-byte vector takes the SSE2 logical instructions'
 // intrinsics. Written as generic vector operations, GCC turns a | b of masks into `b ? -1 : a`
 // and (a & m) | (b & ~m) into `m ? a : b`, and SSE2 has no 64-bit compare for the m != 0 these
-// take: it lowered each lane by lane (a move to a general register, a test and a cmov), and the
-// portable build's law ran 1.1x faster in two lanes than the scalar law, not 1.5x.
+// take: it lowered each lane by lane (a move to a general register, a test and a cmov), which
+// cost the portable build's two lanes most of their gain over the scalar law.
 // The builtins behind the intrinsics are not rewritten so. kBitwise<K>: K lanes select, keep and
 // zero by these (other widths by vector conditionals, which AVX and AVX-512 blend in one).
 #if defined(__SSE2__) && !defined(__SSE4_1__)

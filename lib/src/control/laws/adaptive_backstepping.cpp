@@ -1,10 +1,10 @@
-#include "quadtune/control/adaptive_backstepping.hpp"
+#include "quadtune/control/laws/adaptive_backstepping.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "quadtune/autodiff.hpp"
+#include "quadtune/control/law_instances.hpp"
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/simd/lane_math.hpp"
 
@@ -50,14 +50,6 @@ NamedGains AdaptiveBacksteppingT<T>::default_gains() {
   specs.push_back({"gamma.z", 0.05, 0.0, 10.0, ""});
   return NamedGains(std::move(specs));
 }
-
-template <typename T>
-AdaptiveBacksteppingT<T>::AdaptiveBacksteppingT(const VehicleParams& nominal,
-                                                const QuadReference& reference,
-                                                const NamedGains& gains,
-                                                BacksteppingOptions options)
-    : AdaptiveBacksteppingT(nominal, reference, gain_array<T, kGains>(gains, default_gains()),
-                            options) {}
 
 // gains: the 12 design gains c1 … c12 (channel order roll, pitch, yaw, x, y, z), then γφ, γθ,
 // γψ, γz — default_gains() order.
@@ -144,19 +136,10 @@ void AdaptiveBacksteppingT<T>::apply(Channel& ch, const Channel& step, int off,
 }
 
 template <typename T>
-QuadInput<T> AdaptiveBacksteppingT<T>::control_law_flattened(const QuadState<T>& s, double dt,
-                                                             const EulerTrig<T>& trig,
-                                                             const QuadReferenceSample& r) {
-  return control_law(s, dt, trig, r);
-}
-
-template <typename T>
 QuadInput<T> AdaptiveBacksteppingT<T>::control_law(const QuadState<T>& s, double dt,
                                                    const EulerTrig<T>& trig,
                                                    const QuadReferenceSample& ref) {
-  const SmoothReference& r = shaper_.update(ref, dt);
-  const SynthesisStateT<T> X = synthesis_state(s, trig);
-  const T omega_bar = rotor_speed_sum(s);
+  const auto [r, X, omega_bar] = backstepping_tick(shaper_, ref, dt, s, trig);
   const T c = trig.cphi * trig.cth;
   const T tilt = select(c < T(0.1), T(0.1), c);  // floor: no blow-up
   if (have_last_) {
@@ -296,13 +279,6 @@ std::vector<T> AdaptiveBacksteppingT<T>::loop_state_rate() const {
   return v;
 }
 
-template class AdaptiveBacksteppingT<GradientJet<AdaptiveBacksteppingT>>;
-template class AdaptiveBacksteppingT<FewGainsJet>;
-template class AdaptiveBacksteppingT<EnsembleScalar>;  // of kLaneWidth lanes, 4 or 8 in
-                                                       // lib/isa_objects/
-#ifndef QUADTUNE_ISA_OBJECT  // lib/isa_objects/: the gradient Jets and ensembles alone
-template class AdaptiveBacksteppingT<double>;
-template class AdaptiveBacksteppingT<ClosedLoopJet>;
-#endif
+QUADTUNE_INSTANTIATE_QUADROTOR_LAW(AdaptiveBacksteppingT)
 
 }  // namespace quadtune

@@ -1,10 +1,10 @@
-#include "quadtune/control/cascade_pid.hpp"
+#include "quadtune/control/laws/cascade_pid.hpp"
 
 #include <cmath>
 #include <numbers>
 
-#include "quadtune/autodiff.hpp"
 #include "quadtune/control/attitude_command.hpp"
+#include "quadtune/control/law_instances.hpp"
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/simd/lane_math.hpp"
 
@@ -20,14 +20,6 @@ void add_loop(std::vector<GainSpec>& specs, const std::string& loop, PidGains va
   specs.push_back({loop + ".kd", value.kd, 0.0, upper.kd, unit + "/(unit error/s)"});
 }
 
-template <typename T>
-std::array<T, 18> gain_vector(const NamedGains& g) {
-  std::array<T, 18> out;
-  const NamedGains defaults = CascadePidT<double>::default_gains();
-  for (size_t i = 0; i < defaults.size(); ++i) out[i] = T(g.get(defaults.specs()[i].name));
-  return out;
-}
-
 }  // namespace
 
 template <typename T>
@@ -41,11 +33,6 @@ NamedGains CascadePidT<T>::default_gains() {
   add_loop(s, "U4", {1.2, 0.0, 1.2}, {10.0, 5.0, 10.0}, "N m");    // per rad
   return NamedGains(std::move(s));
 }
-
-template <typename T>
-CascadePidT<T>::CascadePidT(const VehicleParams& nominal, const QuadReference& reference,
-                            const NamedGains& gains, CascadePidOptions options)
-    : CascadePidT(nominal, reference, gain_vector<T>(gains), options) {}
 
 template <typename T>
 CascadePidT<T>::CascadePidT(const VehicleParams& nominal, const QuadReference& reference,
@@ -97,13 +84,6 @@ std::array<T, 6> CascadePidT<T>::integrated_errors() const {
 }
 
 template <typename T>
-QuadInput<T> CascadePidT<T>::control_law_flattened(const QuadState<T>& s, double dt,
-                                                   const EulerTrig<T>& trig,
-                                                   const QuadReferenceSample& r) {
-  return control_law(s, dt, trig, r);
-}
-
-template <typename T>
 QuadInput<T> CascadePidT<T>::control_law(const QuadState<T>& s, double dt, const EulerTrig<T>& trig,
                                          const QuadReferenceSample& r) {
   const SignalSample& psi_ref = r.psi;
@@ -149,12 +129,6 @@ QuadInput<T> CascadePidT<T>::control_law(const QuadState<T>& s, double dt, const
   return this->drive_rotors(s);
 }
 
-template class CascadePidT<GradientJet<CascadePidT>>;
-template class CascadePidT<FewGainsJet>;
-template class CascadePidT<EnsembleScalar>;  // of kLaneWidth lanes, 4 or 8 in lib/isa_objects/
-#ifndef QUADTUNE_ISA_OBJECT  // lib/isa_objects/: the gradient Jets and ensembles alone
-template class CascadePidT<double>;
-template class CascadePidT<ClosedLoopJet>;
-#endif
+QUADTUNE_INSTANTIATE_QUADROTOR_LAW(CascadePidT)
 
 }  // namespace quadtune

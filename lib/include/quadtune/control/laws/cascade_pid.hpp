@@ -13,16 +13,17 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
 #include "quadtune/control/attitude_command.hpp"
+#include "quadtune/control/law_entry.hpp"
 #include "quadtune/control/named_gains.hpp"
 #include "quadtune/control/pid_axis.hpp"
 #include "quadtune/control/quadrotor_controller.hpp"
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/reference/scenario.hpp"
-#include "quadtune/simd/flatten.hpp"
 
 namespace quadtune {
 
@@ -40,8 +41,8 @@ struct CascadePidOptions {
 
 // Written for any scalar T (DESIGN principle 1): with T = ceres::Jet the gains carry derivatives
 // and so does everything they touch, which gives exact gradients of a cost with respect to the
-// gains. CascadePid is the double instance; explicit instances: double, its GradientJet
-// (autodiff.hpp; 18 derivatives), ClosedLoopJet, EnsembleScalar.
+// gains. CascadePid is the double instance; instances: law_instances.hpp (its GradientJet has 18
+// derivatives).
 template <typename T>
 class CascadePidT : public QuadrotorLawT<CascadePidT<T>, T> {
   friend class QuadrotorLawT<CascadePidT<T>, T>;
@@ -53,7 +54,8 @@ class CascadePidT : public QuadrotorLawT<CascadePidT<T>, T> {
   static NamedGains default_gains();
 
   CascadePidT(const VehicleParams& nominal, const QuadReference& reference, const NamedGains& gains,
-              CascadePidOptions options = {});
+              CascadePidOptions options = {})
+      : CascadePidT(nominal, reference, CascadePidT::gains_from(gains), options) {}
   CascadePidT(const VehicleParams& nominal, const QuadReference& reference,
               const std::array<T, kGains>& gains, CascadePidOptions options = {});
 
@@ -90,9 +92,6 @@ class CascadePidT : public QuadrotorLawT<CascadePidT<T>, T> {
  private:
   QuadInput<T> control_law(const QuadState<T>& x, double dt, const EulerTrig<T>& trig,
                            const QuadReferenceSample& r);
-  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(const QuadState<T>& x, double dt,
-                                                      const EulerTrig<T>& trig,
-                                                      const QuadReferenceSample& r);
 
   VehicleParams v_;
   const QuadReference& ref_;
@@ -102,5 +101,10 @@ class CascadePidT : public QuadrotorLawT<CascadePidT<T>, T> {
   HeadingTrig heading_;  // sin and cos of the desired heading ψd (3.5)
 };
 using CascadePid = CascadePidT<double>;
+
+// Its entry in the list of laws (quadrotor_laws.hpp).
+struct CascadePidLaw : QuadrotorLawEntry<CascadePidT, "pid", "cascade-pid", "aerodrome"> {
+  static CascadePidOptions options(const auto& c) { return with_drive(c.pid, c.drive); }
+};
 
 }  // namespace quadtune

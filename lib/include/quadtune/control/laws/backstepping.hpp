@@ -12,22 +12,23 @@
 //
 // Written for any scalar T (DESIGN principle 1), like the cascade PID: with T = ceres::Jet the
 // gains, or the state and the injected loop signals, carry derivatives (exact gradients of a
-// mission cost; continuous-time linearization). Explicit instances: double, its GradientJet
-// (autodiff.hpp; 12 derivatives), ClosedLoopJet, EnsembleScalar.
+// mission cost; continuous-time linearization). Instances: law_instances.hpp (its GradientJet has
+// 12 derivatives).
 #pragma once
 
 #include <array>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
+#include "quadtune/control/law_entry.hpp"
 #include "quadtune/control/named_gains.hpp"
 #include "quadtune/control/position_loop.hpp"
 #include "quadtune/control/quadrotor_controller.hpp"
 #include "quadtune/control/reference_shaper.hpp"
 #include "quadtune/control/synthesis_model.hpp"
 #include "quadtune/model/kinematics.hpp"
-#include "quadtune/simd/flatten.hpp"
 
 namespace quadtune {
 
@@ -62,6 +63,20 @@ T rotor_speed_sum(const QuadState<T>& s) {
   return s[idx::w1] - s[idx::w1 + 1] + s[idx::w1 + 2] - s[idx::w1 + 3];
 }
 
+// What both backstepping laws start a tick with: the shaped references, the synthesis state
+// and the measured rotor-speed sum Ω̄.
+template <typename T>
+struct BacksteppingTick {
+  const SmoothReference& r;
+  SynthesisStateT<T> X;
+  T omega_bar;
+};
+template <typename T>
+BacksteppingTick<T> backstepping_tick(ReferenceShaper& shaper, const QuadReferenceSample& ref,
+                                      double dt, const QuadState<T>& s, const EulerTrig<T>& trig) {
+  return {shaper.update(ref, dt), synthesis_state(s, trig), rotor_speed_sum(s)};
+}
+
 template <typename T>
 class BacksteppingT : public QuadrotorLawT<BacksteppingT<T>, T> {
   friend class QuadrotorLawT<BacksteppingT<T>, T>;
@@ -72,7 +87,8 @@ class BacksteppingT : public QuadrotorLawT<BacksteppingT<T>, T> {
   static NamedGains default_gains();
 
   BacksteppingT(const VehicleParams& nominal, const QuadReference& reference,
-                const NamedGains& gains, BacksteppingOptions options = {});
+                const NamedGains& gains, BacksteppingOptions options = {})
+      : BacksteppingT(nominal, reference, BacksteppingT::gains_from(gains), options) {}
   BacksteppingT(const VehicleParams& nominal, const QuadReference& reference,
                 const std::array<T, kGains>& gains, BacksteppingOptions options = {});
 
@@ -112,9 +128,6 @@ class BacksteppingT : public QuadrotorLawT<BacksteppingT<T>, T> {
  private:
   QuadInput<T> control_law(const QuadState<T>& x, double dt, const EulerTrig<T>& trig,
                            const QuadReferenceSample& r);
-  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(const QuadState<T>& x, double dt,
-                                                      const EulerTrig<T>& trig,
-                                                      const QuadReferenceSample& r);
 
   // Roll, pitch and yaw laws (U2, U3, U4; U1 left 0).
   VirtualInputs<T> attitude_law(const SynthesisStateT<T>& X, const T& omega_bar,
@@ -136,12 +149,10 @@ class BacksteppingT : public QuadrotorLawT<BacksteppingT<T>, T> {
 };
 using Backstepping = BacksteppingT<double>;
 
-// The gains of a named set in default_gains() order, as scalars T.
-template <typename T, size_t N>
-std::array<T, N> gain_array(const NamedGains& g, const NamedGains& defaults) {
-  std::array<T, N> out;
-  for (size_t i = 0; i < N; ++i) out[i] = T(g.get(defaults.specs()[i].name));
-  return out;
-}
+// Its entry in the list of laws (quadrotor_laws.hpp).
+struct BacksteppingLaw
+    : QuadrotorLawEntry<BacksteppingT, "backstepping", "backstepping", "aerodrome"> {
+  static BacksteppingOptions options(const auto& c) { return with_drive(c.backstepping, c.drive); }
+};
 
 }  // namespace quadtune

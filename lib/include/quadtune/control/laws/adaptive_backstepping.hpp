@@ -24,19 +24,18 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
-#include "quadtune/control/backstepping.hpp"
+#include "quadtune/control/laws/backstepping.hpp"
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/model/quadrotor.hpp"
-#include "quadtune/simd/flatten.hpp"
 
 namespace quadtune {
 
 // Written for any scalar T like the other laws (estimates, compensators and gains in T).
-// Explicit instances: double, its GradientJet (autodiff.hpp; 16 derivatives), ClosedLoopJet,
-// EnsembleScalar.
+// Instances: law_instances.hpp (its GradientJet has 16 derivatives).
 template <typename T>
 class AdaptiveBacksteppingT : public QuadrotorLawT<AdaptiveBacksteppingT<T>, T> {
   friend class QuadrotorLawT<AdaptiveBacksteppingT<T>, T>;
@@ -48,7 +47,9 @@ class AdaptiveBacksteppingT : public QuadrotorLawT<AdaptiveBacksteppingT<T>, T> 
   static NamedGains default_gains();
 
   AdaptiveBacksteppingT(const VehicleParams& nominal, const QuadReference& reference,
-                        const NamedGains& gains, BacksteppingOptions options = {});
+                        const NamedGains& gains, BacksteppingOptions options = {})
+      : AdaptiveBacksteppingT(nominal, reference, AdaptiveBacksteppingT::gains_from(gains),
+                              options) {}
   AdaptiveBacksteppingT(const VehicleParams& nominal, const QuadReference& reference,
                         const std::array<T, kGains>& gains, BacksteppingOptions options = {});
 
@@ -79,9 +80,6 @@ class AdaptiveBacksteppingT : public QuadrotorLawT<AdaptiveBacksteppingT<T>, T> 
  private:
   QuadInput<T> control_law(const QuadState<T>& x, double dt, const EulerTrig<T>& trig,
                            const QuadReferenceSample& r);
-  QUADTUNE_FLATTEN QuadInput<T> control_law_flattened(const QuadState<T>& x, double dt,
-                                                      const EulerTrig<T>& trig,
-                                                      const QuadReferenceSample& r);
 
   // Parameter vector θ of one attitude channel: h and λ1..λ3 (yaw uses λ1, λ2).
   struct Channel {
@@ -124,5 +122,14 @@ class AdaptiveBacksteppingT : public QuadrotorLawT<AdaptiveBacksteppingT<T>, T> 
   std::array<double, 15> lower_{}, upper_{};  // projection boxes of the raw estimates
 };
 using AdaptiveBackstepping = AdaptiveBacksteppingT<double>;
+
+// Its entry in the list of laws (quadrotor_laws.hpp). Linearized with the estimates frozen:
+// the adaptation gains set to 0.
+struct AdaptiveBacksteppingLaw : QuadrotorLawEntry<AdaptiveBacksteppingT, "adaptive",
+                                                   "adaptive-backstepping", "adaptive-yaw"> {
+  static BacksteppingOptions options(const auto& c) { return with_drive(c.backstepping, c.drive); }
+  static constexpr std::array<std::string_view, 4> kAdaptationGains{"gamma.phi", "gamma.theta",
+                                                                    "gamma.psi", "gamma.z"};
+};
 
 }  // namespace quadtune

@@ -1,9 +1,9 @@
-#include "quadtune/control/backstepping.hpp"
+#include "quadtune/control/laws/backstepping.hpp"
 
 #include <cmath>
 #include <numbers>
 
-#include "quadtune/autodiff.hpp"
+#include "quadtune/control/law_instances.hpp"
 #include "quadtune/model/kinematics.hpp"
 #include "quadtune/simd/lane_math.hpp"
 
@@ -42,11 +42,6 @@ NamedGains BacksteppingT<T>::default_gains() {
       specs.push_back({gain_name(c, w), ka[c], 1e-3, c < 3 ? 40.0 : 10.0, "1/s"});
   return NamedGains(std::move(specs));
 }
-
-template <typename T>
-BacksteppingT<T>::BacksteppingT(const VehicleParams& nominal, const QuadReference& reference,
-                                const NamedGains& gains, BacksteppingOptions options)
-    : BacksteppingT(nominal, reference, gain_array<T, kGains>(gains, default_gains()), options) {}
 
 template <typename T>
 BacksteppingT<T>::BacksteppingT(const VehicleParams& nominal, const QuadReference& reference,
@@ -150,19 +145,10 @@ T BacksteppingT<T>::lyapunov_rate(const SynthesisStateT<T>& X, const SignalSampl
 }
 
 template <typename T>
-QuadInput<T> BacksteppingT<T>::control_law_flattened(const QuadState<T>& s, double dt,
-                                                     const EulerTrig<T>& trig,
-                                                     const QuadReferenceSample& r) {
-  return control_law(s, dt, trig, r);
-}
-
-template <typename T>
 QuadInput<T> BacksteppingT<T>::control_law(const QuadState<T>& s, double dt,
                                            const EulerTrig<T>& trig,
                                            const QuadReferenceSample& ref) {
-  const SmoothReference& r = shaper_.update(ref, dt);
-  const SynthesisStateT<T> X = synthesis_state(s, trig);
-  const T omega_bar = rotor_speed_sum(s);
+  const auto [r, X, omega_bar] = backstepping_tick(shaper_, ref, dt, s, trig);
   // Thrust first: it sets ux = m ẍcmd / U1 and does not depend on the attitude set-points.
   const T thrust = altitude_thrust(X, sample_as<T>(r.z), trig.cphi * trig.cth);
   const AttitudeSetpointT<T> sp = position_.update(X, r, ref_.attitude_mode, model_, T(model_.mass),
@@ -198,14 +184,9 @@ std::vector<T> BacksteppingT<T>::loop_state_rate() const {
   return {f.begin(), f.end()};
 }
 
-template class BacksteppingT<GradientJet<BacksteppingT>>;
-template class BacksteppingT<FewGainsJet>;
-template class BacksteppingT<EnsembleScalar>;  // of kLaneWidth lanes, 4 or 8 in
-                                               // lib/isa_objects/
-#ifndef QUADTUNE_ISA_OBJECT  // lib/isa_objects/: the gradient Jets and ensembles alone
+QUADTUNE_INSTANTIATE_QUADROTOR_LAW(BacksteppingT)
+#ifndef QUADTUNE_ISA_OBJECT
 template struct BacksteppingGainsT<double>;
-template class BacksteppingT<double>;
-template class BacksteppingT<ClosedLoopJet>;
 #endif
 
 }  // namespace quadtune

@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
   tools::RobustSpreadArgs spreads;
   bool progress = false, keep_runs = false;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller options, ...)");
+  std::string vehicle_arg;
+  app.add_option("--vehicle", vehicle_arg,
+                 "vehicle: thesis (default), x500, crazyflie, or a vehicle JSON file");
   app.add_option("--controller", controllers,
                  controller_names_help() + ", with default gains (repeatable)");
   app.add_option("--tuned", tuned,
@@ -64,6 +67,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
+    if (!vehicle_arg.empty()) cfg.mission.vehicle = vehicle_argument(vehicle_arg);
     ComparisonOptions o;
     o.base = cfg.mission;
     if (scenarios.empty() && config_path.empty())

@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
   int threads = 1;
   unsigned long seed = 0;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller, gains, ...)");
+  std::string vehicle_arg;
+  app.add_option("--vehicle", vehicle_arg,
+                 "vehicle: thesis (default), x500, crazyflie, or a vehicle JSON file");
   app.add_option("--controller", controller,
                  controller_names_help() + " (adaptive estimates frozen)");
   app.add_option("--gains", gains_path, "gains JSON: a gains object or a tune report");
@@ -43,6 +46,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
+    if (!vehicle_arg.empty()) cfg.mission.vehicle = vehicle_argument(vehicle_arg);
     const tools::LinearizeJob job =
         tools::linearize_job(cfg, config_path, controller, scenario, gains_path);
     const Mission& m = job.mission;

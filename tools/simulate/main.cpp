@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
   int threads = 1, log_every = 0;
   unsigned long seed = 0;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller, gains, ...)");
+  std::string vehicle_arg;
+  app.add_option("--vehicle", vehicle_arg,
+                 "vehicle: thesis (default), x500, crazyflie, or a vehicle JSON file");
   app.add_option("--controller", controller,
                  "the controller that flies: " + controller_names_help());
   app.add_option("--scenario", scenarios,
@@ -49,6 +52,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
+    if (!vehicle_arg.empty()) cfg.mission.vehicle = vehicle_argument(vehicle_arg);
     Mission m = tools::sim_mission(cfg, config_path, controller, scenarios, gains_path);
     if (list_gains) {
       std::cout << gain_listing(m.controller.kind, m.scenario.kind).dump(2) << "\n";

@@ -64,6 +64,9 @@ int main(int argc, char** argv) {
   unsigned long seed = 0;
   bool progress = false;
   app.add_option("--config", config_path, "configuration JSON (vehicle, controller, tuning, ...)");
+  std::string vehicle_arg;
+  app.add_option("--vehicle", vehicle_arg,
+                 "vehicle: thesis (default), x500, crazyflie, or a vehicle JSON file");
   app.add_option("--controller", a.controller,
                  "the controller to tune: " + controller_names_help());
   app.add_option("--scenario", a.scenarios,
@@ -109,6 +112,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
+    if (!vehicle_arg.empty()) cfg.mission.vehicle = vehicle_argument(vehicle_arg);
     if (optimizer_opt->count() > 0) a.optimizer = optimizer;
     if (seed_opt->count() > 0) a.seed = seed;
     const tools::TuneJob job = tools::prepare_tune(std::move(cfg), config_path, a);

@@ -19,6 +19,8 @@ const std::vector<LawEntry>& laws() {
                    true,
                    {Entry::kAdaptationGains.begin(), Entry::kAdaptationGains.end()},
                    Entry::kShowcaseScenario});
+      if constexpr (requires { &Entry::gains_for_vehicle; })
+        t.back().gains_for_vehicle = &Entry::gains_for_vehicle;
     });
     // The single-state examples of the adaptive controller (with_tracking_law).
     t.push_back({"mrac",

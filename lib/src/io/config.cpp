@@ -132,34 +132,6 @@ Config default_config() {
   return c;
 }
 
-VehicleParams parse_vehicle(JsonObject& obj, const VehicleParams& base) {
-  VehicleParams v = base;
-  for (const VehicleField& f : vehicle_fields()) {
-    const std::string name(f.name);
-    if (name.rfind("motor.", 0) == 0) continue;
-    if (obj.has(name)) f.ref(v) = obj.non_negative(name, 0.0);
-  }
-  if (auto motor = obj.object("motor")) {
-    for (const VehicleField& f : vehicle_fields()) {
-      const std::string name(f.name);
-      if (name.rfind("motor.", 0) != 0) continue;
-      const std::string key = name.substr(6);
-      if (motor->has(key)) f.ref(v) = motor->non_negative(key, 0.0);
-    }
-    motor->finish();
-  }
-  obj.finish();
-  std::string why;
-  if (!validate(v, &why)) {
-    const auto colon = why.find(':');
-    std::string field = why.substr(0, colon);
-    for (char& ch : field)
-      if (ch == '.') ch = '/';
-    throw_input_error(obj.file(), obj.path() + "/" + field, why.substr(colon + 2));
-  }
-  return v;
-}
-
 // A reference's numbers are bounded so that every sample, rate and acceleration is finite
 // (|a|·ω² and |slope|·duration_s stay far inside the doubles): far beyond any mission.
 constexpr double kMaxReferenceValue = 1e9;      // [m], [rad], [m/s], [s]
@@ -331,7 +303,8 @@ Config parse_config(const nlohmann::json& doc, const std::string& file) {
   if (auto schema = top.string("schema"))
     if (*schema != "quadtune.config/1")  // the one version there is; a newer file may mean more
       top.fail("schema", "expected \"quadtune.config/1\", got \"" + schema->substr(0, 40) + "\"");
-  if (auto v = top.object("vehicle")) m.vehicle = parse_vehicle(*v, m.vehicle);
+  if (const nlohmann::json* v = top.get("vehicle"))
+    m.vehicle = parse_vehicle(*v, file, "/vehicle", m.vehicle);
   if (const nlohmann::json* ctl = top.get("controller")) {
     m.controller = parse_controller(*ctl, file, m.controller);
     c.controller_given = true;

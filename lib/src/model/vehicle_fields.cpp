@@ -30,6 +30,9 @@ const std::array kFields = {
     QT_FIELD("motor.beta1", motor.beta1),
     QT_FIELD("motor.beta2", motor.beta2),
     QT_FIELD("motor.max_voltage", motor.max_voltage),
+    QT_FIELD("motor.time_constant_up_s", motor.time_constant_up_s),
+    QT_FIELD("motor.time_constant_down_s", motor.time_constant_down_s),
+    QT_FIELD("motor.max_speed_rad_s", motor.max_speed_rad_s),
 };
 
 #undef QT_FIELD

@@ -62,6 +62,7 @@ Scenario adaptive_altitude() {
   s.initial.attitude = {kPi / 3.0, kPi / 6.0, 1.0};
   s.plant.scale = {{"Kfdz", 10.0}};
   s.plant.mass = MassProfile::ramp(0.60, 0.50, 0.0, 50.0);
+  s.plant.mass_of_thesis_vehicle = true;
   return s;
 }
 
@@ -115,6 +116,11 @@ QuadrotorPlant make_plant(const VehicleParams& nominal, const Scenario& s) {
     if (f) f->ref(plant.params) *= factor;  // names were validated where the scenario was read
   }
   plant.mass = s.plant.mass.value_or(MassProfile::constant(plant.params.mass));
+  const double thesis_mass = thesis_vehicle().mass;
+  if (s.plant.mass && s.plant.mass_of_thesis_vehicle && nominal.mass != thesis_mass) {
+    plant.mass.initial_kg *= nominal.mass / thesis_mass;
+    plant.mass.final_kg *= nominal.mass / thesis_mass;
+  }
   plant.mass.initial_kg *= s.plant.mass_scale;
   plant.mass.final_kg *= s.plant.mass_scale;
   plant.motor_efficiency = s.plant.motor_efficiency;

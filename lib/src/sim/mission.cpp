@@ -13,7 +13,9 @@ NamedGains default_gains(ControllerKind kind, ScenarioKind scenario) {
 }
 
 NamedGains mission_gains(const Mission& m) {
-  NamedGains g = default_gains(m.controller.kind, m.scenario.kind);
+  const LawEntry& law = law_of(m.controller.kind, m.scenario.kind);
+  NamedGains g = law.default_gains();
+  if (law.gains_for_vehicle) g = law.gains_for_vehicle(std::move(g), m.vehicle);
   for (const auto& [name, value] : m.gains) g.set(name, value);
   return g;
 }

@@ -52,6 +52,8 @@ struct LawEntry {
   // Adaptation gains set to 0 to linearize with the estimates frozen at their values.
   std::vector<std::string_view> adaptation_gains;
   std::string_view showcase_scenario;  // the built-in scenario benchmarks and tests fly it on
+  // Its default gains carried to another vehicle (nullptr: the same for every vehicle).
+  NamedGains (*gains_for_vehicle)(NamedGains, const VehicleParams&) = nullptr;
 };
 
 // Every law, in a fixed order: the quadrotor laws of QuadrotorLaws (cascade-pid, backstepping,

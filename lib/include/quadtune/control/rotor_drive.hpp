@@ -3,7 +3,8 @@
 // a dynamic inversion of the rotor model (SPEC §4):
 //   Vi = ( ω̇i,d + kω (ωi,d − ωi) + β0 + β1 ωi + β2 ωi² ) / b,   clamped to [0, Vmax],
 // with ω̇i,d = 0 (the commanded speeds are held between controller ticks; a filtered derivative
-// would anticipate the 0.091 s rotor lag but amplifies the allocation's switching). It uses the
+// would anticipate the 0.091 s rotor lag but amplifies the allocation's switching). A first-order
+// rotor gets the command ωi,d / ωmax, as a flight stack's mixer sends it. It uses the
 // controller's nominal motor parameters, not the plant's.
 #pragma once
 
@@ -30,7 +31,8 @@ class RotorDriveT {
         opt_(opt),
         max_speed_(max_rotor_speed(nominal.motor)),
         factors_(nominal),
-        inverse_b_(1.0 / nominal.motor.b) {}
+        inverse_b_(1.0 / nominal.motor.b),
+        inverse_max_speed_(1.0 / max_speed_) {}
 
   // Plant input for virtual inputs u at state x; records whether the allocation limited.
   QuadInput<T> command(const VirtualInputs<T>& u, const QuadState<T>& x) {
@@ -46,12 +48,18 @@ class RotorDriveT {
     const P max_voltage(v_.motor.max_voltage), speed_gain(opt_.speed_gain_per_s);
     const P inverse_b(inverse_b_);
     const bool ideal_rotors = opt_.ideal_rotors;
+    const bool first_order = v_.motor.model == RotorModel::kFirstOrder;
     for (int i = 0; i < 4; ++i) {
       // sqrt has an infinite slope at 0: a rotor commanded to rest gets exactly 0.
       const T wd = sqrt_of_positive(a.omega_squared[i]);
       commanded_[i] = wd;
       if (ideal_rotors) {
         out[i] = wd;
+        continue;
+      }
+      if (first_order) {
+        // The command that asks for wd (a flight stack's ESCs have no speed feedback).
+        out[i] = clamp_value(T(wd * inverse_max_speed_), 0.0, 1.0);
         continue;
       }
       const T w = positive_part(x[idx::w1 + i]);
@@ -79,7 +87,8 @@ class RotorDriveT {
   RotorDriveOptions opt_;
   double max_speed_;
   AllocationFactors factors_;
-  double inverse_b_;  // 1/b [V s^2/rad] of the nominal motor: a tick multiplies
+  double inverse_b_;          // 1/b [V s^2/rad] of the nominal motor: a tick multiplies
+  double inverse_max_speed_;  // 1/ω_max [s/rad]
   MaskOf<T> limited_{};
   RotorVector<T> commanded_ = RotorVector<T>::Zero();
 };

@@ -33,7 +33,13 @@ Config default_config();
 
 Config parse_config(const nlohmann::json& doc, const std::string& file);
 
-VehicleParams parse_vehicle(JsonObject& obj, const VehicleParams& base);
+// A vehicle: a preset name ("thesis", "x500", "crazyflie") or an object of SPEC §3 fields over
+// its "base" preset (else over `base`), with "layout" ("plus", "x" or {"rotors": [{"x_m",
+// "y_m", "yaw_sign"} × 4]}) and "motor" {"model": "dc_motor" | "first_order", ...}.
+VehicleParams parse_vehicle(const nlohmann::json& value, const std::string& file,
+                            const std::string& path, const VehicleParams& base);
+// --vehicle NAME|FILE: a preset, or a JSON file holding a vehicle (an object as above).
+VehicleParams vehicle_argument(const std::string& arg);
 Signal parse_signal(const nlohmann::json& value, const std::string& file, const std::string& path);
 // A scenario: a built-in name (string) or a user scenario object.
 Scenario parse_scenario(const nlohmann::json& value, const std::string& file,

@@ -58,10 +58,21 @@ QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const BodyRecipro
   const P kp = v.lift_coefficient, cd = v.drag_coefficient;
   const auto w2 = rotor_speed_squares(omega);
   const T U1 = kp * (w2[0] + w2[1] + w2[2] + w2[3]);  // (2.41)
-  const T U2 = kp * (w2[2] - w2[0]);
-  const T U3 = kp * (w2[3] - w2[1]);
-  const T U4 = cd * (w2[0] - w2[1] + w2[2] - w2[3]);
-  const T omega_bar = omega[0] - omega[1] + omega[2] - omega[3];  // (2.35)
+  T U2, U3, U4, omega_bar;
+  if (v.layout.frame == RotorFrame::kPlus) {
+    U2 = kp * (w2[2] - w2[0]);
+    U3 = kp * (w2[3] - w2[1]);
+    U4 = cd * (w2[0] - w2[1] + w2[2] - w2[3]);
+    omega_bar = omega[0] - omega[1] + omega[2] - omega[3];  // (2.35)
+  } else {
+    // Any layout (RotorLayout): d U2 = Σ y_i F_i, d U3 = −Σ x_i F_i, U4 = Σ s_i C_D ω_i².
+    const RotorLayout& a = v.layout;
+    U2 = kp * (a.roll[0] * w2[0] + a.roll[1] * w2[1] + a.roll[2] * w2[2] + a.roll[3] * w2[3]);
+    U3 = kp * (a.pitch[0] * w2[0] + a.pitch[1] * w2[1] + a.pitch[2] * w2[2] + a.pitch[3] * w2[3]);
+    U4 = cd * (a.yaw[0] * w2[0] + a.yaw[1] * w2[1] + a.yaw[2] * w2[2] + a.yaw[3] * w2[3]);
+    omega_bar =
+        a.yaw[0] * omega[0] + a.yaw[1] * omega[1] + a.yaw[2] * omega[2] + a.yaw[3] * omega[3];
+  }
 
   QuadState<T> ds;
   ds[idx::x] = s[idx::vx];
@@ -146,8 +157,9 @@ struct QuadrotorPlantT {
   template <typename T>
   struct HeldInput {
     QuadInput<T> u;  // as commanded (ideal rotors: the rotor speeds [rad/s])
-    RotorVector<T> drive =
-        RotorVector<T>::Zero();  // b η clamp(V, 0, Vmax) − β0 per rotor [rad/s^2]
+    // b η clamp(V, 0, Vmax) − β0 per rotor [rad/s^2]; for a first-order rotor the commanded
+    // speed η clamp(u, 0, 1) ω_max [rad/s].
+    RotorVector<T> drive = RotorVector<T>::Zero();
     // 1/Ix, 1/Iy, 1/Iz [1/(kg m^2)]: the plant's, taken once a step (BodyReciprocalsT).
     std::array<P, 3> inverse_inertia{P(1.0), P(1.0), P(1.0)};
   };
@@ -156,6 +168,12 @@ struct QuadrotorPlantT {
     HeldInput<T> h{u};
     h.inverse_inertia = {P(1.0) / params.Ix, P(1.0) / params.Iy, P(1.0) / params.Iz};
     if (ideal_rotors) return h;
+    if (params.motor.model == RotorModel::kFirstOrder) {
+      for (int i = 0; i < 4; ++i)
+        h.drive[i] =
+            T(motor_efficiency[i] * clamp_value(u[i], 0.0, 1.0)) * params.motor.max_speed_rad_s;
+      return h;
+    }
     // The motor driver cannot apply more than [0, Vmax] whatever it is asked (SPEC §2).
     for (int i = 0; i < 4; ++i)
       h.drive[i] = rotor_drive_term(
@@ -199,6 +217,11 @@ struct QuadrotorPlantT {
     QuadState<T> ds = rigid_body_derivative<T>(params, inverse, s, omega, trig...);
     if (ideal_rotors) {  // ideal rotors have no dynamics: their rows are 0
       for (int i = 0; i < 4; ++i) ds[idx::w1 + i] = T(0.0);
+    } else if (params.motor.model == RotorModel::kFirstOrder) {
+      const P up = P(1.0) / params.motor.time_constant_up_s;
+      const P down = P(1.0) / params.motor.time_constant_down_s;
+      for (int i = 0; i < 4; ++i)
+        ds[idx::w1 + i] = first_order_rotor_acceleration(omega[i], held.drive[i], up, down);
     } else {
       for (int i = 0; i < 4; ++i)
         ds[idx::w1 + i] = rotor_acceleration_from_drive(params.motor, omega[i], held.drive[i]);

@@ -1,6 +1,8 @@
-// Rotor (brushless motor + propeller) dynamics, SPEC §2 / thesis (2.37):
-//   dω/dt = b V − β0 − β1 ω − β2 ω²,   ω >= 0.
-// At ω = 0 a voltage below β0/b leaves the rotor at rest (friction holds it).
+// Rotor (brushless motor + propeller) dynamics. The thesis DC motor, SPEC §2 / (2.37):
+//   dω/dt = b V − β0 − β1 ω − β2 ω²,   ω >= 0;
+// at ω = 0 a voltage below β0/b leaves the rotor at rest (friction holds it). The first-order
+// model (RotorModel::kFirstOrder, the Gazebo motor model):
+//   dω/dt = (ω_cmd − ω)/τ,   ω_cmd = u ω_max,   τ = τ_up if ω_cmd > ω, else τ_down.
 #pragma once
 
 #include "quadtune/model/vehicle.hpp"
@@ -31,14 +33,29 @@ T rotor_acceleration(const MotorParamsT<P>& m, const T& omega, const T& voltage)
   return rotor_acceleration_from_drive(m, omega, T(rotor_drive_term(m, voltage)));
 }
 
-// Voltage [V] that holds the rotor at speed omega (steady state of 2.37), unclamped.
+// First-order rotor acceleration [rad/s^2] at speed omega toward the commanded speed
+// omega_cmd [rad/s]; inverse_up and inverse_down are 1/τ_up and 1/τ_down [1/s].
+template <typename T, typename P>
+T first_order_rotor_acceleration(const T& omega, const T& omega_cmd, const P& inverse_up,
+                                 const P& inverse_down) {
+  const T gap = omega_cmd - omega;
+  // Rising within a nanoradian per second of the command: at a trim, where the command is the
+  // speed up to rounding, the linear model takes τ_up whichever way the rounding went.
+  return gap * select(primal(gap) > -1e-9, T(inverse_up), T(inverse_down));
+}
+
+// Input that holds the rotor at speed omega, unclamped: the voltage of the steady state of
+// (2.37) [V], or the command ω/ω_max of the first-order model.
 template <typename T>
 T holding_voltage(const MotorParams& m, const T& omega) {
+  if (m.model == RotorModel::kFirstOrder) return omega / T(m.max_speed_rad_s);
   return (T(m.beta0) + T(m.beta1) * omega + T(m.beta2) * omega * omega) / T(m.b);
 }
 
-// Small-signal time constant [s] of the rotor about speed omega: 1/(β1 + 2 β2 ω).
+// Small-signal time constant [s] of the rotor about speed omega: 1/(β1 + 2 β2 ω), or τ_up of the
+// first-order model (the linear model about a trim takes the rising branch).
 inline double rotor_time_constant(const MotorParams& m, double omega) {
+  if (m.model == RotorModel::kFirstOrder) return m.time_constant_up_s;
   return 1.0 / (m.beta1 + 2.0 * m.beta2 * omega);
 }
 

@@ -51,6 +51,9 @@ inline QuadReferenceSample sample_references(const QuadReference& r, double t) {
 struct PlantPerturbation {
   std::vector<std::pair<std::string, double>> scale;  // e.g. {"Iy", 1.3}, {"Kfaz", 3.0}
   std::optional<MassProfile> mass;
+  // The profile's kilograms are the thesis vehicle's (a built-in scenario): another vehicle
+  // flies it scaled by its own mass over the thesis's 0.486 kg.
+  bool mass_of_thesis_vehicle = false;
   double mass_scale = 1.0;  // multiplies the whole mass profile (robust sampling)
   std::array<double, 4> motor_efficiency{1.0, 1.0, 1.0, 1.0};  // see QuadrotorPlant
 };

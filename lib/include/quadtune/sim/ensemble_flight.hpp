@@ -42,7 +42,8 @@ inline MissionAccumulatorT<EnsembleScalar> ensemble_accumulator(
     const HoverTrim trim = hover_trim(p.params, p.mass.at(0.0));
     hover.set(i, p.ideal_rotors ? trim.rotor_speed_rad_s : trim.voltage);
     hover_speed.set(i, trim.rotor_speed_rad_s);
-    max_input.set(i, p.ideal_rotors ? max_rotor_speed(p.params.motor) : p.params.motor.max_voltage);
+    max_input.set(
+        i, p.ideal_rotors ? max_rotor_speed(p.params.motor) : max_rotor_input(p.params.motor));
   }
   return MissionAccumulatorT<EnsembleScalar>(scenario, hover, hover_speed, max_input,
                                              !plants[0].ideal_rotors, false);

@@ -30,7 +30,7 @@ MissionAccumulatorT<T> mission_accumulator(const QuadrotorPlant& plant, const Sc
   const bool volts = !plant.ideal_rotors;
   return MissionAccumulatorT<T>(
       scenario, volts ? trim.voltage : trim.rotor_speed_rad_s, trim.rotor_speed_rad_s,
-      volts ? plant.params.motor.max_voltage : max_rotor_speed(plant.params.motor), volts,
+      volts ? max_rotor_input(plant.params.motor) : max_rotor_speed(plant.params.motor), volts,
       spec_metrics);
 }
 

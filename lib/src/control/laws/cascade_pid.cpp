@@ -34,6 +34,28 @@ NamedGains CascadePidT<T>::default_gains() {
   return NamedGains(std::move(s));
 }
 
+NamedGains cascade_pid_gains_for(NamedGains thesis_gains, const VehicleParams& v) {
+  const VehicleParams t = thesis_vehicle();
+  if (v.mass == t.mass && v.Ix == t.Ix && v.Iy == t.Iy && v.Iz == t.Iz &&
+      v.arm_length == t.arm_length)
+    return thesis_gains;
+  const auto factor = [&](const std::string& name) {
+    if (name.rfind("U1.", 0) == 0) return v.mass / t.mass;
+    if (name.rfind("U2.", 0) == 0) return (v.Ix / v.arm_length) / (t.Ix / t.arm_length);
+    if (name.rfind("U3.", 0) == 0) return (v.Iy / v.arm_length) / (t.Iy / t.arm_length);
+    if (name.rfind("U4.", 0) == 0) return v.Iz / t.Iz;
+    return 1.0;
+  };
+  std::vector<GainSpec> specs = thesis_gains.specs();
+  for (GainSpec& g : specs) {
+    const double k = factor(g.name);
+    g.value *= k;
+    g.lower *= k;
+    g.upper *= k;
+  }
+  return NamedGains(std::move(specs));
+}
+
 template <typename T>
 CascadePidT<T>::CascadePidT(const VehicleParams& nominal, const QuadReference& reference,
                             const std::array<T, kGains>& g, CascadePidOptions options)

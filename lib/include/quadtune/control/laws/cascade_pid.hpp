@@ -102,9 +102,18 @@ class CascadePidT : public QuadrotorLawT<CascadePidT<T>, T> {
 };
 using CascadePid = CascadePidT<double>;
 
+// Table 3.3's gains (values and tuner bounds) carried to vehicle v so that each loop's closed-loop
+// dynamics are the thesis vehicle's: the altitude loop's by the mass ratio, roll and pitch by
+// I/d (their output is a force acting at the arm), yaw by Iz; x and y (a thrust direction) as
+// they are. The thesis vehicle's are Table 3.3's exactly.
+NamedGains cascade_pid_gains_for(NamedGains thesis_gains, const VehicleParams& v);
+
 // Its entry in the list of laws (quadrotor_laws.hpp).
 struct CascadePidLaw : QuadrotorLawEntry<CascadePidT, "pid", "cascade-pid", "aerodrome"> {
   static CascadePidOptions options(const auto& c) { return with_drive(c.pid, c.drive); }
+  static NamedGains gains_for_vehicle(NamedGains g, const VehicleParams& v) {
+    return cascade_pid_gains_for(std::move(g), v);
+  }
 };
 
 }  // namespace quadtune

@@ -47,6 +47,11 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
                 "delay_margin_s": 1, "disk_margin_alpha": 0.5, "loop_transfer":
                 {"A": [[-1]], "B": [[1]], "C": [[1]], "D": []}}]})");
   write_text(dir / "word.json", R"({"vehicle": {"mass": "heavy"}})");
+  write_text(dir / "slow-rotor.json", R"({"base": "x500", "motor": {"time_constant_up_s": 5}})");
+  write_text(dir / "flat-layout.json",
+             R"({"layout": {"rotors": [{"x_m": 0.2, "y_m": 0, "yaw_sign": 1},
+                {"x_m": 0.2, "y_m": 0, "yaw_sign": -1}, {"x_m": -0.2, "y_m": 0, "yaw_sign": 1},
+                {"x_m": -0.2, "y_m": 0, "yaw_sign": -1}]}})");
   write_text(dir / "nan.json", R"({"vehicle": {"mass": NaN}})");
   write_text(dir / "overflow.json", R"({"vehicle": {"mass": 1e400}})");
   write_text(dir / "negative-inertia.json", R"({"vehicle": {"Ix": -1}})");
@@ -146,6 +151,10 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
                     lin = QUADTUNE_LINEARIZE_BINARY;
   const std::vector<BadInput> cases = {
       {sim, "--config deep.json", "deep.json: /vehicle/0/0/0"},
+      {sim, "--vehicle x5000", "--vehicle: unknown vehicle \"x5000\" (expected thesis, x500"},
+      {tune, "--vehicle slow-rotor.json",
+       "slow-rotor.json: /motor/time_constant_up_s: expected a time constant in (0, 1] s"},
+      {lin, "--vehicle flat-layout.json", "flat-layout.json: /layout/rotors: expected"},
       {sim, "--config deep.json", "nested deeper than 64 levels"},
       {tune, "--config deep.json", "nested deeper than 64 levels"},
       {report, "deep-report.json", "nested deeper than 64 levels"},

@@ -51,6 +51,26 @@ TEST_CASE("The tuner's J at the thesis gains is the J of quadtune-sim's metrics"
   CHECK(e.cases[0].terms.position_itae == Approx(6150.0 / 1250.0).epsilon(2e-3));
 }
 
+TEST_CASE("The tuner flies its start exactly as given", "[tune]") {
+  // On the square-root scale a gain g becomes z = sqrt((g − lo)/(hi − lo)) and back lo + z² (hi −
+  // lo), which can move g by an ulp; the start must fly the given gains (oracle: run_mission).
+  GainTuningOptions o = on("aerodrome");
+  o.base.gains = {{"x.kp", 0.123456789}, {"U3.kd", 4.1}, {"U2.kp", 1.7}, {"y.kd", 0.77}};
+  GainProblem p(o);
+  const NamedGains given = mission_gains(o.base);
+  int moved = 0;  // gains the scale and back would move
+  for (const auto& [name, value] : o.base.gains) {
+    const GainSpec& s = given.specs()[*given.index_of(name)];
+    const double z = std::sqrt((value - s.lower) / (s.upper - s.lower));
+    if (s.lower + z * z * (s.upper - s.lower) != value) ++moved;
+  }
+  REQUIRE(moved > 0);  // the case this test is about
+  const GainEvaluation e = p.evaluate(p.start().data());
+  Mission m = o.base;
+  m.scenario = o.scenarios[0].scenario;
+  CHECK(e.cost == weighted_cost(cost_terms(run_mission(m).metrics), o.weights));
+}
+
 namespace {
 
 // The Jet gradient of J and of two constraint quantities against central differences of the

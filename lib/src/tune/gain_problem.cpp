@@ -112,6 +112,10 @@ NamedGains GainProblem::gains_at(const double* z) const {
   NamedGains g = gains_;
   for (size_t j = 0; j < free_.size(); ++j) {
     const GainSpec& s = gains_.specs()[free_[j]];
+    // A coordinate at the start flies the start's gain as given (when within its bounds): the
+    // scale and back can move a gain by an ulp.
+    if (j < start_.size() && z[j] == start_[j] && s.value >= s.lower && s.value <= s.upper)
+      continue;
     const double u = std::clamp(z[j], 0.0, 1.0);
     g.set(s.name, s.lower + (square_root_ ? u * u : u) * (s.upper - s.lower));
   }

@@ -48,18 +48,20 @@ class RotorDriveT {
     const P max_voltage(v_.motor.max_voltage), speed_gain(opt_.speed_gain_per_s);
     const P inverse_b(inverse_b_);
     const bool ideal_rotors = opt_.ideal_rotors;
-    const bool first_order = v_.motor.model == RotorModel::kFirstOrder;
+    if (v_.motor.model == RotorModel::kFirstOrder && !ideal_rotors) [[unlikely]] {
+      for (int i = 0; i < 4; ++i) {
+        commanded_[i] = sqrt_of_positive(a.omega_squared[i]);
+        // The command that asks for it (a flight stack's ESCs have no speed feedback).
+        out[i] = clamp_value(T(commanded_[i] * inverse_max_speed_), 0.0, 1.0);
+      }
+      return out;
+    }
     for (int i = 0; i < 4; ++i) {
       // sqrt has an infinite slope at 0: a rotor commanded to rest gets exactly 0.
       const T wd = sqrt_of_positive(a.omega_squared[i]);
       commanded_[i] = wd;
       if (ideal_rotors) {
         out[i] = wd;
-        continue;
-      }
-      if (first_order) {
-        // The command that asks for wd (a flight stack's ESCs have no speed feedback).
-        out[i] = clamp_value(T(wd * inverse_max_speed_), 0.0, 1.0);
         continue;
       }
       const T w = positive_part(x[idx::w1 + i]);

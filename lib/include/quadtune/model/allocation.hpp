@@ -70,9 +70,11 @@ struct AllocationFactors {
   explicit AllocationFactors(const VehicleParams& v);
 };
 
+// Out of line: the "+" layout's inverse is the hot path every thesis flight takes.
 template <typename T>
-AllocationResult<T> allocate_any_layout(const AllocationFactors& f, const VirtualInputs<T>& u,
-                                        double max_omega_sq, AllocationMode mode);
+[[gnu::noinline]] AllocationResult<T> allocate_any_layout(const AllocationFactors& f,
+                                                          const VirtualInputs<T>& u,
+                                                          double max_omega_sq, AllocationMode mode);
 
 // Inverse of (2.41) with rotor limits. max_omega_sq is ωmax² [rad^2/s^2].
 template <typename T>
@@ -88,7 +90,8 @@ AllocationResult<T> allocate(const AllocationFactors& f, const VirtualInputs<T>&
   T p = u.U3 * f.roll_pitch;
   T y = u.U4 * f.yaw;
   AllocationResult<T> out;
-  if (f.frame != RotorFrame::kPlus) return allocate_any_layout(f, u, max_omega_sq, mode);
+  if (f.frame != RotorFrame::kPlus) [[unlikely]]
+    return allocate_any_layout(f, u, max_omega_sq, mode);
   if (mode == AllocationMode::kNaiveClamp) {
     RotorVector<T> s(c - r + y, c - p - y, c + r + y, c + p - y);
     for (int i = 0; i < 4; ++i) {
@@ -119,8 +122,10 @@ AllocationResult<T> allocate(const AllocationFactors& f, const VirtualInputs<T>&
 }
 
 template <typename T>
-AllocationResult<T> allocate_any_layout(const AllocationFactors& f, const VirtualInputs<T>& u,
-                                        double max_omega_sq, AllocationMode mode) {
+[[gnu::noinline]] AllocationResult<T> allocate_any_layout(const AllocationFactors& f,
+                                                          const VirtualInputs<T>& u,
+                                                          double max_omega_sq,
+                                                          AllocationMode mode) {
   using std::max;
   using std::min;
   const double smax = max_omega_sq;

@@ -31,6 +31,12 @@ auto rotor_speed_squares(const RotorVector<T>& omega) {
     return RotorVector<T>(omega.cwiseProduct(omega));
 }
 
+// Σ w_i x_i over the four rotors, for a layout's arms or yaw signs w.
+template <typename X>
+auto layout_sum(const std::array<double, 4>& w, const X& x) {
+  return w[0] * x[0] + w[1] * x[1] + w[2] * x[2] + w[3] * x[3];
+}
+
 // What the rigid body's equations (2.39, 2.40) divide by, as reciprocals: 1/m [1/kg] and 1/Ix,
 // 1/Iy, 1/Iz [1/(kg m^2)]. A division takes several multiplications' time and each stage's
 // chain waits on it: multiplying by reciprocals taken once (the inertias' once a step,
@@ -58,21 +64,15 @@ QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const BodyRecipro
   const P kp = v.lift_coefficient, cd = v.drag_coefficient;
   const auto w2 = rotor_speed_squares(omega);
   const T U1 = kp * (w2[0] + w2[1] + w2[2] + w2[3]);  // (2.41)
-  T U2, U3, U4, omega_bar;
-  if (v.layout.frame == RotorFrame::kPlus) {
-    U2 = kp * (w2[2] - w2[0]);
-    U3 = kp * (w2[3] - w2[1]);
-    U4 = cd * (w2[0] - w2[1] + w2[2] - w2[3]);
-    omega_bar = omega[0] - omega[1] + omega[2] - omega[3];  // (2.35)
-  } else {
-    // Any layout (RotorLayout): d U2 = Σ y_i F_i, d U3 = −Σ x_i F_i, U4 = Σ s_i C_D ω_i².
-    const RotorLayout& a = v.layout;
-    U2 = kp * (a.roll[0] * w2[0] + a.roll[1] * w2[1] + a.roll[2] * w2[2] + a.roll[3] * w2[3]);
-    U3 = kp * (a.pitch[0] * w2[0] + a.pitch[1] * w2[1] + a.pitch[2] * w2[2] + a.pitch[3] * w2[3]);
-    U4 = cd * (a.yaw[0] * w2[0] + a.yaw[1] * w2[1] + a.yaw[2] * w2[2] + a.yaw[3] * w2[3]);
-    omega_bar =
-        a.yaw[0] * omega[0] + a.yaw[1] * omega[1] + a.yaw[2] * omega[2] + a.yaw[3] * omega[3];
-  }
+  const bool plus = v.layout.frame == RotorFrame::kPlus;
+  const RotorLayout& a = v.layout;
+  // The thesis "+" (2.41); any other layout (RotorLayout): d U2 = Σ y_i F_i, d U3 = −Σ x_i F_i,
+  // U4 = Σ s_i C_D ω_i², Ω̄ = Σ s_i ω_i.
+  const T U2 = plus ? T(kp * (w2[2] - w2[0])) : T(kp * layout_sum(a.roll, w2));
+  const T U3 = plus ? T(kp * (w2[3] - w2[1])) : T(kp * layout_sum(a.pitch, w2));
+  const T U4 = plus ? T(cd * (w2[0] - w2[1] + w2[2] - w2[3])) : T(cd * layout_sum(a.yaw, w2));
+  const T omega_bar = plus ? T(omega[0] - omega[1] + omega[2] - omega[3])  // (2.35)
+                           : T(layout_sum(a.yaw, omega));
 
   QuadState<T> ds;
   ds[idx::x] = s[idx::vx];
@@ -168,7 +168,7 @@ struct QuadrotorPlantT {
     HeldInput<T> h{u};
     h.inverse_inertia = {P(1.0) / params.Ix, P(1.0) / params.Iy, P(1.0) / params.Iz};
     if (ideal_rotors) return h;
-    if (params.motor.model == RotorModel::kFirstOrder) {
+    if (params.motor.model == RotorModel::kFirstOrder) [[unlikely]] {
       for (int i = 0; i < 4; ++i)
         h.drive[i] =
             T(motor_efficiency[i] * clamp_value(u[i], 0.0, 1.0)) * params.motor.max_speed_rad_s;
@@ -217,7 +217,7 @@ struct QuadrotorPlantT {
     QuadState<T> ds = rigid_body_derivative<T>(params, inverse, s, omega, trig...);
     if (ideal_rotors) {  // ideal rotors have no dynamics: their rows are 0
       for (int i = 0; i < 4; ++i) ds[idx::w1 + i] = T(0.0);
-    } else if (params.motor.model == RotorModel::kFirstOrder) {
+    } else if (params.motor.model == RotorModel::kFirstOrder) [[unlikely]] {
       const P up = P(1.0) / params.motor.time_constant_up_s;
       const P down = P(1.0) / params.motor.time_constant_down_s;
       for (int i = 0; i < 4; ++i)

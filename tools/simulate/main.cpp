@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     if (!vehicle_arg.empty()) cfg.mission.vehicle = vehicle_argument(vehicle_arg);
     Mission m = tools::sim_mission(cfg, config_path, controller, scenarios, gains_path);
     if (list_gains) {
-      std::cout << gain_listing(m.controller.kind, m.scenario.kind).dump(2) << "\n";
+      std::cout << gain_listing(m.controller.kind, m.scenario.kind, m.vehicle).dump(2) << "\n";
       return tools::kExitOk;
     }
     if (!trajectory_path.empty())

@@ -1,5 +1,7 @@
 #include "quadtune/io/sim_report.hpp"
 
+#include "quadtune/control/registry.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -146,11 +148,14 @@ void CsvTrajectoryWriter::write_rows(const double* data, std::size_t rows) {
   out_.write(block_.data(), static_cast<std::streamsize>(block_.size()));
 }
 
-nlohmann::ordered_json gain_listing(ControllerKind kind, ScenarioKind scenario) {
+nlohmann::ordered_json gain_listing(ControllerKind kind, ScenarioKind scenario,
+                                    const VehicleParams& vehicle) {
   nlohmann::ordered_json out = {{"controller", controller_name(kind)},
                                 {"law", law_name(kind, scenario)},
                                 {"gains", nlohmann::ordered_json::object()}};
-  const NamedGains gains = default_gains(kind, scenario);
+  const LawEntry& law = law_of(kind, scenario);
+  NamedGains gains = law.default_gains();
+  if (law.gains_for_vehicle) gains = law.gains_for_vehicle(std::move(gains), vehicle);
   for (const GainSpec& g : gains.specs())
     out["gains"][g.name] = {
         {"default", g.value}, {"lower", g.lower}, {"upper", g.upper}, {"unit", g.unit}};

@@ -32,10 +32,16 @@ class RotorDriveT {
         max_speed_(max_rotor_speed(nominal.motor)),
         factors_(nominal),
         inverse_b_(1.0 / nominal.motor.b),
-        inverse_max_speed_(1.0 / max_speed_) {}
+        inverse_max_speed_(1.0 / max_speed_),
+        thesis_drive_(nominal.layout.frame == RotorFrame::kPlus &&
+                      (nominal.motor.model == RotorModel::kDcMotor || opt.ideal_rotors)) {}
 
   // Plant input for virtual inputs u at state x; records whether the allocation limited.
   QuadInput<T> command(const VirtualInputs<T>& u, const QuadState<T>& x) {
+    // Another layout or a first-order rotor: out of line, so that the thesis "+" with its DC
+    // motor, which every thesis flight takes, stays the loop below and nothing else.
+    if (!thesis_drive_) [[unlikely]]
+      return command_any_vehicle(u, x);
     const AllocationResult<T> a = allocate(factors_, u, max_speed_ * max_speed_, opt_.allocation);
     limited_ = a.limited;
     QuadInput<T> out;
@@ -48,14 +54,6 @@ class RotorDriveT {
     const P max_voltage(v_.motor.max_voltage), speed_gain(opt_.speed_gain_per_s);
     const P inverse_b(inverse_b_);
     const bool ideal_rotors = opt_.ideal_rotors;
-    if (v_.motor.model == RotorModel::kFirstOrder && !ideal_rotors) [[unlikely]] {
-      for (int i = 0; i < 4; ++i) {
-        commanded_[i] = sqrt_of_positive(a.omega_squared[i]);
-        // The command that asks for it (a flight stack's ESCs have no speed feedback).
-        out[i] = clamp_value(T(commanded_[i] * inverse_max_speed_), 0.0, 1.0);
-      }
-      return out;
-    }
     for (int i = 0; i < 4; ++i) {
       // sqrt has an infinite slope at 0: a rotor commanded to rest gets exactly 0.
       const T wd = sqrt_of_positive(a.omega_squared[i]);
@@ -69,6 +67,34 @@ class RotorDriveT {
       // Whether it clamped is the observer's to read from the output (the accumulator's
       // saturated time), not flagged here: the flag cost the hot loop more than its one reader.
       out[i] = clamp_value(v, 0.0, max_voltage);
+    }
+    return out;
+  }
+
+  // The same for any layout and rotor model: the layout's inverse, then the speeds themselves
+  // (ideal rotors), the voltages of the speed loop (a DC motor) or the command ωd/ωmax (a
+  // first-order rotor: a flight stack's ESCs have no speed feedback).
+  [[gnu::noinline]] QuadInput<T> command_any_vehicle(const VirtualInputs<T>& u,
+                                                     const QuadState<T>& x) {
+    const AllocationResult<T> a =
+        allocate_for(factors_, u, max_speed_ * max_speed_, opt_.allocation);
+    limited_ = a.limited;
+    QuadInput<T> out;
+    const MotorParams& m = v_.motor;
+    for (int i = 0; i < 4; ++i) {
+      const T wd = sqrt_of_positive(a.omega_squared[i]);
+      commanded_[i] = wd;
+      if (opt_.ideal_rotors) {
+        out[i] = wd;
+      } else if (m.model == RotorModel::kFirstOrder) {
+        out[i] = clamp_value(T(wd * inverse_max_speed_), 0.0, 1.0);
+      } else {
+        const T w = positive_part(x[idx::w1 + i]);
+        out[i] = clamp_value(
+            T((opt_.speed_gain_per_s * (wd - w) + m.beta0 + m.beta1 * w + m.beta2 * w * w) *
+              inverse_b_),
+            0.0, m.max_voltage);
+      }
     }
     return out;
   }
@@ -91,6 +117,7 @@ class RotorDriveT {
   AllocationFactors factors_;
   double inverse_b_;          // 1/b [V s^2/rad] of the nominal motor: a tick multiplies
   double inverse_max_speed_;  // 1/ω_max [s/rad]
+  bool thesis_drive_;         // the "+" layout with a DC motor (or ideal rotors): command's loop
   MaskOf<T> limited_{};
   RotorVector<T> commanded_ = RotorVector<T>::Zero();
 };

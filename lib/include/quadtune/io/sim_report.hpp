@@ -28,9 +28,11 @@ nlohmann::ordered_json sim_report(const Mission& mission, const QuadrotorRun& ru
 // final_tracking_error, effort, control_total_variation, duration_s}.
 nlohmann::ordered_json sim_report(const Mission& mission, const TrackingRun& run);
 
-// The named gains of the law `kind` flies on `scenario` scenarios (quadtune-sim --list-gains):
+// The named gains of the law `kind` flies on `scenario` scenarios (quadtune-sim --list-gains),
+// its defaults and bounds carried to `vehicle`:
 // {"controller", "law", "gains": {name: {"default", "lower", "upper", "unit"}}}.
-nlohmann::ordered_json gain_listing(ControllerKind kind, ScenarioKind scenario);
+nlohmann::ordered_json gain_listing(ControllerKind kind, ScenarioKind scenario,
+                                    const VehicleParams& vehicle = thesis_vehicle());
 
 // CSV with a header row; numbers with 10 significant digits.
 std::string trajectory_csv(const Trajectory& t);

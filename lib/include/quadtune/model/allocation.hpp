@@ -76,7 +76,8 @@ template <typename T>
                                                           const VirtualInputs<T>& u,
                                                           double max_omega_sq, AllocationMode mode);
 
-// Inverse of (2.41) with rotor limits. max_omega_sq is ωmax² [rad^2/s^2].
+// Inverse of (2.41) with rotor limits, for the thesis "+" layout (allocate_for picks the layout's
+// inverse). max_omega_sq is ωmax² [rad^2/s^2].
 template <typename T>
 AllocationResult<T> allocate(const AllocationFactors& f, const VirtualInputs<T>& u,
                              double max_omega_sq, AllocationMode mode) {
@@ -90,8 +91,6 @@ AllocationResult<T> allocate(const AllocationFactors& f, const VirtualInputs<T>&
   T p = u.U3 * f.roll_pitch;
   T y = u.U4 * f.yaw;
   AllocationResult<T> out;
-  if (f.frame != RotorFrame::kPlus) [[unlikely]]
-    return allocate_any_layout(f, u, max_omega_sq, mode);
   if (mode == AllocationMode::kNaiveClamp) {
     RotorVector<T> s(c - r + y, c - p - y, c + r + y, c + p - y);
     for (int i = 0; i < 4; ++i) {
@@ -174,11 +173,21 @@ template <typename T>
   return out;
 }
 
+// The inverse for f's layout: the "+" one, or any other's. The choice is made here, outside
+// both, so that the "+" inverse the thesis flies stays a function with no call in it.
+template <typename T>
+AllocationResult<T> allocate_for(const AllocationFactors& f, const VirtualInputs<T>& u,
+                                 double max_omega_sq, AllocationMode mode) {
+  if (f.frame == RotorFrame::kPlus) [[likely]]
+    return allocate(f, u, max_omega_sq, mode);
+  return allocate_any_layout(f, u, max_omega_sq, mode);
+}
+
 // The same for the vehicle v's factors.
 template <typename T>
 AllocationResult<T> allocate(const VehicleParams& v, const VirtualInputs<T>& u, double max_omega_sq,
                              AllocationMode mode) {
-  return allocate(AllocationFactors(v), u, max_omega_sq, mode);
+  return allocate_for(AllocationFactors(v), u, max_omega_sq, mode);
 }
 
 }  // namespace quadtune

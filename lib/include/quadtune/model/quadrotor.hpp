@@ -31,10 +31,21 @@ auto rotor_speed_squares(const RotorVector<T>& omega) {
     return RotorVector<T>(omega.cwiseProduct(omega));
 }
 
-// Σ w_i x_i over the four rotors, for a layout's arms or yaw signs w.
-template <typename X>
-auto layout_sum(const std::array<double, 4>& w, const X& x) {
-  return w[0] * x[0] + w[1] * x[1] + w[2] * x[2] + w[3] * x[3];
+// The rotors' roll, pitch and yaw sums U2, U3, U4 and the gyroscopic sum Ω̄ of a layout other
+// than the thesis "+" (RotorLayout): d U2 = Σ y_i F_i, d U3 = −Σ x_i F_i, U4 = Σ s_i C_D ω_i²,
+// Ω̄ = Σ s_i ω_i.
+template <typename T>
+struct RotorSumsT {
+  T U2, U3, U4, omega_bar;
+};
+template <typename T, typename P, typename W2>
+[[gnu::noinline]] RotorSumsT<T> layout_rotor_sums(const RotorLayout& a, const P& kp, const P& cd,
+                                                  const W2& w2, const RotorVector<T>& omega) {
+  const auto sum = [](const std::array<double, 4>& w, const auto& x) {
+    return w[0] * x[0] + w[1] * x[1] + w[2] * x[2] + w[3] * x[3];
+  };
+  return {T(kp * sum(a.roll, w2)), T(kp * sum(a.pitch, w2)), T(cd * sum(a.yaw, w2)),
+          T(sum(a.yaw, omega))};
 }
 
 // What the rigid body's equations (2.39, 2.40) divide by, as reciprocals: 1/m [1/kg] and 1/Ix,
@@ -64,15 +75,15 @@ QuadState<T> rigid_body_derivative(const VehicleParamsT<P>& v, const BodyRecipro
   const P kp = v.lift_coefficient, cd = v.drag_coefficient;
   const auto w2 = rotor_speed_squares(omega);
   const T U1 = kp * (w2[0] + w2[1] + w2[2] + w2[3]);  // (2.41)
-  const bool plus = v.layout.frame == RotorFrame::kPlus;
-  const RotorLayout& a = v.layout;
-  // The thesis "+" (2.41); any other layout (RotorLayout): d U2 = Σ y_i F_i, d U3 = −Σ x_i F_i,
-  // U4 = Σ s_i C_D ω_i², Ω̄ = Σ s_i ω_i.
-  const T U2 = plus ? T(kp * (w2[2] - w2[0])) : T(kp * layout_sum(a.roll, w2));
-  const T U3 = plus ? T(kp * (w2[3] - w2[1])) : T(kp * layout_sum(a.pitch, w2));
-  const T U4 = plus ? T(cd * (w2[0] - w2[1] + w2[2] - w2[3])) : T(cd * layout_sum(a.yaw, w2));
-  const T omega_bar = plus ? T(omega[0] - omega[1] + omega[2] - omega[3])  // (2.35)
-                           : T(layout_sum(a.yaw, omega));
+  // The thesis "+" (2.41) inline; any other layout out of line (RotorSumsT): a branch, where
+  // selecting between the two would compute both on every stage.
+  const RotorSumsT<T> sums = v.layout.frame == RotorFrame::kPlus
+                                 ? RotorSumsT<T>{T(kp * (w2[2] - w2[0])), T(kp * (w2[3] - w2[1])),
+                                                 T(cd * (w2[0] - w2[1] + w2[2] - w2[3])),
+                                                 T(omega[0] - omega[1] + omega[2] - omega[3])}
+                                 // (2.35)
+                                 : layout_rotor_sums<T>(v.layout, kp, cd, w2, omega);
+  const T &U2 = sums.U2, &U3 = sums.U3, &U4 = sums.U4, &omega_bar = sums.omega_bar;
 
   QuadState<T> ds;
   ds[idx::x] = s[idx::vx];

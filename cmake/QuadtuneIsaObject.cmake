@@ -13,6 +13,9 @@ function(quadtune_add_isa_object level)
   set(ensemble_entry quadtune_fly_ensemble_x86_64_${level})
   add_library(${kernel} OBJECT ${ARGN})
   target_include_directories(${kernel} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  # The library's other include directories (the test-only law's, with QUADTUNE_TEST_LAW).
+  target_include_directories(${kernel}
+                             PRIVATE $<TARGET_PROPERTY:quadtune,INTERFACE_INCLUDE_DIRECTORIES>)
   target_link_libraries(${kernel} PRIVATE Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json)
   target_compile_options(${kernel} PRIVATE -march=x86-64-${level} -mtune=generic
                                            -ffp-contract=off -fno-gnu-unique)

@@ -10,7 +10,13 @@ using namespace quadtune;
 
 TEST_CASE("The registry names every controller once and resolves adaptive by scenario",
           "[registry]") {
-  CHECK(controller_names_help() == "pid, backstepping or adaptive");
+  // DESIGN's three first, then any law the list adds (a build with the test law: "or pd").
+  REQUIRE(controller_kinds().size() == kQuadrotorLawCount);
+  CHECK(controller_name(controller_kinds()[0]) == "pid");
+  CHECK(controller_name(controller_kinds()[1]) == "backstepping");
+  CHECK(controller_name(controller_kinds()[2]) == "adaptive");
+  if (kQuadrotorLawCount == 3) CHECK(controller_names_help() == "pid, backstepping or adaptive");
+  CHECK(controller_names_help().rfind("pid, backstepping", 0) == 0);
   for (ControllerKind k : controller_kinds()) {
     ControllerKind back{};
     REQUIRE(parse_controller_name(controller_name(k), &back));

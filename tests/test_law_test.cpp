@@ -6,13 +6,15 @@
 //
 // Oracle: the PD cascade is the thesis cascade PID with every integral gain 0 (SPEC §4.1: the
 // same loops, limits and feed-forward), so it must fly bit for bit as the PID with ki = 0, and
-// its loop transfers, where the PID's idle integrators add only uncontrollable poles at 0, must
-// give the same margins.
+// its closed loop at hover (the PID's idle integrators are left out of the PID's) must have the
+// PID's eigenvalues and margins.
 #include <catch2/catch.hpp>
 
 #ifdef QUADTUNE_TEST_LAW
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 
 #include <nlohmann/json.hpp>
 
@@ -36,7 +38,8 @@ ControllerKind pd_kind() {
 // The cascade PID's Table 3.3 gains with every ki set to 0.
 NamedGains pid_without_integrals() {
   NamedGains g = law_of(ControllerKind::kPid, ScenarioKind::kQuadrotor).default_gains();
-  for (const GainSpec& s : NamedGains(g).specs())
+  const std::vector<GainSpec> specs = g.specs();
+  for (const GainSpec& s : specs)
     if (s.name.ends_with(".ki")) g.set(s.name, 0.0);
   return g;
 }
@@ -78,7 +81,7 @@ TEST_CASE("The test law flies every thesis scenario as the PID with its integral
     CHECK(a.status.failed == b.status.failed);
     CHECK(a.metrics.position.itae == b.metrics.position.itae);
     CHECK(a.metrics.final_position_error_m == b.metrics.final_position_error_m);
-    CHECK(a.metrics.max_tilt_deg == b.metrics.max_tilt_deg);
+    CHECK(a.metrics.max_tilt_rad == b.metrics.max_tilt_rad);
   }
 }
 
@@ -90,8 +93,14 @@ TEST_CASE("The test law's loop margins are the PID's with idle integrators", "[l
   const QuadrotorPlant plant = QuadrotorPlant::nominal(pd.vehicle);
   const LoopAnalysis a = analyze_mission(pd, plant, mission_gains(pd), HoverPoint{});
   const LoopAnalysis b = analyze_mission(pid, plant, pid_without_integrals(), HoverPoint{});
-  CHECK(a.closed_loop.sys.states() == 16);  // the plant's: a PD law has no states
-  CHECK(b.closed_loop.sys.states() == 22);  // and the PID's six integrators
+  // The plant's 16 states: a PD law has none, and a PID integrator with ki = 0, on which
+  // nothing depends, is left out of the closed loop (closed_loop_model.cpp).
+  CHECK(a.closed_loop.sys.states() == 16);
+  CHECK(b.closed_loop.sys.states() == 16);
+  REQUIRE(a.eigenvalues.size() == b.eigenvalues.size());
+  for (size_t k = 0; k < a.eigenvalues.size(); ++k)
+    CHECK(std::abs(a.eigenvalues[k] - b.eigenvalues[k]) <=
+          1e-9 * std::max(1.0, std::abs(b.eigenvalues[k])));
   REQUIRE(a.loops.size() == b.loops.size());
   for (size_t k = 0; k < a.loops.size(); ++k) {
     const LoopMargins& ma = a.loops[k].margins;
@@ -100,7 +109,7 @@ TEST_CASE("The test law's loop margins are the PID's with idle integrators", "[l
     REQUIRE(std::isfinite(ma.phase_margin_deg));
     CHECK(ma.phase_margin_deg == Approx(mb.phase_margin_deg).epsilon(1e-7));
     CHECK(ma.gain_crossover_rad_s == Approx(mb.gain_crossover_rad_s).epsilon(1e-7));
-    CHECK(ma.disk_margin_alpha == Approx(mb.disk_margin_alpha).epsilon(1e-7));
+    CHECK(ma.disk.alpha == Approx(mb.disk.alpha).epsilon(1e-7));
   }
 }
 

@@ -48,6 +48,8 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
                 {"A": [[-1]], "B": [[1]], "C": [[1]], "D": []}}]})");
   write_text(dir / "word.json", R"({"vehicle": {"mass": "heavy"}})");
   write_text(dir / "slow-rotor.json", R"({"base": "x500", "motor": {"time_constant_up_s": 5}})");
+  write_text(dir / "fast-rotor.json", R"({"base": "x500", "motor": {"max_speed_rad_s": 1e6}})");
+  write_text(dir / "jet-rotor.json", R"({"motor": {"model": "jet"}})");
   write_text(dir / "flat-layout.json",
              R"({"layout": {"rotors": [{"x_m": 0.2, "y_m": 0, "yaw_sign": 1},
                 {"x_m": 0.2, "y_m": 0, "yaw_sign": -1}, {"x_m": -0.2, "y_m": 0, "yaw_sign": 1},
@@ -154,6 +156,9 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {sim, "--vehicle x5000", "--vehicle: unknown vehicle \"x5000\" (expected thesis, x500"},
       {tune, "--vehicle slow-rotor.json",
        "slow-rotor.json: /motor/time_constant_up_s: expected a time constant in (0, 1] s"},
+      {sim, "--vehicle fast-rotor.json",
+       "fast-rotor.json: /motor/max_speed_rad_s: expected at most 1e5 rad/s"},
+      {sim, "--vehicle jet-rotor.json", "jet-rotor.json: /motor/model: unknown rotor model"},
       {lin, "--vehicle flat-layout.json", "flat-layout.json: /layout/rotors: expected"},
       {sim, "--config deep.json", "nested deeper than 64 levels"},
       {tune, "--config deep.json", "nested deeper than 64 levels"},

@@ -38,8 +38,8 @@ VehicleParams x500() {
 // The Crazyflie 2.x. Bitcraze: 27 g, 92 mm motor to motor diagonally (the Crazyflie 2.0 product
 // page); its thrust and RPM table (crazyflie-firmware docs, "PWM to Thrust", 2015
 // measurements) and its blog "Measuring propeller RPM, part 3" (2015-02): "from zero to 25k rpm
-// in about 180 ms", the fall "quite similar" to the rise. Förster, "System Identification of
-// the Crazyflie 2.0 Nano Quadrocopter", ETH Zurich 2015: inertia, the torque-to-thrust ratio and
+// in about" 0.18 s, the fall "quite similar" to the rise. Förster, "System Identification
+// of the Crazyflie 2.0 Nano Quadrocopter", ETH Zurich 2015: inertia, the torque-to-thrust ratio and
 // the drag.
 VehicleParams crazyflie() {
   VehicleParams v;
@@ -64,7 +64,7 @@ VehicleParams crazyflie() {
   const double a = 0.046 / std::sqrt(2.0);
   v.layout = custom_layout({a, -a, -a, a}, {-a, -a, a, a}, {1.0, -1.0, 1.0, -1.0}, v.arm_length);
   v.motor.model = RotorModel::kFirstOrder;
-  // 0 → 25 000 rpm in about 180 ms: four time constants (98 %) of 45 ms; the same falling.
+  // 0 → 25 000 rpm in about 0.18 s: four time constants (98 %) of 0.045 s; the same falling.
   v.motor.time_constant_up_s = 0.045;
   v.motor.time_constant_down_s = 0.045;
   v.motor.max_speed_rad_s = 25000.0 * 2.0 * 3.14159265358979323846 / 60.0;  // 2618 rad/s

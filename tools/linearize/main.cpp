@@ -46,7 +46,10 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
-    if (!vehicle_arg.empty()) cfg.mission.vehicle = vehicle_argument(vehicle_arg);
+    if (!vehicle_arg.empty()) {
+      cfg.mission.vehicle = vehicle_argument(vehicle_arg);
+      check_sensing_period(cfg.mission, "--vehicle " + vehicle_arg, "/sensing");
+    }
     const tools::LinearizeJob job =
         tools::linearize_job(cfg, config_path, controller, scenario, gains_path);
     const Mission& m = job.mission;

@@ -337,7 +337,14 @@ Config parse_config(const nlohmann::json& doc, const std::string& file) {
     c.tuning = *t;
   }
   top.finish();
+  check_sensing_period(m, file, "/vehicle/sensing");
   return c;
+}
+
+void check_sensing_period(const Mission& m, const std::string& file, const std::string& path) {
+  const double T = m.simulation.dt_s * m.simulation.controller_period_steps;
+  if (const std::string why = sensing_problem(m.vehicle.sensing, T); !why.empty())
+    throw_input_error(file, path, why);
 }
 
 }  // namespace quadtune

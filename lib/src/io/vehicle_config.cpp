@@ -1,5 +1,6 @@
 // Vehicles from JSON (config "vehicle", --vehicle): presets, fields, layouts and rotor models.
 #include <array>
+#include <cstdint>
 #include <string>
 
 #include "quadtune/io/config.hpp"
@@ -80,6 +81,13 @@ VehicleParams parse_vehicle(const nlohmann::json& value, const std::string& file
       if (motor->has(key)) f.ref(v) = motor->non_negative(key, 0.0);
     }
     motor->finish();
+  }
+  if (auto sensing = obj.object("sensing")) {
+    for (const SensingField& f : sensing_fields())
+      if (sensing->has(f.name)) f.ref(v.sensing) = sensing->non_negative(f.name, 0.0);
+    if (sensing->has("noise_seed"))
+      v.sensing.noise_seed = static_cast<std::uint64_t>(sensing->positive_integer("noise_seed", 1));
+    sensing->finish();
   }
   // After the fields: a custom layout's positions are measured against the arm length given.
   if (const nlohmann::json* layout = obj.get("layout"))

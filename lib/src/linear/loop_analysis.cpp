@@ -1,8 +1,12 @@
 #include "quadtune/linear/loop_analysis.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <span>
+#include <type_traits>
 
 #include "quadtune/linear/sampled_closed_loop.hpp"
+#include "quadtune/sim/sensed_law.hpp"
 
 namespace quadtune {
 
@@ -17,13 +21,13 @@ void sort_eigenvalues(std::vector<std::complex<double>>& ev) {
 
 LoopAnalysis analyze_continuous(const ControllerConfig& c, const VehicleParams& nominal,
                                 const QuadrotorPlant& plant, const NamedGains& gains,
-                                const HoverPoint& at, const AnalysisOptions& o) {
+                                const HoverPoint& at, const AnalysisOptions& o, double T) {
   LoopAnalysis a;
   if (o.open_loop_models) {
     a.open_loop = open_loop_model(plant, at, false);
     a.open_loop_ideal = open_loop_model(plant, at, true);
   }
-  a.closed_loop = continuous_closed_loop(c, nominal, plant, gains, at, {});
+  a.closed_loop = continuous_closed_loop(c, nominal, plant, gains, at, {}, T);
   const Eigen::VectorXcd ev =
       Eigen::EigenSolver<Eigen::MatrixXd>(a.closed_loop.sys.A, false).eigenvalues();
   a.eigenvalues.assign(ev.data(), ev.data() + ev.size());
@@ -33,14 +37,14 @@ LoopAnalysis analyze_continuous(const ControllerConfig& c, const VehicleParams& 
   for (LoopPoint p : kAllLoopPoints) {
     BrokenLoop b;
     b.point = p;
-    b.loop_transfer = loop_transfer(continuous_closed_loop(c, nominal, plant, gains, at, {p}));
+    b.loop_transfer = loop_transfer(continuous_closed_loop(c, nominal, plant, gains, at, {p}, T));
     b.margins = loop_margins(b.loop_transfer, o.margins);
     a.loops.push_back(std::move(b));
   }
   if (o.multiloop) {
     const ClosedLoopModel all =
         continuous_closed_loop(c, nominal, plant, gains, at,
-                               {LoopPoint::kU1, LoopPoint::kU2, LoopPoint::kU3, LoopPoint::kU4});
+                               {LoopPoint::kU1, LoopPoint::kU2, LoopPoint::kU3, LoopPoint::kU4}, T);
     a.multiloop = multiloop_disk_margin(loop_transfer(all), o.margins);
   }
   return a;
@@ -55,7 +59,7 @@ LoopAnalysis analyze_pid(const VehicleParams& nominal, const QuadrotorPlant& pla
   c.kind = ControllerKind::kPid;
   c.pid = options;
   c.drive = options.drive;
-  return analyze_continuous(c, nominal, plant, gains, at, o);
+  return analyze_continuous(c, nominal, plant, gains, at, o, 1e-3);
 }
 
 namespace {
@@ -104,8 +108,13 @@ LoopAnalysis analyze_mission(const Mission& m, const QuadrotorPlant& plant, cons
   NamedGains frozen = gains;  // estimates frozen at their values: no adaptation
   for (std::string_view g : law.adaptation_gains) frozen.set(g, 0.0);
   if (!o.sampled_data && law.linearization == Linearization::kContinuousJet)
-    return analyze_continuous(m.controller, m.vehicle, plant, frozen, at, o);
-  return with_quadrotor_law(m.controller, m.vehicle, ref, frozen, [&](auto& c) -> LoopAnalysis {
+    return analyze_continuous(m.controller, m.vehicle, plant, frozen, at, o, T);
+  return with_quadrotor_law(m.controller, m.vehicle, ref, frozen, [&](auto& law) -> LoopAnalysis {
+    // The law through the vehicle's sensing, its filters and delay among the loop states.
+    const std::uint64_t stream = 0;
+    SensedLaw<std::remove_reference_t<decltype(law)>, double> c(
+        law, plant.params.sensing, T, std::span<const std::uint64_t>(&stream, 1));
+    c.linear_model();
     c.reset(0.0, trim.state);
     c.update(0.0, trim.state, T);
     return analyze_sampled(plant, c, trim, T, at, o);

@@ -117,6 +117,10 @@ bool validate(const VehicleParams& v, std::string* why) {
       return false;
   }
   if (!layout_is_valid(v.layout, why)) return false;
+  if (const std::string w = sensing_invalid(v.sensing); !w.empty()) {
+    if (why) *why = w;
+    return false;
+  }
   // The rotors must be able to hold the vehicle up: 4 Kp ωmax² > m g.
   const double w_max = max_rotor_speed(m);
   const bool first_order = m.model == RotorModel::kFirstOrder;

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 
 namespace quadtune {
 namespace {
@@ -32,6 +33,27 @@ VehicleParams x500() {
   v.motor.time_constant_up_s = 0.0125;   // <timeConstantUp>
   v.motor.time_constant_down_s = 0.025;  // <timeConstantDown>
   v.motor.max_speed_rad_s = 1000.0;      // <maxRotVelocity>
+  // What PX4 puts between the x500 and its controllers. Its gyro filters (PX4-Autopilot
+  // src/modules/sensors/vehicle_angular_velocity/imu_gyro_parameters.c, commit 050fa47):
+  // IMU_GYRO_CUTOFF and IMU_DGYRO_CUTOFF 30 Hz, each a 2nd-order Butterworth; ours are first
+  // order at 30/√2 Hz, the cutoff with the same phase lag at low frequency (√2 ω/ωc).
+  SensingParams& s = v.sensing;
+  s.gyro_cutoff_hz = 30.0 / std::sqrt(2.0);
+  s.dterm_cutoff_hz = 30.0 / std::sqrt(2.0);
+  // The position loop runs on EKF2's output, every EKF2_PREDICT_US = 10 000 µs (ekf2_params.c);
+  // the output predictor leaves no lag to speak of.
+  s.estimate_rate_hz = 100.0;
+  // The Gazebo IMU is noiseless; a flying X500's is not: the ICM-42688-P of its Pixhawk 6C has
+  // 0.0028 °/s/√Hz (TDK datasheet DS-000347), and EKF2 assumes a bias walk of EKF2_GYR_B_NOISE
+  // = 1e-3 rad/s².
+  s.gyro_noise_density = 0.0028 * std::numbers::pi / 180.0;
+  s.gyro_bias_walk = 1e-3;
+  // Assumed, not published: an EKF2 estimate aided by RTK GNSS or motion capture.
+  s.position_noise_m = 0.01;
+  s.velocity_noise_m_s = 0.02;
+  // Assumed: one rate-loop period (IMU_GYRO_RATEMAX = 400 Hz) from the rate controller through
+  // the control allocator to the ESCs.
+  s.motor_delay_s = 0.0025;
   return v;
 }
 
@@ -68,6 +90,18 @@ VehicleParams crazyflie() {
   v.motor.time_constant_up_s = 0.045;
   v.motor.time_constant_down_s = 0.045;
   v.motor.max_speed_rad_s = 25000.0 * 2.0 * 3.14159265358979323846 / 60.0;  // 2618 rad/s
+  // crazyflie-firmware (src/hal/src/sensors_bmi088_bmp3xx.c): GYRO_LPF_CUTOFF_FREQ 80 Hz, a
+  // 2nd-order filter (lpf2p); ours first order at 80/√2 Hz (the same low-frequency lag). Its
+  // rate PID's D-term filter is off by default (ATTITUDE_RATE_LPF_ENABLE false). Its position
+  // controller runs at RATE_100_HZ (stabilizer_types.h).
+  SensingParams& s = v.sensing;
+  s.gyro_cutoff_hz = 80.0 / std::sqrt(2.0);
+  s.estimate_rate_hz = 100.0;
+  // The BMI088's gyro: 0.014 °/s/√Hz (Bosch datasheet BST-BMI088-DS001).
+  s.gyro_noise_density = 0.014 * std::numbers::pi / 180.0;
+  // Assumed, not published: a Lighthouse or motion-capture estimate.
+  s.position_noise_m = 0.002;
+  s.velocity_noise_m_s = 0.01;
   return v;
 }
 

@@ -35,11 +35,16 @@ Config parse_config(const nlohmann::json& doc, const std::string& file);
 
 // A vehicle: a preset name ("thesis", "x500", "crazyflie") or an object of SPEC §3 fields over
 // its "base" preset (else over `base`), with "layout" ("plus", "x" or {"rotors": [{"x_m",
-// "y_m", "yaw_sign"} × 4]}) and "motor" {"model": "dc_motor" | "first_order", ...}.
+// "y_m", "yaw_sign"} × 4]}), "motor" {"model": "dc_motor" | "first_order", ...} and "sensing"
+// {SensingParams' fields, "noise_seed"} (model/sensing.hpp).
 VehicleParams parse_vehicle(const nlohmann::json& value, const std::string& file,
                             const std::string& path, const VehicleParams& base);
 // --vehicle NAME|FILE: a preset, or a JSON file holding a vehicle (an object as above).
 VehicleParams vehicle_argument(const std::string& arg);
+// Throws InputError (file, path) when the vehicle's sensing cannot be flown at the mission's
+// controller period: a cutoff or estimate rate at or above its Nyquist frequency, a delay of
+// more than kMaxDelayPeriods periods.
+void check_sensing_period(const Mission& m, const std::string& file, const std::string& path);
 Signal parse_signal(const nlohmann::json& value, const std::string& file, const std::string& path);
 // A scenario: a built-in name (string) or a user scenario object.
 Scenario parse_scenario(const nlohmann::json& value, const std::string& file,

@@ -38,11 +38,14 @@ inline constexpr LoopPoint kAllLoopPoints[kLoopPoints] = {
 // The continuous-time closed loop of any quadrotor law (the registry builds it in
 // ClosedLoopJet): plant states, then the law's continuous loop states (its loop_state_names()),
 // exact Jacobians. `nominal` is the controller's model, `plant` the flown one; `gains` all of
-// the law's, in its default_gains() order.
+// the law's, in its default_gains() order. The plant's sensing (plant.params.sensing: filters,
+// lags, the motor delay) adds its states after the law's; the controller period [s] rounds the
+// delay and sizes the estimate hold as a flight does (sim/sensed_law.hpp).
 ClosedLoopModel continuous_closed_loop(const ControllerConfig& controller,
                                        const VehicleParams& nominal, const QuadrotorPlant& plant,
                                        const NamedGains& gains, const HoverPoint& at,
-                                       const std::vector<LoopPoint>& open);
+                                       const std::vector<LoopPoint>& open,
+                                       double controller_period_s = 1e-3);
 
 // The same for the cascade PID with these options.
 ClosedLoopModel pid_closed_loop(const VehicleParams& nominal, const QuadrotorPlant& plant,

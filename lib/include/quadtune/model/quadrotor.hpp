@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <type_traits>
 
 #include "quadtune/model/kinematics.hpp"
@@ -134,6 +135,9 @@ struct QuadrotorPlantT {
   // Fraction of the commanded voltage each motor turns into torque (1 = healthy); a weakened
   // motor of robust tuning has less (e.g. 0.8). Not applied with ideal rotors.
   std::array<P, 4> motor_efficiency{1.0, 1.0, 1.0, 1.0};
+  // Which noise this plant's flights see (with params.sensing.noise_seed): robust tuning gives
+  // each sampled plant its own.
+  std::uint64_t noise_stream = 0;
 
   static constexpr int kStates = kStateSize;
   static constexpr int kInputs = kInputSize;

@@ -13,6 +13,8 @@
 #include <array>
 #include <string>
 
+#include "quadtune/model/sensing.hpp"
+
 namespace quadtune {
 
 inline constexpr double kGravity = 9.81;  // [m/s^2], SPEC §1
@@ -84,7 +86,8 @@ struct VehicleParamsT {
   P drag_coefficient = 3.2320e-7;  // [N m s^2/rad^2] C_D: rotor drag torque C_D ω²
   P rotor_inertia = 2.8385e-5;     // [kg m^2] Jr
   MotorParamsT<P> motor;
-  RotorLayout layout;  // shared by every lane of an ensemble
+  RotorLayout layout;     // shared by every lane of an ensemble
+  SensingParams sensing;  // the flight controller's view of it; shared by every lane
 };
 using VehicleParams = VehicleParamsT<double>;
 

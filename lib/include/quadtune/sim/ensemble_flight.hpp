@@ -23,6 +23,7 @@
 #include "quadtune/reference/reference_cursor.hpp"
 #include "quadtune/reference/scenario.hpp"
 #include "quadtune/sim/closed_loop.hpp"
+#include "quadtune/sim/sensed_law.hpp"
 #include "quadtune/simd/lane_math.hpp"
 
 namespace quadtune {
@@ -70,7 +71,12 @@ EnsembleFlight fly_ensemble(std::span<const QuadrotorPlant> plants, Law& law,
     for (int j = 0; j < kStateSize; ++j) x[j].set(i, x0[j]);
   }
   const double max_att = opt.max_attitude_deg * std::numbers::pi / 180.0;
-  law.reset(0.0, x);
+  std::array<std::uint64_t, kLaneWidth> streams{};
+  for (int i = 0; i < kLaneWidth; ++i)
+    streams[i] = plants[std::min(static_cast<size_t>(i), plants.size() - 1)].noise_stream;
+  SensedLaw<Law&, L> sensed(law, plants[0].params.sensing, opt.dt_s * opt.controller_period_steps,
+                            streams);
+  sensed.reset(0.0, x);
   M failed(false);
   long k = 0;  // the sample's step index
   auto fail = [&](const M& now, FailureKind kind, double t) {
@@ -98,7 +104,7 @@ EnsembleFlight fly_ensemble(std::span<const QuadrotorPlant> plants, Law& law,
   // (ReferenceCursor: a signal is re-evaluated only when its sample can have changed.)
   ReferenceCursor cursor(scenario.reference);
   auto references = [&](double t) { return std::tuple<const QuadReferenceSample&>(cursor.at(t)); };
-  run_closed_loop(plant, law, x, scenario.duration_s, opt, observe, references);
+  run_closed_loop(plant, sensed, x, scenario.duration_s, opt, observe, references);
   const long n = std::lround(scenario.duration_s / opt.dt_s);
   for (int i = 0; i < kLaneWidth; ++i)
     if (!f.status[i].failed) f.status[i].steps = n;

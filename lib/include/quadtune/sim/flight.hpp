@@ -18,6 +18,7 @@
 #include "quadtune/reference/reference_cursor.hpp"
 #include "quadtune/reference/scenario.hpp"
 #include "quadtune/sim/closed_loop.hpp"
+#include "quadtune/sim/sensed_law.hpp"
 
 namespace quadtune {
 
@@ -44,7 +45,10 @@ RunStatus fly(const QuadrotorPlant& plant, Law& law, const Scenario& scenario,
               Sink&& sink) {
   x = initial_state(plant, scenario).template cast<T>();
   const double max_att = opt.max_attitude_deg * std::numbers::pi / 180.0;
-  law.reset(0.0, x);
+  // The law ticks through the vehicle's sensing (nothing, for the thesis vehicle).
+  SensedLaw<Law&, T> sensed(law, plant.params.sensing, opt.dt_s * opt.controller_period_steps,
+                            std::span<const std::uint64_t>(&plant.noise_stream, 1));
+  sensed.reset(0.0, x);
   auto observe = [&](double t, const QuadState<T>& s, const QuadInput<T>& u, double dt,
                      const EulerTrig<T>& trig, const QuadReferenceSample& r) -> FailureKind {
     acc.add(t, s, u, law.allocation_limited(), dt, trig, r);
@@ -60,7 +64,7 @@ RunStatus fly(const QuadrotorPlant& plant, Law& law, const Scenario& scenario,
   // (ReferenceCursor: a signal is re-evaluated only when its sample can have changed.)
   ReferenceCursor cursor(scenario.reference);
   auto references = [&](double t) { return std::tuple<const QuadReferenceSample&>(cursor.at(t)); };
-  return run_closed_loop(plant, law, x, scenario.duration_s, opt, observe, references);
+  return run_closed_loop(plant, sensed, x, scenario.duration_s, opt, observe, references);
 }
 
 }  // namespace quadtune

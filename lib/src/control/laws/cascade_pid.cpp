@@ -34,10 +34,38 @@ NamedGains CascadePidT<T>::default_gains() {
   return NamedGains(std::move(s));
 }
 
+namespace {
+
+// The fastest attitude-loop crossover [rad/s] that the vehicle's rotors and sensing leave 45° of
+// phase margin at: a PD loop on the rigid body's double integrator has about 90° of phase at its
+// crossover, and the rotor lag, the gyro and D-term filters and the motor delay take
+//   atan(ω τ_rotor) + atan(ω/ω_gyro) + atan(ω/ω_dterm) + ω τ_delay,
+// which this bisects for 45°. A DC motor's lag is that of the drive's speed loop (1/kω).
+double attitude_crossover_limit(const VehicleParams& v) {
+  const double tau_rotor = v.motor.model == RotorModel::kFirstOrder
+                               ? v.motor.time_constant_up_s
+                               : 1.0 / RotorDriveOptions{}.speed_gain_per_s;
+  const SensingParams& s = v.sensing;
+  const auto lag = [&](double w) {
+    double phi = std::atan(w * tau_rotor) + w * s.motor_delay_s;
+    if (s.gyro_cutoff_hz > 0.0) phi += std::atan(w / (2.0 * std::numbers::pi * s.gyro_cutoff_hz));
+    if (s.dterm_cutoff_hz > 0.0) phi += std::atan(w / (2.0 * std::numbers::pi * s.dterm_cutoff_hz));
+    return phi;
+  };
+  double lo = 0.0, hi = 1e5;
+  for (int i = 0; i < 200 && hi - lo > 1e-9 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (lag(mid) < std::numbers::pi / 4.0 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+}  // namespace
+
 NamedGains cascade_pid_gains_for(NamedGains thesis_gains, const VehicleParams& v) {
   const VehicleParams t = thesis_vehicle();
   if (v.mass == t.mass && v.Ix == t.Ix && v.Iy == t.Iy && v.Iz == t.Iz &&
-      v.arm_length == t.arm_length)
+      v.arm_length == t.arm_length && !v.sensing.any())
     return thesis_gains;
   const auto factor = [&](const std::string& name) {
     if (name.rfind("U1.", 0) == 0) return v.mass / t.mass;
@@ -53,7 +81,29 @@ NamedGains cascade_pid_gains_for(NamedGains thesis_gains, const VehicleParams& v
     g.lower *= k;
     g.upper *= k;
   }
-  return NamedGains(std::move(specs));
+  NamedGains carried(std::move(specs));
+  // Seen through filters and a delay, each attitude loop no faster than they allow. Its
+  // derivative acts on the measured rate alone (J s² φ = kp (φd − φ) − kd s φ, J = I/d for roll
+  // and pitch, whose U2 and U3 are forces at the arm, Iz for yaw), so its crossover is at most
+  // kd / J: a loop above the limit gets kd k, k = limit / (kd / J), and keeps kp (the set-point
+  // bandwidth kp/kd then rises) unless its damping ζ = kd / (2 √(kp J)) would fall below 0.7.
+  // The thesis's own loops, with perfect sensing, are left as Table 3.3 has them.
+  if (!v.sensing.any()) return carried;
+  const double w_max = attitude_crossover_limit(v);
+  const struct {
+    const char* loop;
+    double J;  // [kg m] roll and pitch, [kg m²] yaw
+  } loops[] = {{"U2", v.Ix / v.arm_length}, {"U3", v.Iy / v.arm_length}, {"U4", v.Iz}};
+  for (const auto& l : loops) {
+    const std::string loop = l.loop;
+    const double kd = carried.get(loop + ".kd");
+    if (!(kd / l.J > w_max)) continue;
+    const double kd_slow = w_max * l.J;
+    carried.set(loop + ".kd", kd_slow);
+    const double kp_damped = kd_slow * kd_slow / (4.0 * 0.7 * 0.7 * l.J);
+    carried.set(loop + ".kp", std::min(carried.get(loop + ".kp"), kp_damped));
+  }
+  return carried;
 }
 
 template <typename T>

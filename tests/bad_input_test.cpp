@@ -58,6 +58,12 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
   write_text(dir / "overflow.json", R"({"vehicle": {"mass": 1e400}})");
   write_text(dir / "negative-inertia.json", R"({"vehicle": {"Ix": -1}})");
   write_text(dir / "zero-voltage.json", R"({"vehicle": {"motor": {"max_voltage": 0}}})");
+  write_text(dir / "noisy.json",
+             R"({"vehicle": {"base": "x500", "sensing": {"gyro_noise_density": -1}}})");
+  write_text(dir / "late.json", R"({"vehicle": {"sensing": {"motor_delay_s": 2}}})");
+  write_text(dir / "nyquist.json", R"({"vehicle": {"sensing": {"gyro_cutoff_hz": 600}}})");
+  write_text(dir / "sensing-key.json", R"({"vehicle": {"sensing": {"gyro_cutof_hz": 30}}})");
+  write_text(dir / "fast-filter.json", R"({"base": "x500", "sensing": {"dterm_cutoff_hz": 800}})");
   write_text(dir / "period.json", R"({"simulation": {"controller_period_steps": 1000000000000}})");
   write_text(dir / "log.json", R"({"simulation": {"log_every_steps": -1}})");
   write_text(dir / "duration.json", R"({"scenario": {"base": "helix", "duration_s": -5}})");
@@ -159,6 +165,16 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {sim, "--vehicle fast-rotor.json",
        "fast-rotor.json: /motor/max_speed_rad_s: expected at most 1e5 rad/s"},
       {sim, "--vehicle jet-rotor.json", "jet-rotor.json: /motor/model: unknown rotor model"},
+      {sim, "--config noisy.json",
+       "noisy.json: /vehicle/sensing/gyro_noise_density: expected a finite number >= 0"},
+      {tune, "--config late.json",
+       "late.json: /vehicle/sensing/motor_delay_s: expected a number in [0, 1], got 2"},
+      {lin, "--config nyquist.json",
+       "nyquist.json: /vehicle/sensing: gyro_cutoff_hz 600 Hz is not below the controller's "
+       "Nyquist frequency 500 Hz"},
+      {sim, "--config sensing-key.json", "/vehicle/sensing/gyro_cutof_hz: unknown key"},
+      {sim, "--vehicle fast-filter.json",
+       "--vehicle fast-filter.json: /sensing: dterm_cutoff_hz 800 Hz is not below"},
       {lin, "--vehicle flat-layout.json", "flat-layout.json: /layout/rotors: expected"},
       {sim, "--config deep.json", "nested deeper than 64 levels"},
       {tune, "--config deep.json", "nested deeper than 64 levels"},

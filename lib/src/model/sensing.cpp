@@ -38,14 +38,14 @@ std::string sensing_problem(const SensingParams& s, double T) {
   const double nyquist_hz = 0.5 / T;
   const auto above = [&](const char* name, double hz) {
     if (hz > 0.0 && hz >= nyquist_hz)
-      why << "sensing." << name << " " << hz << " Hz is not below the controller's Nyquist "
+      why << name << " " << hz << " Hz is not below the controller's Nyquist "
           << "frequency " << nyquist_hz << " Hz (controller period " << T << " s)";
   };
   above("gyro_cutoff_hz", s.gyro_cutoff_hz);
   if (why.tellp() == 0) above("dterm_cutoff_hz", s.dterm_cutoff_hz);
   if (why.tellp() == 0) above("estimate_rate_hz", s.estimate_rate_hz);
   if (why.tellp() == 0 && delay_periods(s, T) > kMaxDelayPeriods)
-    why << "sensing.motor_delay_s " << s.motor_delay_s << " s is more than " << kMaxDelayPeriods
+    why << "motor_delay_s " << s.motor_delay_s << " s is more than " << kMaxDelayPeriods
         << " controller periods of " << T << " s";
   return why.str();
 }

@@ -58,24 +58,29 @@ StateSpace loop_at(const VehicleParams& v, const NamedGains& gains, LoopPoint p,
 
 TEST_CASE("The counter-based noise is standard normal and a function of its key and counter",
           "[sensing]") {
-  // 2e5 samples: the mean's standard error is 0.0022, the variance's 0.0032 (√(2/n)); the
-  // fraction within ±1 is 0.6827 (the normal's), its standard error 0.001.
+  // 2 × 1e5 samples: the mean's standard error is 0.0022, the variance's 0.0032 (√(2/n)); the
+  // fraction within ±1 is 0.6827 (the normal's), its standard error 0.001; a pair's two
+  // numbers are uncorrelated (their product's mean has standard error 0.0022).
   const std::uint64_t key = noise_key(1, 3);
-  const int n = 200000;
-  double sum = 0.0, sum2 = 0.0, within = 0.0;
+  const int n = 100000;
+  double sum = 0.0, sum2 = 0.0, within = 0.0, cross = 0.0;
   for (int i = 0; i < n; ++i) {
-    const double z = counter_normal(key, static_cast<std::uint64_t>(i));
-    sum += z;
-    sum2 += z * z;
-    within += std::abs(z) < 1.0;
+    const NormalPair z = counter_normals(key, static_cast<std::uint64_t>(i));
+    for (double v : {z.first, z.second}) {
+      sum += v;
+      sum2 += v * v;
+      within += std::abs(v) < 1.0;
+    }
+    cross += z.first * z.second;
   }
-  const double mean = sum / n;
+  const double mean = sum / (2 * n);
   CHECK(std::abs(mean) < 0.01);
-  CHECK(sum2 / n - mean * mean == Approx(1.0).margin(0.015));
-  CHECK(within / n == Approx(0.6827).margin(0.005));
-  CHECK(counter_normal(key, 12345) == counter_normal(noise_key(1, 3), 12345));
-  CHECK(counter_normal(key, 12345) != counter_normal(noise_key(1, 4), 12345));
-  CHECK(counter_normal(key, 12345) != counter_normal(noise_key(2, 3), 12345));
+  CHECK(sum2 / (2 * n) - mean * mean == Approx(1.0).margin(0.015));
+  CHECK(within / (2 * n) == Approx(0.6827).margin(0.005));
+  CHECK(std::abs(cross / n) < 0.01);
+  CHECK(counter_normals(key, 12345).first == counter_normals(noise_key(1, 3), 12345).first);
+  CHECK(counter_normals(key, 12345).first != counter_normals(noise_key(1, 4), 12345).first);
+  CHECK(counter_normals(key, 12345).first != counter_normals(noise_key(2, 3), 12345).first);
 }
 
 TEST_CASE("The chain's filters, hold and delay act as their definitions say", "[sensing]") {

@@ -85,6 +85,17 @@ nlohmann::ordered_json report_head(const Mission& mission, const RunStatus& stat
         {"duration_s", mission.scenario.duration_s},
         {"steps", run_status.steps}}}};
   if (!estimates_in.empty()) report["estimates"] = estimates;
+  // What the law saw of the vehicle, when it saw anything but the true state at once.
+  if (const SensingParams& s = mission.vehicle.sensing; s.any()) {
+    nlohmann::ordered_json sensing;
+    SensingParams copy = s;
+    for (const SensingField& f : sensing_fields()) sensing[f.name] = f.ref(copy);
+    sensing["noise_seed"] = s.noise_seed;
+    const double T = o.dt_s * o.controller_period_steps;
+    sensing["motor_delay_periods"] = delay_periods(s, T);
+    sensing["estimate_hold_periods"] = estimate_hold_periods(s, T);
+    report["simulation"]["sensing"] = std::move(sensing);
+  }
   return report;
 }
 

@@ -134,9 +134,11 @@ void parse_tuning(const nlohmann::json& tuning, const std::string& file, const s
     c.effort = w->non_negative("effort", c.effort);
     c.saturation = w->non_negative("saturation", c.saturation);
     c.max_tilt_deg = w->non_negative("max_tilt_deg", c.max_tilt_deg);
+    c.command_jitter = w->non_negative("command_jitter", c.command_jitter);
     c.failure_penalty = w->positive("failure_penalty", c.failure_penalty);
-    for (const char* key : {"position_itae", "position_ise", "position_iae", "yaw_itae", "yaw_ise",
-                            "yaw_iae", "effort", "saturation", "max_tilt_deg", "failure_penalty"})
+    for (const char* key :
+         {"position_itae", "position_ise", "position_iae", "yaw_itae", "yaw_ise", "yaw_iae",
+          "effort", "saturation", "max_tilt_deg", "command_jitter", "failure_penalty"})
       if (w->has(key) && !(w->peek(key)->get<double>() <= kMaxWeight))
         w->fail(key, "expected a weight of at most 1e6");
     if (!(c.position_itae + c.position_ise + c.position_iae + c.yaw_itae + c.yaw_ise + c.yaw_iae +

@@ -52,6 +52,9 @@ ojson cases_json(const GainProblem& p, const GainEvaluation& e) {
                      {"failed", c.failed},
                      {"position_rms_m", c.position_rms_m},
                      {"max_tilt_deg", c.terms.max_tilt_deg}});
+  if (p.options().base.vehicle.sensing.noisy())
+    for (size_t i = 0; i < e.cases.size(); ++i)
+      cases[i]["command_jitter"] = e.cases[i].terms.command_jitter;
   return {{"scenario_mean", e.scenario_mean},
           {"scenario_worst", e.scenario_worst},
           {"scenario_relative", e.scenario_relative},
@@ -103,6 +106,18 @@ ojson tune_report(const TuneOutcome& o) {
   ojson free = ojson::array();
   for (const std::string& f : p.free_names()) free.push_back(f);
   const ControllerKind kind = opt.base.controller.kind;
+  ojson weights = {{"position_itae", w.position_itae},
+                   {"position_ise", w.position_ise},
+                   {"position_iae", w.position_iae},
+                   {"yaw_itae", w.yaw_itae},
+                   {"yaw_ise", w.yaw_ise},
+                   {"yaw_iae", w.yaw_iae},
+                   {"effort", w.effort},
+                   {"saturation", w.saturation},
+                   {"max_tilt_deg", w.max_tilt_deg}};
+  // Counted only where the vehicle's sensors are noisy.
+  if (opt.base.vehicle.sensing.noisy()) weights["command_jitter"] = w.command_jitter;
+  weights["failure_penalty"] = w.failure_penalty;
   return {
       {"schema", kTuneSchema},
       {"controller", controller_name(kind)},
@@ -123,17 +138,7 @@ ojson tune_report(const TuneOutcome& o) {
        uses_gradient && p.exact_gradient() ? ojson(gradient_kernel_isa()) : ojson(nullptr)},
       {"free", free},
       {"objective",
-       {{"weights",
-         {{"position_itae", w.position_itae},
-          {"position_ise", w.position_ise},
-          {"position_iae", w.position_iae},
-          {"yaw_itae", w.yaw_itae},
-          {"yaw_ise", w.yaw_ise},
-          {"yaw_iae", w.yaw_iae},
-          {"effort", w.effort},
-          {"saturation", w.saturation},
-          {"max_tilt_deg", w.max_tilt_deg},
-          {"failure_penalty", w.failure_penalty}}},
+       {{"weights", weights},
         {"robust",
          {{"samples", ro.samples},
           {"seed", ro.seed},

@@ -124,6 +124,7 @@ QuadrotorPlant make_plant(const VehicleParams& nominal, const Scenario& s) {
   plant.mass.initial_kg *= s.plant.mass_scale;
   plant.mass.final_kg *= s.plant.mass_scale;
   plant.motor_efficiency = s.plant.motor_efficiency;
+  plant.noise_stream = s.plant.noise_stream;
   plant.params.mass = plant.mass.at(0.0);
   return plant;
 }

@@ -18,6 +18,7 @@ double factor(std::mt19937_64& rng, double spread) {
 
 PlantSample PlantSampler::next() {
   PlantSample p;
+  p.noise_stream = drawn_;
   if (drawn_++ == 0) return p;  // nominal
   // Every draw is taken whatever the spreads, so one spread set to 0 leaves the others alone.
   p.mass_scale = factor(rng_, r_.mass);
@@ -48,6 +49,7 @@ Scenario perturbed(const Scenario& s, const PlantSample& p) {
   for (const auto& f : p.scale) out.plant.scale.push_back(f);
   out.plant.mass_scale *= p.mass_scale;
   if (p.weak_motor >= 0) out.plant.motor_efficiency[p.weak_motor] *= p.weak_motor_efficiency;
+  out.plant.noise_stream = p.noise_stream;
   return out;
 }
 

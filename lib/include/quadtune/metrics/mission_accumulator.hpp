@@ -37,6 +37,9 @@ namespace quadtune {
 //   effort:         ∫ Σ (Vi − Vh)² dt / T  [V²]    (ideal rotors: of ωi − ωh, [rad²/s²])
 //   saturation:     fraction of time any input is at 0 or its maximum [-]
 //   max_tilt_deg:   peak angle between thrust axis and vertical [deg]
+//   command_jitter: Σ_k Σ_i ((u_i[k] − u_i[k−1]) / u_max)² / T  [1/s] over the samples k, what
+//                   sensor noise costs a vehicle in motor wear, heat and current: the power of
+//                   the commands' first difference, a high-pass. Counted with noise on only.
 template <typename T>
 struct CostTerms {
   T position_itae = T(0.0), position_ise = T(0.0), position_iae = T(0.0);
@@ -44,6 +47,7 @@ struct CostTerms {
   T effort = T(0.0);
   PrimalOf<T> saturation = 0.0;  // a time fraction: piecewise constant in the gains (no gradient)
   T max_tilt_deg = T(0.0);
+  T command_jitter = T(0.0);
 };
 
 // The cost terms of lane `lane` of an ensemble's terms (of a double or Jet run: the real parts).
@@ -59,6 +63,7 @@ CostTerms<double> lane_terms(const CostTerms<T>& c, int lane) {
   out.effort = lane_value(c.effort, lane);
   out.saturation = lane_value(c.saturation, lane);
   out.max_tilt_deg = lane_value(c.max_tilt_deg, lane);
+  out.command_jitter = lane_value(c.command_jitter, lane);
   return out;
 }
 
@@ -121,6 +126,8 @@ class MissionAccumulatorT {
         add_to(c_.effort, T(dv * dv * dt));
       }
     }
+    if (jitter_) [[unlikely]]
+      add_jitter(u);
     for (int i = 0; i < 4; ++i)
       saturated = saturated || primal(u[i]) <= 0.0 || primal(u[i]) >= max_;
     add_time_when(saturated_s_, saturated, dt);
@@ -149,6 +156,9 @@ class MissionAccumulatorT {
       if (spec_) add_spec(t, x, e3, allocation_limited, dt);
   }
 
+  // Counts command_jitter from the next sample on (a flight with sensor noise).
+  void track_command_jitter() { jitter_ = true; }
+
   // Position error [m] of the last sample (for the failure bound), and as T.
   const R& last_position_error_m() const { return last_error_m_; }
   const T& last_position_error() const { return last_error_; }
@@ -165,7 +175,9 @@ class MissionAccumulatorT {
     const T half_sq(0.5 * D * D);
     c.position_itae /= half_sq;
     c.yaw_itae /= half_sq;
-    for (T* v : {&c.position_ise, &c.position_iae, &c.yaw_ise, &c.yaw_iae, &c.effort}) *v /= T(D);
+    for (T* v :
+         {&c.position_ise, &c.position_iae, &c.yaw_ise, &c.yaw_iae, &c.effort, &c.command_jitter})
+      *v /= T(D);
     c.saturation = saturated_s_ / D;
     // acos' is infinite at 1: a run that never tilts has tilt 0 and no gradient.
     const M tilted = min_cos_ < 1.0;
@@ -246,6 +258,22 @@ class MissionAccumulatorT {
     if (allocation_limited) m_.allocation_limited_time_s += dt;
   }
 
+  // Out of line: only a flight with sensor noise takes it.
+  [[gnu::noinline]] void add_jitter(const QuadInput<T>& u) {
+    if (!have_last_u_) {
+      last_u_ = u;
+      have_last_u_ = true;
+      return;
+    }
+    T sum(0.0);
+    for (int i = 0; i < 4; ++i) {
+      const T du = (u[i] - last_u_[i]) / T(max_);
+      sum += du * du;
+    }
+    add_to(c_.command_jitter, sum);
+    last_u_ = u;
+  }
+
   // sum += inc (an ensemble: in its active lanes only).
   template <typename S>
   void add_to(S& sum, const S& inc) const {
@@ -274,8 +302,11 @@ class MissionAccumulatorT {
   const QuadReference& ref_;
   R hover_, hover_speed_, max_;
   bool spec_;
-  M active_ = M(true);  // the lanes still flying (a scalar run: always)
-  CostTerms<T> c_;      // raw integrals until terms() averages them
+  M active_ = M(true);   // the lanes still flying (a scalar run: always)
+  CostTerms<T> c_;       // raw integrals until terms() averages them
+  bool jitter_ = false;  // count command_jitter
+  bool have_last_u_ = false;
+  QuadInput<T> last_u_;
   R saturated_s_ = 0.0, duration_s_ = 0.0;
   R last_error_m_ = 0.0, max_error_m_ = 0.0, max_yaw_error_ = 0.0;
   R min_cos_ = 1.0, max_tilt_bound_ = 0.0;

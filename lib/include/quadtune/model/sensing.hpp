@@ -76,20 +76,24 @@ inline int estimate_hold_periods(const SensingParams& s, double T) {
   return std::max(1, static_cast<int>(std::lround(1.0 / (s.estimate_rate_hz * T))));
 }
 
-// A standard normal number that depends only on (key, counter): the same for a flight in any
-// lane, thread or rank. SplitMix64's finalizer as the hash, Box–Muller for the normal.
+// Two independent standard normal numbers that depend only on (key, counter): the same for a
+// flight in any lane, thread or rank. SplitMix64's finalizer hashes the counter into two 32-bit
+// uniforms, Box–Muller turns them into normals (|z| < 6.7 by the uniforms' resolution).
 inline std::uint64_t mix64(std::uint64_t z) {
   z += 0x9E3779B97F4A7C15ull;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
 }
-inline double counter_normal(std::uint64_t key, std::uint64_t counter) {
-  const std::uint64_t a = mix64(key ^ mix64(2 * counter));
-  const std::uint64_t b = mix64(key ^ mix64(2 * counter + 1));
-  const double u1 = (static_cast<double>(a >> 11) + 0.5) * 0x1p-53;  // (0, 1)
-  const double u2 = static_cast<double>(b >> 11) * 0x1p-53;          // [0, 1)
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+struct NormalPair {
+  double first, second;
+};
+inline NormalPair counter_normals(std::uint64_t key, std::uint64_t counter) {
+  const std::uint64_t h = mix64(key ^ mix64(counter));
+  const double u1 = (static_cast<double>(h >> 32) + 0.5) * 0x1p-32;    // (0, 1)
+  const double u2 = static_cast<double>(h & 0xFFFFFFFFull) * 0x1p-32;  // [0, 1)
+  const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * std::numbers::pi * u2;
+  return {r * std::cos(a), r * std::sin(a)};
 }
 // The key of flight `stream` under `seed`.
 inline std::uint64_t noise_key(std::uint64_t seed, std::uint64_t stream) {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -56,6 +57,7 @@ struct PlantPerturbation {
   bool mass_of_thesis_vehicle = false;
   double mass_scale = 1.0;  // multiplies the whole mass profile (robust sampling)
   std::array<double, 4> motor_efficiency{1.0, 1.0, 1.0, 1.0};  // see QuadrotorPlant
+  std::uint64_t noise_stream = 0;  // see QuadrotorPlant (robust sampling: the sample's index)
 };
 
 struct InitialCondition {

@@ -46,8 +46,10 @@ inline MissionAccumulatorT<EnsembleScalar> ensemble_accumulator(
     max_input.set(
         i, p.ideal_rotors ? max_rotor_speed(p.params.motor) : max_rotor_input(p.params.motor));
   }
-  return MissionAccumulatorT<EnsembleScalar>(scenario, hover, hover_speed, max_input,
-                                             !plants[0].ideal_rotors, false);
+  MissionAccumulatorT<EnsembleScalar> acc(scenario, hover, hover_speed, max_input,
+                                          !plants[0].ideal_rotors, false);
+  if (plants[0].params.sensing.noisy()) acc.track_command_jitter();
+  return acc;
 }
 
 // Flies `plants` (1 … kLaneWidth, same rotor model) with `law` from the scenario's initial

@@ -23,16 +23,19 @@
 namespace quadtune {
 
 // The accumulator of a mission on `plant`: effort relative to the hover trim (voltages, or rotor
-// speeds with ideal rotors), saturation against the input's range.
+// speeds with ideal rotors), saturation against the input's range, command jitter with sensor
+// noise.
 template <typename T>
 MissionAccumulatorT<T> mission_accumulator(const QuadrotorPlant& plant, const Scenario& scenario,
                                            bool spec_metrics) {
   const HoverTrim trim = hover_trim(plant.params, plant.mass.at(0.0));
   const bool volts = !plant.ideal_rotors;
-  return MissionAccumulatorT<T>(
+  MissionAccumulatorT<T> acc(
       scenario, volts ? trim.voltage : trim.rotor_speed_rad_s, trim.rotor_speed_rad_s,
       volts ? max_rotor_input(plant.params.motor) : max_rotor_speed(plant.params.motor), volts,
       spec_metrics);
+  if (plant.params.sensing.noisy()) acc.track_command_jitter();
+  return acc;
 }
 
 // Flies `law` from the scenario's initial state for its duration; x ends as the final state.

@@ -138,44 +138,66 @@ class SensedLaw {
            static_cast<std::size_t>(delay_) * kInputSize;
   }
 
-  // One standard normal number per lane for channel c of this tick.
-  T normal(int channel) const {
-    const std::uint64_t counter = tick_ * 32u + static_cast<std::uint64_t>(channel);
+  // Two standard normal numbers per lane for pair `pair` of this tick.
+  std::array<T, 2> normals(int pair) const {
+    const std::uint64_t counter = tick_ * 8u + static_cast<std::uint64_t>(pair);
     if constexpr (kIsEnsemble<T>) {
-      T n(0.0);
-      for (int i = 0; i < kLaneWidth; ++i) n.set(i, counter_normal(keys_[i], counter));
+      std::array<T, 2> n{T(0.0), T(0.0)};
+      for (int i = 0; i < kLaneWidth; ++i) {
+        const NormalPair z = counter_normals(keys_[i], counter);
+        n[0].set(i, z.first);
+        n[1].set(i, z.second);
+      }
       return n;
     } else {
-      return T(counter_normal(keys_[0], counter));
+      const NormalPair z = counter_normals(keys_[0], counter);
+      return {T(z.first), T(z.second)};
     }
   }
 
+  // The pairs of a tick: 0–2 the gyro's white noise (p, q, r) and bias steps (p, q, r), 3–5
+  // the held estimates' (x … vz, at a sample), 6–7 the attitude's (φ, θ, ψ).
   void measure(const QuadState<T>& x) {
     const bool noise = !linear_ && s_.noisy();
     seen_ = x;
+    std::array<T, 6> gyro_noise{};
+    if (noise)
+      for (int k = 0; k < 3; ++k) {
+        const std::array<T, 2> z = normals(k);
+        gyro_noise[2 * k] = z[0];
+        gyro_noise[2 * k + 1] = z[1];
+      }
     for (int j = 0; j < kRateChannels; ++j) {
       T g = x[idx::p + j];
       if (noise) {
-        bias_[j] += walk_gyro_ * normal(16 + j);
-        g += bias_[j] + white_gyro_ * normal(idx::p + j);
+        bias_[j] += walk_gyro_ * gyro_noise[3 + j];
+        g += bias_[j] + white_gyro_ * gyro_noise[j];
       }
       gyro_[j] += a_gyro_ * (g - gyro_[j]);
       dterm_[j] += a_dterm_ * (gyro_[j] - dterm_[j]);
       seen_[idx::p + j] = dterm_[j];
     }
     const bool sample = tick_ % static_cast<std::uint64_t>(hold_) == 0;
+    const bool attitude_noise = noise && s_.attitude_noise_rad > 0.0;
+    std::array<T, 2> held_noise{}, attitude{};
     for (int j = 0; j < kEstimateChannels; ++j) {
       lag_[j] += a_lag_ * (x[j] - lag_[j]);
       if (j >= kHeldChannels) {
         seen_[j] = lag_[j];
-        if (noise && s_.attitude_noise_rad > 0.0) seen_[j] += s_.attitude_noise_rad * normal(j);
+        if (attitude_noise) {
+          if ((j - kHeldChannels) % 2 == 0) attitude = normals(6 + (j - kHeldChannels) / 2);
+          seen_[j] += s_.attitude_noise_rad * attitude[(j - kHeldChannels) % 2];
+        }
         continue;
       }
       hold_lag_[j] += a_hold_ * (lag_[j] - hold_lag_[j]);
       if (sample) {
         held_[j] = hold_lag_[j];
         const double sd = j < 3 ? s_.position_noise_m : s_.velocity_noise_m_s;
-        if (noise && sd > 0.0) held_[j] += sd * normal(j);
+        if (noise && (s_.position_noise_m > 0.0 || s_.velocity_noise_m_s > 0.0)) {
+          if (j % 2 == 0) held_noise = normals(3 + j / 2);
+          held_[j] += sd * held_noise[j % 2];
+        }
       }
       seen_[j] = held_[j];
     }

@@ -16,6 +16,9 @@
 
 namespace quadtune {
 
+// What 1/s of command jitter costs by default.
+inline constexpr double kDefaultJitterWeight = 0.3;
+
 struct CostWeights {
   double position_itae = 1.0;
   double position_ise = 0.0;
@@ -26,7 +29,8 @@ struct CostWeights {
   double effort = 1e-3;     // per V²: 1 V² of mean squared deviation costs like 1 mm of error
   double saturation = 0.1;  // 10 % of the time saturated costs like 1 cm
   double max_tilt_deg = 0.0;
-  double failure_penalty = 1000.0;  // J of a run that fails at its very end
+  double command_jitter = kDefaultJitterWeight;  // per 1/s (flights with sensor noise only)
+  double failure_penalty = 1000.0;               // J of a run that fails at its very end
 };
 
 // The terms of a finished run, from its SPEC §6 metrics.
@@ -51,7 +55,8 @@ T weighted_cost(const CostTerms<T>& c, const CostWeights& w) {
   return T(w.position_itae) * c.position_itae + T(w.position_ise) * c.position_ise +
          T(w.position_iae) * c.position_iae + T(w.yaw_itae) * c.yaw_itae +
          T(w.yaw_ise) * c.yaw_ise + T(w.yaw_iae) * c.yaw_iae + T(w.effort) * c.effort +
-         T(w.saturation * c.saturation) + T(w.max_tilt_deg) * c.max_tilt_deg;
+         T(w.saturation * c.saturation) + T(w.max_tilt_deg) * c.max_tilt_deg +
+         T(w.command_jitter) * c.command_jitter;
 }
 
 // J of a run that failed at failure_time_s of duration_s.

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <random>
 #include <string>
 #include <utility>
@@ -38,6 +39,7 @@ struct PlantSample {
   double mass_scale = 1.0;
   int weak_motor = -1;  // index 0..3, or −1
   double weak_motor_efficiency = 1.0;
+  std::uint64_t noise_stream = 0;  // the sample's index: each plant its own sensor noise
 };
 
 // The plants one at a time, for batches too large to hold (quadtune-bench --samples 100000):

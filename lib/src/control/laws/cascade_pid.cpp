@@ -36,11 +36,10 @@ NamedGains CascadePidT<T>::default_gains() {
 
 namespace {
 
-// The fastest attitude-loop crossover [rad/s] that the vehicle's rotors and sensing leave 45° of
-// phase margin at: a PD loop on the rigid body's double integrator has about 90° of phase at its
-// crossover, and the rotor lag, the gyro and D-term filters and the motor delay take
+// The attitude-loop crossover [rad/s] at which the vehicle's rotors and sensing take 30° of
+// phase: the rotor lag, the gyro and D-term filters and the motor delay take
 //   atan(ω τ_rotor) + atan(ω/ω_gyro) + atan(ω/ω_dterm) + ω τ_delay,
-// which this bisects for 45°. A DC motor's lag is that of the drive's speed loop (1/kω).
+// which this bisects. A DC motor's lag is that of the drive's speed loop (1/kω).
 double attitude_crossover_limit(const VehicleParams& v) {
   const double tau_rotor = v.motor.model == RotorModel::kFirstOrder
                                ? v.motor.time_constant_up_s
@@ -55,7 +54,7 @@ double attitude_crossover_limit(const VehicleParams& v) {
   double lo = 0.0, hi = 1e5;
   for (int i = 0; i < 200 && hi - lo > 1e-9 * hi; ++i) {
     const double mid = 0.5 * (lo + hi);
-    (lag(mid) < std::numbers::pi / 4.0 ? lo : hi) = mid;
+    (lag(mid) < std::numbers::pi / 6.0 ? lo : hi) = mid;
   }
   return lo;
 }
@@ -81,29 +80,31 @@ NamedGains cascade_pid_gains_for(NamedGains thesis_gains, const VehicleParams& v
     g.lower *= k;
     g.upper *= k;
   }
-  NamedGains carried(std::move(specs));
-  // Seen through filters and a delay, each attitude loop no faster than they allow. Its
-  // derivative acts on the measured rate alone (J s² φ = kp (φd − φ) − kd s φ, J = I/d for roll
-  // and pitch, whose U2 and U3 are forces at the arm, Iz for yaw), so its crossover is at most
-  // kd / J: a loop above the limit gets kd k, k = limit / (kd / J), and keeps kp (the set-point
-  // bandwidth kp/kd then rises) unless its damping ζ = kd / (2 √(kp J)) would fall below 0.7.
-  // The thesis's own loops, with perfect sensing, are left as Table 3.3 has them.
-  if (!v.sensing.any()) return carried;
-  const double w_max = attitude_crossover_limit(v);
-  const struct {
-    const char* loop;
-    double J;  // [kg m] roll and pitch, [kg m²] yaw
-  } loops[] = {{"U2", v.Ix / v.arm_length}, {"U3", v.Iy / v.arm_length}, {"U4", v.Iz}};
-  for (const auto& l : loops) {
-    const std::string loop = l.loop;
-    const double kd = carried.get(loop + ".kd");
-    if (!(kd / l.J > w_max)) continue;
-    const double kd_slow = w_max * l.J;
-    carried.set(loop + ".kd", kd_slow);
-    const double kp_damped = kd_slow * kd_slow / (4.0 * 0.7 * 0.7 * l.J);
-    carried.set(loop + ".kp", std::min(carried.get(loop + ".kp"), kp_damped));
+  // Seen through filters and a delay, each attitude loop is designed from its inertia instead:
+  // J s² φ = kp (φd − φ) − kd s φ (the derivative acts on the measured rate; J = I/d for roll
+  // and pitch, whose U2 and U3 are forces at the arm, Iz for yaw). At its crossover ωc the D
+  // term dominates, kd = ωc J; the PD's zero sits a third below it, kp = kd ωc / 3, leading by
+  // atan 3 = 71.6°, and the set-point poles are damped (ζ = √3/2). ωc is where the rotor lag,
+  // filters and delay take 30°, which leaves about 90° − 18° − 30° = 42° of phase margin. The
+  // tuner searches kp and kd within four times these (the thesis's ranges, carried, reach
+  // ten times past the crossover the filters allow). The thesis's own loops, with perfect
+  // sensing, are left as Table 3.3 has them.
+  if (v.sensing.any()) {
+    const double wc = attitude_crossover_limit(v);
+    const auto design = [&](const std::string& name, double value) {
+      for (GainSpec& g : specs)
+        if (g.name == name) g.value = value, g.lower = 0.0, g.upper = 4.0 * value;
+    };
+    const struct {
+      const char* loop;
+      double J;  // [kg m] roll and pitch, [kg m²] yaw
+    } loops[] = {{"U2", v.Ix / v.arm_length}, {"U3", v.Iy / v.arm_length}, {"U4", v.Iz}};
+    for (const auto& l : loops) {
+      design(std::string(l.loop) + ".kd", wc * l.J);
+      design(std::string(l.loop) + ".kp", wc * l.J * wc / 3.0);
+    }
   }
-  return carried;
+  return NamedGains(std::move(specs));
 }
 
 template <typename T>

@@ -33,6 +33,7 @@
 #include "quadtune/autodiff.hpp"
 #include "quadtune/control/registry.hpp"
 #include "quadtune/model/trim.hpp"
+#include "quadtune/model/vehicle_presets.hpp"
 #include "quadtune/sim/ensemble_flight.hpp"
 #include "quadtune/sim/ensemble_mission.hpp"
 #include "quadtune/sim/flight.hpp"
@@ -172,8 +173,10 @@ BENCHMARK_CAPTURE(mission, Adaptive_adaptive_altitude, ControllerKind::kAdaptive
 // finite differences).
 // gradient / cost of the same law is the multiple a gradient costs.
 template <typename T>
-static void cost_flight(benchmark::State& state, ControllerKind kind, const char* scenario) {
+static void cost_flight(benchmark::State& state, ControllerKind kind, const char* scenario,
+                        const VehicleParams& vehicle = thesis_vehicle()) {
   Mission m;
+  m.vehicle = vehicle;
   m.controller.kind = kind;
   m.scenario = *builtin_scenario(scenario);
   const QuadrotorPlant plant = mission_plant(m);
@@ -213,6 +216,18 @@ static void gradient(benchmark::State& state, ControllerKind kind, const char* s
   });
 }
 static const bool kCosts = for_every_law("cost", false, cost);
+
+// The PID's cost flight of aerodrome on the x500 as PX4 sees it (gyro and D-term filters,
+// the estimate held at 100 Hz, IMU and estimate noise, a 3 ms motor delay: model/sensing.hpp)
+// and on the same airframe with perfect sensing: x500_sensing / x500_perfect is what the
+// sensing costs a flight.
+static void x500(benchmark::State& state, bool sensing) {
+  VehicleParams v = *vehicle_preset("x500");
+  if (!sensing) v.sensing = SensingParams{};
+  cost_flight<double>(state, ControllerKind::kPid, "aerodrome", v);
+}
+BENCHMARK_CAPTURE(x500, Pid_aerodrome_sensing, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(x500, Pid_aerodrome_perfect, false)->Unit(benchmark::kMillisecond);
 static const bool kGradients = for_every_law("gradient", false, gradient);
 
 // The tuner's gradient flight (tune/gradient_flight.hpp: the cost flight in the law's Jet, all

@@ -91,6 +91,30 @@ ClosedLoopModel sampled_closed_loop(const QuadrotorPlant& plant, const Controlle
   }
   for (int i = 0; i < kStateSize; ++i) s.state_names.emplace_back(kStateNames[i]);
   for (int i = 0; i < ns; ++i) s.state_names.push_back("law_state_" + std::to_string(i + 1));
+  // A loop state that nothing depends on (a PID integrator with ki = 0: its column is zero but
+  // for its own 1) would only add an eigenvalue at z = 1 that no output sees, and round-off
+  // puts it a hair outside the unit circle: it is left out, as in the continuous model.
+  std::vector<int> keep;
+  for (int j = 0; j < n; ++j) {
+    bool used = j < kStateSize || (s.C.col(j).array() != 0.0).any();
+    for (int r = 0; r < n && !used; ++r) used = r != j && s.A(r, j) != 0.0;
+    if (used) keep.push_back(j);
+  }
+  if (static_cast<int>(keep.size()) < n) {
+    StateSpace k = s;
+    const int nk = static_cast<int>(keep.size());
+    k.A.resize(nk, nk);
+    k.B.resize(nk, m);
+    k.C.resize(m, nk);
+    k.state_names.clear();
+    for (int r = 0; r < nk; ++r) {
+      for (int c = 0; c < nk; ++c) k.A(r, c) = s.A(keep[r], keep[c]);
+      k.B.row(r) = s.B.row(keep[r]);
+      k.state_names.push_back(s.state_names[keep[r]]);
+    }
+    for (int c = 0; c < nk; ++c) k.C.col(c) = s.C.col(keep[c]);
+    s = std::move(k);
+  }
   name_loop_signals(s, open);
   return out;
 }

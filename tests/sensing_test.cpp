@@ -213,12 +213,9 @@ TEST_CASE("With the x500's sensing the sampled margins are the continuous ones w
   // current sample and so leads 1/(1 + s/ωf) by T/2 (it is z times the hold-equivalent
   // α/(z − 1 + α)). The x500's rates pass two filters, so the models agree within
   // ωc T (1/2 + 2 · 1/2), and the shared parts (the delay exact against its Padé
-  // approximant, the estimate hold as the same mean lag) add no more than 0.5°. The rotors
-  // rise and fall alike here: with the x500's 12.5 ms up and 25 ms down the models differ by
-  // 4–6° more, sensing or not (the continuous model takes the rising branch at trim; the
-  // sampled one's central differences straddle the kink between the branches and average them).
-  VehicleParams v = *vehicle_preset("x500");
-  v.motor.time_constant_down_s = v.motor.time_constant_up_s;
+  // approximant, the estimate hold as the same mean lag) add no more than 0.5°. Both take the
+  // rotors' rising time constant at trim (12.5 ms; they fall in 25 ms).
+  const VehicleParams v = *vehicle_preset("x500");
   const NamedGains g = cascade_pid_gains_for(CascadePid::default_gains(), v);
   const double T = SimulationOptions{}.dt_s;
   for (LoopPoint p : {LoopPoint::kU1, LoopPoint::kU2, LoopPoint::kU3, LoopPoint::kU4}) {

@@ -109,6 +109,12 @@ LoopAnalysis analyze_mission(const Mission& m, const QuadrotorPlant& plant, cons
   for (std::string_view g : law.adaptation_gains) frozen.set(g, 0.0);
   if (!o.sampled_data && law.linearization == Linearization::kContinuousJet)
     return analyze_continuous(m.controller, m.vehicle, plant, frozen, at, o, T);
+  // A first-order rotor rises and falls with different time constants: at trim, where the
+  // command is the speed, the continuous model takes the rising branch (rotor.hpp); the sampled
+  // one's central differences would straddle the kink and average the branches, so it flies a
+  // plant whose rotors fall as they rise.
+  QuadrotorPlant rising = plant;
+  rising.params.motor.time_constant_down_s = rising.params.motor.time_constant_up_s;
   return with_quadrotor_law(m.controller, m.vehicle, ref, frozen, [&](auto& law) -> LoopAnalysis {
     // The law through the vehicle's sensing, its filters and delay among the loop states.
     const std::uint64_t stream = 0;
@@ -117,7 +123,7 @@ LoopAnalysis analyze_mission(const Mission& m, const QuadrotorPlant& plant, cons
     c.linear_model();
     c.reset(0.0, trim.state);
     c.update(0.0, trim.state, T);
-    return analyze_sampled(plant, c, trim, T, at, o);
+    return analyze_sampled(rising, c, trim, T, at, o);
   });
 }
 

@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
-    if (!vehicle_arg.empty()) cfg.mission.vehicle = vehicle_argument(vehicle_arg);
+    if (!vehicle_arg.empty()) apply_vehicle_argument(cfg.mission, vehicle_arg);
     ComparisonOptions o;
     o.base = cfg.mission;
     if (scenarios.empty() && config_path.empty())

@@ -175,6 +175,8 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {sim, "--config sensing-key.json", "/vehicle/sensing/gyro_cutof_hz: unknown key"},
       {sim, "--vehicle fast-filter.json",
        "--vehicle fast-filter.json: /sensing: dterm_cutoff_hz 800 Hz is not below"},
+      {bench, "--vehicle fast-filter.json",
+       "--vehicle fast-filter.json: /sensing: dterm_cutoff_hz 800 Hz is not below"},
       {lin, "--vehicle flat-layout.json", "flat-layout.json: /layout/rotors: expected"},
       {sim, "--config deep.json", "nested deeper than 64 levels"},
       {tune, "--config deep.json", "nested deeper than 64 levels"},

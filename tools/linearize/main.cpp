@@ -46,10 +46,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
-    if (!vehicle_arg.empty()) {
-      cfg.mission.vehicle = vehicle_argument(vehicle_arg);
-      check_sensing_period(cfg.mission, "--vehicle " + vehicle_arg, "/sensing");
-    }
+    if (!vehicle_arg.empty()) apply_vehicle_argument(cfg.mission, vehicle_arg);
     const tools::LinearizeJob job =
         tools::linearize_job(cfg, config_path, controller, scenario, gains_path);
     const Mission& m = job.mission;

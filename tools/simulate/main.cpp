@@ -52,10 +52,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
-    if (!vehicle_arg.empty()) {
-      cfg.mission.vehicle = vehicle_argument(vehicle_arg);
-      check_sensing_period(cfg.mission, "--vehicle " + vehicle_arg, "/sensing");
-    }
+    if (!vehicle_arg.empty()) apply_vehicle_argument(cfg.mission, vehicle_arg);
     Mission m = tools::sim_mission(cfg, config_path, controller, scenarios, gains_path);
     if (list_gains) {
       std::cout << gain_listing(m.controller.kind, m.scenario.kind, m.vehicle).dump(2) << "\n";

@@ -112,10 +112,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&]() -> int {
     Config cfg = config_path.empty() ? default_config()
                                      : parse_config(read_json_file(config_path), config_path);
-    if (!vehicle_arg.empty()) {
-      cfg.mission.vehicle = vehicle_argument(vehicle_arg);
-      check_sensing_period(cfg.mission, "--vehicle " + vehicle_arg, "/sensing");
-    }
+    if (!vehicle_arg.empty()) apply_vehicle_argument(cfg.mission, vehicle_arg);
     if (optimizer_opt->count() > 0) a.optimizer = optimizer;
     if (seed_opt->count() > 0) a.seed = seed;
     const tools::TuneJob job = tools::prepare_tune(std::move(cfg), config_path, a);

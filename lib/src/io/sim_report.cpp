@@ -88,8 +88,7 @@ nlohmann::ordered_json report_head(const Mission& mission, const RunStatus& stat
   // What the law saw of the vehicle, when it saw anything but the true state at once.
   if (const SensingParams& s = mission.vehicle.sensing; s.any()) {
     nlohmann::ordered_json sensing;
-    SensingParams copy = s;
-    for (const SensingField& f : sensing_fields()) sensing[f.name] = f.ref(copy);
+    for (const SensingField& f : sensing_fields()) sensing[f.name] = s.*f.member;
     sensing["noise_seed"] = s.noise_seed;
     const double T = o.dt_s * o.controller_period_steps;
     sensing["motor_delay_periods"] = delay_periods(s, T);

@@ -84,7 +84,7 @@ VehicleParams parse_vehicle(const nlohmann::json& value, const std::string& file
   }
   if (auto sensing = obj.object("sensing")) {
     for (const SensingField& f : sensing_fields())
-      if (sensing->has(f.name)) f.ref(v.sensing) = sensing->non_negative(f.name, 0.0);
+      if (sensing->has(f.name)) v.sensing.*f.member = sensing->non_negative(f.name, 0.0);
     if (sensing->has("noise_seed"))
       v.sensing.noise_seed = static_cast<std::uint64_t>(sensing->positive_integer("noise_seed", 1));
     sensing->finish();
@@ -104,6 +104,8 @@ VehicleParams parse_vehicle(const nlohmann::json& value, const std::string& file
   return v;
 }
 
+namespace {
+
 VehicleParams vehicle_argument(const std::string& arg) {
   if (auto v = vehicle_preset(arg)) return *v;
   const bool is_file = arg.size() > 5 && arg.substr(arg.size() - 5) == ".json";
@@ -111,6 +113,13 @@ VehicleParams vehicle_argument(const std::string& arg) {
     throw InputError("--vehicle: unknown vehicle " + quoted_input(arg) + " (expected " +
                      preset_names() + ", or a vehicle JSON file)");
   return parse_vehicle(read_json_file(arg), arg, "", thesis_vehicle());
+}
+
+}  // namespace
+
+void apply_vehicle_argument(Mission& m, const std::string& arg) {
+  m.vehicle = vehicle_argument(arg);
+  check_sensing_period(m, "--vehicle " + arg, "/sensing");
 }
 
 }  // namespace quadtune

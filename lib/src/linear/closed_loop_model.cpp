@@ -66,8 +66,8 @@ struct ContinuousChain {
     if (s.gyro_cutoff_hz > 0.0) w_gyro = two_pi * s.gyro_cutoff_hz, gyro = kRateChannels;
     if (s.dterm_cutoff_hz > 0.0) w_dterm = two_pi * s.dterm_cutoff_hz, dterm = kRateChannels;
     if (s.estimate_lag_s > 0.0) w_lag = 1.0 / s.estimate_lag_s, lag = kEstimateChannels;
-    const int n_hold = estimate_hold_periods(s, T);
-    if (n_hold > 1) w_hold = 2.0 / ((n_hold - 1) * T), hold = kHeldChannels;
+    if (const double lag = estimate_hold_lag_s(s, T); lag > 0.0)
+      w_hold = 1.0 / lag, hold = kHeldChannels;
     const double tau = delay_periods(s, T) * T;
     if (tau > 0.0) a = tau / 2.0, b = tau * tau / 12.0, pade = 2 * kInputSize;
   }

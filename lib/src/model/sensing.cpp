@@ -5,25 +5,25 @@
 namespace quadtune {
 
 std::span<const SensingField> sensing_fields() {
-#define QT_FIELD(name, max)                                         \
-  SensingField {                                                    \
-#name, [](SensingParams & s) -> double& { return s.name; }, max \
-  }
+  using S = SensingParams;
   static const SensingField kFields[] = {
-      QT_FIELD(gyro_noise_density, kMaxNoise), QT_FIELD(gyro_bias_walk, kMaxNoise),
-      QT_FIELD(attitude_noise_rad, kMaxNoise), QT_FIELD(position_noise_m, kMaxNoise),
-      QT_FIELD(velocity_noise_m_s, kMaxNoise), QT_FIELD(estimate_lag_s, kMaxSensingDelayS),
-      QT_FIELD(estimate_rate_hz, 1e5),         QT_FIELD(gyro_cutoff_hz, 1e5),
-      QT_FIELD(dterm_cutoff_hz, 1e5),          QT_FIELD(motor_delay_s, kMaxSensingDelayS),
+      {"gyro_noise_density", &S::gyro_noise_density, kMaxNoise},
+      {"gyro_bias_walk", &S::gyro_bias_walk, kMaxNoise},
+      {"attitude_noise_rad", &S::attitude_noise_rad, kMaxNoise},
+      {"position_noise_m", &S::position_noise_m, kMaxNoise},
+      {"velocity_noise_m_s", &S::velocity_noise_m_s, kMaxNoise},
+      {"estimate_lag_s", &S::estimate_lag_s, kMaxSensingDelayS},
+      {"estimate_rate_hz", &S::estimate_rate_hz, 1e5},
+      {"gyro_cutoff_hz", &S::gyro_cutoff_hz, 1e5},
+      {"dterm_cutoff_hz", &S::dterm_cutoff_hz, 1e5},
+      {"motor_delay_s", &S::motor_delay_s, kMaxSensingDelayS},
   };
-#undef QT_FIELD
   return kFields;
 }
 
 std::string sensing_invalid(const SensingParams& s) {
-  SensingParams c = s;
   for (const SensingField& f : sensing_fields()) {
-    const double v = f.ref(c);
+    const double v = s.*f.member;
     if (!(std::isfinite(v) && v >= 0.0 && v <= f.max)) {
       std::ostringstream why;
       why << "sensing." << f.name << ": expected a number in [0, " << f.max << "], got " << v;

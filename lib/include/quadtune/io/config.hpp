@@ -39,8 +39,10 @@ Config parse_config(const nlohmann::json& doc, const std::string& file);
 // {SensingParams' fields, "noise_seed"} (model/sensing.hpp).
 VehicleParams parse_vehicle(const nlohmann::json& value, const std::string& file,
                             const std::string& path, const VehicleParams& base);
-// --vehicle NAME|FILE: a preset, or a JSON file holding a vehicle (an object as above).
-VehicleParams vehicle_argument(const std::string& arg);
+// --vehicle NAME|FILE: a preset, or a JSON file holding a vehicle (an object as above), as
+// the mission's vehicle; its sensing checked against the mission's controller period
+// (check_sensing_period, path "/sensing" of "--vehicle ARG").
+void apply_vehicle_argument(Mission& m, const std::string& arg);
 // Throws InputError (file, path) when the vehicle's sensing cannot be flown at the mission's
 // controller period: a cutoff or estimate rate at or above its Nyquist frequency, a delay of
 // more than kMaxDelayPeriods periods.

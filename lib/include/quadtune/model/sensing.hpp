@@ -55,7 +55,7 @@ inline constexpr double kMaxNoise = 1e3;          // any noise figure, in its un
 // its largest legal value; noise_seed is an integer of its own.
 struct SensingField {
   const char* name;
-  double& (*ref)(SensingParams&);
+  double SensingParams::*member;
   double max;
 };
 std::span<const SensingField> sensing_fields();
@@ -74,6 +74,11 @@ inline int delay_periods(const SensingParams& s, double T) {
 inline int estimate_hold_periods(const SensingParams& s, double T) {
   if (s.estimate_rate_hz <= 0.0) return 1;
   return std::max(1, static_cast<int>(std::lround(1.0 / (s.estimate_rate_hz * T))));
+}
+// What both linear models take the estimate hold as: its mean lag (N − 1) T / 2 [s] against an
+// estimate at every tick, for a hold of N ticks (0: no hold).
+inline double estimate_hold_lag_s(const SensingParams& s, double T) {
+  return (estimate_hold_periods(s, T) - 1) * T / 2.0;
 }
 
 // Two independent standard normal numbers that depend only on (key, counter): the same for a

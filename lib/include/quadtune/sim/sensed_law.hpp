@@ -65,7 +65,8 @@ class SensedLaw {
   // For the sampled-data model: no noise, the hold as its mean lag (see above).
   void linear_model() {
     linear_ = true;
-    if (hold_ > 1) a_hold_ = 1.0 - std::exp(-T_ / ((hold_ - 1) * T_ / 2.0));
+    if (const double lag = estimate_hold_lag_s(s_, T_); lag > 0.0)
+      a_hold_ = 1.0 - std::exp(-T_ / lag);
     hold_ = 1;
   }
 

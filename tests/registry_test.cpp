@@ -44,12 +44,15 @@ TEST_CASE("Every law in the registry has named, bounded default gains", "[regist
     INFO(law.name);
     const NamedGains g = law.default_gains();
     CHECK(g.size() > 0);
+    int tunable = 0;  // a gain with equal bounds is a parameter the tuner holds (px4's limits)
     for (const GainSpec& s : g.specs()) {
       INFO(s.name);
-      CHECK(s.lower < s.upper);
+      CHECK(s.lower <= s.upper);
+      tunable += s.lower < s.upper;
       CHECK(s.value >= s.lower);
       CHECK(s.value <= s.upper);
     }
+    CHECK(tunable > 0);
     for (std::string_view a : law.adaptation_gains) CHECK(g.contains(a));
     // Only quadrotor laws have a hover to linearize about.
     CHECK((law.linearization == Linearization::kNone) ==

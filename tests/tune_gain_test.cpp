@@ -118,12 +118,13 @@ void check_exact_gradient(ControllerKind kind, int gains, int informative_at_lea
 }  // namespace
 
 // Every quadrotor law is one template over the scalar: the PID's 18 gains, backstepping's 12,
-// adaptive backstepping's 12 design + 4 adaptation gains, and any law of the list, are
-// differentiated exactly. At least three in four gains move J measurably on the gentle
-// scenario (the PID: 16 of 18, its x and y integral gains start at 0; adaptive: 14 of 16).
+// adaptive backstepping's 12 design + 4 adaptation gains, px4's 20 tuned gains, and any law of
+// the list, are differentiated exactly. At least three in four gains move J measurably on the
+// gentle scenario (the PID: 16 of 18, its x and y integral gains start at 0; adaptive: 14 of 16).
 TEST_CASE("Exact gradients of J equal central differences for every law", "[tune][autodiff]") {
   for (const LawEntry* law : quadrotor_laws()) {
-    const int n = static_cast<int>(law->default_gains().size());
+    int n = 0;  // the gains the tuner moves (a px4 rate limit, with equal bounds, is held)
+    for (const GainSpec& s : law->default_gains().specs()) n += s.lower < s.upper;
     INFO(law->name);
     check_exact_gradient(law->controller, n, (3 * n + 3) / 4);
   }

@@ -111,7 +111,8 @@ inline TuneJob prepare_tune(Config cfg, const std::string& config_path, const Tu
   }
   // Margins need the rotor dynamics; with ideal rotors the default limits keep the tilt only.
   if (settings.default_limits) {
-    std::vector<ConstraintSpec> defaults = default_limits();
+    std::vector<ConstraintSpec> defaults = default_limits(tilt_limit_of(
+        mission_gains(m), law_of(m.controller.kind, ScenarioKind::kQuadrotor).tilt_limit_gain));
     if (m.controller.drive.ideal_rotors) defaults.resize(1);
     problem.constraints = merge_constraints(defaults, problem.constraints);
   }

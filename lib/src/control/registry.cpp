@@ -21,6 +21,8 @@ const std::vector<LawEntry>& laws() {
                    Entry::kShowcaseScenario});
       if constexpr (requires { &Entry::gains_for_vehicle; })
         t.back().gains_for_vehicle = &Entry::gains_for_vehicle;
+      if constexpr (requires { Entry::kTiltLimitGain; })
+        t.back().tilt_limit_gain = Entry::kTiltLimitGain;
     });
     // The single-state examples of the adaptive controller (with_tracking_law).
     t.push_back({"mrac",

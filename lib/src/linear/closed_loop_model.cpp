@@ -245,8 +245,9 @@ ClosedLoopModel continuous_closed_loop(const ControllerConfig& controller,
   for (const GainSpec& s : gains.specs()) g.emplace_back(s.value);
   return with_quadrotor_law<ClosedLoopJet>(
       controller, nominal, ref, std::span<const ClosedLoopJet>(g), [&](auto& law) {
-        return jet_closed_loop(law, plant, trim, operating, u0,
-                               ContinuousChain(plant.params.sensing, controller_period_s), open);
+        using Law = std::remove_reference_t<decltype(law)>;
+        const ContinuousChain chain(chain_sensing<Law>(plant.params.sensing), controller_period_s);
+        return jet_closed_loop(law, plant, trim, operating, u0, chain, open);
       });
 }
 

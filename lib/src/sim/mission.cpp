@@ -16,8 +16,16 @@ NamedGains mission_gains(const Mission& m) {
   const LawEntry& law = law_of(m.controller.kind, m.scenario.kind);
   NamedGains g = law.default_gains();
   if (law.gains_for_vehicle) g = law.gains_for_vehicle(std::move(g), m.vehicle);
-  for (const auto& [name, value] : m.gains) g.set(name, value);
-  return g;
+  if (m.gains.empty()) return g;
+  // A parameter the tuner holds (equal bounds) stays held, at the value given.
+  std::vector<GainSpec> specs = g.specs();
+  for (const auto& [name, value] : m.gains)
+    for (GainSpec& s : specs)
+      if (s.name == name) {
+        if (s.lower == s.upper) s.lower = s.upper = value;
+        s.value = value;
+      }
+  return NamedGains(std::move(specs));
 }
 
 QuadrotorPlant mission_plant(const Mission& m) {

@@ -20,14 +20,19 @@ std::vector<std::string> default_validation_scenarios(const std::vector<std::str
   return out;
 }
 
-std::vector<ConstraintSpec> default_limits() {
-  std::vector<ConstraintSpec> out = {{"max_tilt_deg", kDefaultTiltLimitDeg, true}};
+std::vector<ConstraintSpec> default_limits(double tilt_limit_deg) {
+  std::vector<ConstraintSpec> out = {{"max_tilt_deg", tilt_limit_deg, true}};
   for (LoopPoint p : kAllLoopPoints) {
     const std::string loop = std::string(loop_name(p));
     out.push_back({loop + ".phase_margin_deg", kDefaultPhaseMarginDeg, false});
     out.push_back({loop + ".gain_margin_db", kDefaultGainMarginDb, false});
   }
   return out;
+}
+
+double tilt_limit_of(const NamedGains& g, std::string_view tilt_limit_gain) {
+  if (tilt_limit_gain.empty() || !g.contains(tilt_limit_gain)) return kDefaultTiltLimitDeg;
+  return g.get(tilt_limit_gain);
 }
 
 std::vector<ConstraintSpec> merge_constraints(const std::vector<ConstraintSpec>& limits,

@@ -30,7 +30,10 @@ GainProblem::GainProblem(GainTuningOptions o)
       if (s.name == b.name) s.lower = b.lower, s.upper = b.upper;
   gains_ = NamedGains(std::move(specs));
   if (options_.free.empty()) {
-    for (size_t i = 0; i < gains_.size(); ++i) free_.push_back(i);
+    // Every gain the bounds leave room for; one with equal bounds is a parameter held fixed
+    // (a flight stack's rate limit, say).
+    for (size_t i = 0; i < gains_.size(); ++i)
+      if (gains_.specs()[i].lower < gains_.specs()[i].upper) free_.push_back(i);
   } else {
     for (const std::string& f : options_.free) {
       const std::optional<size_t> i = gains_.index_of(f);

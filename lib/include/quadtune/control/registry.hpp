@@ -54,6 +54,8 @@ struct LawEntry {
   std::string_view showcase_scenario;  // the built-in scenario benchmarks and tests fly it on
   // Its default gains carried to another vehicle (nullptr: the same for every vehicle).
   NamedGains (*gains_for_vehicle)(NamedGains, const VehicleParams&) = nullptr;
+  // The gain that is its commanded tilt limit [deg], if it has one (empty: none).
+  std::string_view tilt_limit_gain;
 };
 
 // Every law, in a fixed order: the quadrotor laws of QuadrotorLaws (cascade-pid, backstepping,

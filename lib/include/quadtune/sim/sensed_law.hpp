@@ -35,6 +35,15 @@ inline constexpr int kEstimateChannels = 9;
 inline constexpr int kHeldChannels = 6;
 inline constexpr int kRateChannels = 3;  // p q r
 
+// The sensing a law's chain applies: without the D-term low-pass for a law that filters its D
+// term itself (Law::kOwnsDtermFilter: it differentiates the gyro-filtered rate through it).
+template <typename Law>
+SensingParams chain_sensing(SensingParams s) {
+  if constexpr (requires { Law::kOwnsDtermFilter; })
+    if (Law::kOwnsDtermFilter) s.dterm_cutoff_hz = 0.0;
+  return s;
+}
+
 // LawHeld is the law's type (the wrapper owns a copy: the sampled-data model copies it) or a
 // reference to it (a flight: the law stays the caller's).
 template <typename LawHeld, typename T>
@@ -44,13 +53,13 @@ class SensedLaw {
   // `streams`: each lane's noise stream (one for a scalar flight); T the controller period [s].
   SensedLaw(const LawHeld& law, const SensingParams& s, double period_s,
             std::span<const std::uint64_t> streams)
-      : law_(law), s_(s), active_(s.any()), T_(period_s) {
+      : law_(law), s_(chain_sensing<Law>(s)), active_(s.any()), T_(period_s) {
     if (!active_) return;
     const auto alpha = [&](double cutoff_hz) {
       return cutoff_hz > 0.0 ? 1.0 - std::exp(-2.0 * std::numbers::pi * cutoff_hz * T_) : 1.0;
     };
-    a_gyro_ = alpha(s.gyro_cutoff_hz);
-    a_dterm_ = alpha(s.dterm_cutoff_hz);
+    a_gyro_ = alpha(s_.gyro_cutoff_hz);
+    a_dterm_ = alpha(s_.dterm_cutoff_hz);
     a_lag_ = s.estimate_lag_s > 0.0 ? 1.0 - std::exp(-T_ / s.estimate_lag_s) : 1.0;
     hold_ = estimate_hold_periods(s, T_);
     delay_ = delay_periods(s, T_);

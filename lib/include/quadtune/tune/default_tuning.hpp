@@ -15,8 +15,10 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "quadtune/control/named_gains.hpp"
 #include "quadtune/reference/scenario.hpp"
 #include "quadtune/tune/problem.hpp"
 
@@ -30,8 +32,13 @@ std::vector<std::string> default_training_scenarios();
 // The thesis quadrotor scenarios whose names are not in `trained`.
 std::vector<std::string> default_validation_scenarios(const std::vector<std::string>& trained);
 
-// max_tilt_deg <= 35, LOOP.phase_margin_deg >= 30 and LOOP.gain_margin_db >= 6 for every loop.
-std::vector<ConstraintSpec> default_limits();
+// max_tilt_deg <= tilt_limit_deg (35, or the law's own tilt limit: tilt_limit_of),
+// LOOP.phase_margin_deg >= 30 and LOOP.gain_margin_db >= 6 for every loop.
+std::vector<ConstraintSpec> default_limits(double tilt_limit_deg = kDefaultTiltLimitDeg);
+
+// The peak-tilt limit for gains g of a law: the value of its tilt-limit gain when it has one
+// (a flight stack's configured envelope, px4's MPC_TILTMAX_AIR), else kDefaultTiltLimitDeg.
+double tilt_limit_of(const NamedGains& g, std::string_view tilt_limit_gain);
 
 // `limits` with each of `user`'s constraints added; a user constraint on the same quantity and
 // in the same sense replaces the default one.

@@ -68,7 +68,7 @@ enum class ScenarioScaling { kAuto, kStart, kNone };
 struct GainTuningOptions {
   Mission base;  // vehicle, controller, starting gains (base.gains over the defaults), simulation
   std::vector<TuningScenario> scenarios;  // quadrotor scenarios, at least one
-  std::vector<std::string> free;          // gains the tuner may move; empty: all of them
+  std::vector<std::string> free;          // gains the tuner may move; empty: all with lower < upper
   std::vector<GainBound> bounds;          // replace the default bounds of these gains
   CostWeights weights;
   RobustOptions robust;

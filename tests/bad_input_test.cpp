@@ -139,6 +139,14 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
   write_text(dir / "long-name.json",
              "{\"controller\": {\"type\": \"" + std::string(1000000, 'z') + "\"}}");
   write_text(dir / "long-key.json", "{\"" + std::string(1000000, 'k') + "\": 1}");
+  // QGroundControl parameter files (io/params_file.hpp).
+  write_text(dir / "short.params", "# saved\n1\t1\tMC_ROLL_P\t6.5\n");
+  write_text(dir / "word.params", "1\t1\tMC_ROLL_P\tsix\t9\n");
+  write_text(dir / "type.params", "1\t1\tMC_ROLL_P\t6.5\t9\n1\t1\tMC_PITCH_P\t6.5\t11\n");
+  write_text(dir / "range.params", "1 1 MC_ROLLRATE_P 0.9 9\n");
+  write_text(dir / "twice.params", "1 1 MC_ROLL_P 6 9\n1 1 MC_ROLL_P 7 9\n");
+  write_text(dir / "int.params", "1 1 MPC_XY_P 1 6\n");
+  write_text(dir / "good.params", "1 1 MPC_XY_P 1 9\n");
   fs::create_symlink("/dev/zero", dir / "zero.csv");
   {  // A linearize report whose loop transfer has 501 states: more than a report analyses.
     nlohmann::json big = nlohmann::json::parse(read_text(dir / "empty-d.json"));
@@ -292,6 +300,19 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {sim, "--config long-name.json", "unknown controller \"zzzzzzzzzz"},
       {sim, "--config long-key.json", "unknown key"},
       {tune, "--gains-out no-such-dir/g.json", "no-such-dir/g.json: its directory"},
+      {sim, "--controller px4 --gains short.params",
+       "short.params:2: expected 5 fields (vehicle-id component-id name value type), got 4"},
+      {sim, "--controller px4 --gains word.params",
+       "word.params:1: \"MC_ROLL_P\": value \"six\" is not a finite number"},
+      {tune, "--controller px4 --gains type.params --export-params e.params",
+       "type.params:2: \"MC_PITCH_P\": unknown type code \"11\""},
+      {lin, "--controller px4 --gains range.params",
+       "range.params:1: \"MC_ROLLRATE_P\": 0.9 lies outside PX4's range [0.01, 0.5]"},
+      {sim, "--controller px4 --gains twice.params", "twice.params:2: \"MC_ROLL_P\": listed twice"},
+      {sim, "--controller px4 --gains int.params", "int.params:1: \"MPC_XY_P\": PX4 holds it as"},
+      {sim, "--gains good.params", "good.params: a .params file holds PX4 parameters"},
+      {sim, "--export-params e.params", "--export-params: PX4 parameters are the px4 law's"},
+      {tune, "--controller px4 --export-params e.txt", "--export-params: e.txt: expected"},
   };
   for (const BadInput& c : cases) {
     const CommandResult r = run_command(c.tool, c.args + " --out o.json", dir);
@@ -302,6 +323,7 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
     CHECK(r.err.size() < 400);                                 // a short one
     CHECK_FALSE(fs::exists(dir / "o.json"));
     CHECK_FALSE(fs::exists(dir / "r"));
+    CHECK_FALSE(fs::exists(dir / "e.params"));
   }
 }
 

@@ -10,6 +10,8 @@
 
 #include "quadtune/io/config.hpp"
 #include "quadtune/io/files.hpp"
+#include "quadtune/io/params_file.hpp"
+#include "quadtune/sim/mission.hpp"
 
 namespace quadtune::tools {
 
@@ -58,6 +60,40 @@ inline void select_controller(const std::string& name, Mission& m, bool allow_em
                      controller_names_help() + ")");
 }
 
+// Whether m flies the px4 law (the one law whose gains are PX4 parameters).
+inline bool flies_px4(const Mission& m) {
+  return m.scenario.kind == ScenarioKind::kQuadrotor &&
+         law_name(m.controller.kind, m.scenario.kind) == Px4Law::kName;
+}
+
+// The px4 law's gains from a vehicle's parameter file (--gains FILE.params); the parameters it
+// does not use are named once on stderr.
+inline std::vector<std::pair<std::string, double>> params_file_gains(const std::string& path,
+                                                                     const Mission& m) {
+  if (!flies_px4(m))
+    throw InputError(path + ": a .params file holds PX4 parameters, for --controller px4");
+  std::vector<std::string> ignored;
+  auto gains = px4_gains_from_params(parse_params_text(read_input_file(path), path),
+                                     mission_gains(m), path, &ignored);
+  if (!ignored.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < ignored.size() && i < 12; ++i) list += (i ? ", " : "") + ignored[i];
+    if (ignored.size() > 12) list += ", ...";
+    std::fprintf(stderr, "%s: %zu parameter(s) the px4 law does not use, ignored: %s\n",
+                 path.c_str(), ignored.size(), list.c_str());
+  }
+  return gains;
+}
+
+// The gains of a px4 mission as a parameter file (--export-params FILE.params).
+inline std::string export_params(const std::string& path, const Mission& m, const NamedGains& gains,
+                                 const std::string& comment) {
+  if (!flies_px4(m)) throw InputError("--export-params: PX4 parameters are the px4 law's gains");
+  if (!is_params_path(path))
+    throw InputError("--export-params: " + path + ": expected FILE.params");
+  return px4_params_text(gains, comment);
+}
+
 // The config's gains, then those of --gains FILE over them. Read once controller and scenario
 // are final: gain names depend on both.
 inline void load_gains(const Config& cfg, const std::string& config_path,
@@ -66,8 +102,9 @@ inline void load_gains(const Config& cfg, const std::string& config_path,
                                      : parse_gains(cfg.gains_json, config_path, m.controller.kind,
                                                    m.scenario.kind, "/gains");
   if (gains_path.empty()) return;
-  for (auto& g :
-       parse_gains(read_json_file(gains_path), gains_path, m.controller.kind, m.scenario.kind)) {
+  for (auto& g : is_params_path(gains_path) ? params_file_gains(gains_path, m)
+                                            : parse_gains(read_json_file(gains_path), gains_path,
+                                                          m.controller.kind, m.scenario.kind)) {
     bool replaced = false;
     for (auto& existing : m.gains)
       if (existing.first == g.first) existing.second = g.second, replaced = true;

@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
                  "vehicle: thesis (default), x500, crazyflie, or a vehicle JSON file");
   app.add_option("--controller", controller,
                  controller_names_help() + " (adaptive estimates frozen)");
-  app.add_option("--gains", gains_path, "gains JSON: a gains object or a tune report");
+  app.add_option("--gains", gains_path,
+                 "gains JSON: a gains object or a tune report; or a PX4 FILE.params (px4)");
   app.add_option("--scenario", scenario,
                  "linearize the plant of this scenario (its perturbation; default: nominal)");
   app.add_option("--hover", hover, "hover point x,y,z [m],psi [rad] (default 0,0,0,0)");

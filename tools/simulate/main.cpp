@@ -32,7 +32,11 @@ int main(int argc, char** argv) {
                  "the controller that flies: " + controller_names_help());
   app.add_option("--scenario", scenarios,
                  "built-in scenario name or a scenario JSON file (one for quadtune-sim)");
-  app.add_option("--gains", gains_path, "gains JSON: a gains object or a tune report");
+  app.add_option("--gains", gains_path,
+                 "gains JSON: a gains object or a tune report; or a PX4 FILE.params (px4)");
+  std::string export_path;
+  app.add_option("--export-params", export_path,
+                 "write the px4 law's gains as a QGroundControl FILE.params");
   app.add_option("--out", out_path, "write the metrics JSON here (default: stdout)");
   app.add_option("--trajectory", trajectory_path, "write the time history as CSV here");
   app.add_option("--log-every", log_every, "trajectory decimation in steps (default 10)")
@@ -82,6 +86,9 @@ int main(int argc, char** argv) {
       m.simulation.trajectory_sink = &*csv;
     }
     if (!out_path.empty()) outputs.check(out_path);  // before flying: a clash or no directory
+    if (!export_path.empty())
+      outputs.add(export_path, tools::export_params(export_path, m, mission_gains(m),
+                                                    "quadtune-sim: the gains flown"));
     std::string report;
     char line[256];
     // The report and a one-line summary of either kind of run.

@@ -76,9 +76,13 @@ int main(int argc, char** argv) {
                  "also fly this scenario (name or JSON file), not tuned on; repeatable "
                  "(default: the thesis scenarios not trained on)");
   app.add_flag("--no-validate", a.no_validate, "fly no validation scenarios");
-  app.add_option("--gains", a.gains_path, "starting gains: a gains object or a tune report");
+  app.add_option("--gains", a.gains_path,
+                 "starting gains: a gains object, a tune report or a PX4 FILE.params (px4)");
   app.add_option("--out", out_path, "write the tune report here (default: stdout)");
   app.add_option("--gains-out", gains_out, "write the best gains here as a config fragment");
+  std::string export_path;
+  app.add_option("--export-params", export_path,
+                 "write the best px4 gains as a QGroundControl FILE.params");
   auto* optimizer_opt =
       app.add_option("--optimizer", optimizer,
                      "nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA, nlopt:GN_CRS2_LM, nlopt:LD_SLSQP), "
@@ -126,8 +130,9 @@ int main(int argc, char** argv) {
 
     {  // the outputs' names and directories, before the tuning rather than after it
       AtomicOutputs preflight;
-      for (const std::string& path : {gains_out, out_path})
+      for (const std::string& path : {gains_out, out_path, export_path})
         if (!path.empty()) preflight.add(path, "");
+      if (!export_path.empty()) tools::export_params(export_path, m, mission_gains(m), "");
     }
     threads = tools::usable_threads(threads, "quadtune-tune");
     omp_set_num_threads(threads);
@@ -172,6 +177,9 @@ int main(int argc, char** argv) {
     if (!gains_out.empty())
       outputs.add(gains_out, gains_fragment(m.controller.kind, best).dump(2) + "\n");
     if (!out_path.empty()) outputs.add(out_path, report);
+    if (!export_path.empty())
+      outputs.add(export_path, tools::export_params(export_path, m, best,
+                                                    "quadtune-tune: the best gains found"));
     outputs.commit();
     if (out_path.empty()) std::cout << report;
     int failed = 0;

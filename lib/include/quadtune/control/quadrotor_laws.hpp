@@ -26,6 +26,7 @@
 #include "quadtune/control/laws/adaptive_backstepping.hpp"
 #include "quadtune/control/laws/backstepping.hpp"
 #include "quadtune/control/laws/cascade_pid.hpp"
+#include "quadtune/control/laws/px4.hpp"
 #ifdef QUADTUNE_TEST_LAW        // a build with the test-only law of tests/laws/ (CMake option)
 #include "laws/cascade_pd.hpp"  // tests/laws/cascade_pd.hpp
 #define QUADTUNE_TEST_LAW_ENTRY , CascadePdLaw
@@ -36,8 +37,8 @@
 namespace quadtune {
 
 // The quadrotor laws, in the registry's order.
-using QuadrotorLaws =
-    std::tuple<CascadePidLaw, BacksteppingLaw, AdaptiveBacksteppingLaw QUADTUNE_TEST_LAW_ENTRY>;
+using QuadrotorLaws = std::tuple<CascadePidLaw, BacksteppingLaw, AdaptiveBacksteppingLaw,
+                                 Px4Law QUADTUNE_TEST_LAW_ENTRY>;
 inline constexpr std::size_t kQuadrotorLawCount = std::tuple_size_v<QuadrotorLaws>;
 
 // A controller is its law's position in QuadrotorLaws. The thesis's three have names for the

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -116,8 +117,16 @@ inline TuneJob prepare_tune(Config cfg, const std::string& config_path, const Tu
     if (m.controller.drive.ideal_rotors) defaults.resize(1);
     problem.constraints = merge_constraints(defaults, problem.constraints);
   }
-  // A constrained problem with no optimizer named gets one that honours the constraints.
-  if (!settings.optimizer_given && !problem.constraints.empty()) opt.algorithm = "AUGLAG";
+  // With no optimizer named: the law's own default, else (a constrained problem) one that
+  // honours the constraints.
+  const std::string_view law_optimizer =
+      law_of(m.controller.kind, ScenarioKind::kQuadrotor).default_optimizer;
+  if (!settings.optimizer_given && !law_optimizer.empty()) {
+    if (!parse_optimizer(std::string(law_optimizer), &opt, &why))
+      throw std::logic_error("the law's default optimizer: " + why);
+  } else if (!settings.optimizer_given && !problem.constraints.empty()) {
+    opt.algorithm = "AUGLAG";
+  }
   // Gradient back ends need a scale whose derivative does not vanish at a zero gain.
   problem.variable_scale =
       opt.uses_gradient() ? VariableScale::kLinear : VariableScale::kSquareRoot;

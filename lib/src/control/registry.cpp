@@ -23,6 +23,8 @@ const std::vector<LawEntry>& laws() {
         t.back().gains_for_vehicle = &Entry::gains_for_vehicle;
       if constexpr (requires { Entry::kTiltLimitGain; })
         t.back().tilt_limit_gain = Entry::kTiltLimitGain;
+      if constexpr (requires { Entry::kDefaultOptimizer; })
+        t.back().default_optimizer = Entry::kDefaultOptimizer;
     });
     // The single-state examples of the adaptive controller (with_tracking_law).
     t.push_back({"mrac",

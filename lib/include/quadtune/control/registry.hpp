@@ -56,6 +56,8 @@ struct LawEntry {
   NamedGains (*gains_for_vehicle)(NamedGains, const VehicleParams&) = nullptr;
   // The gain that is its commanded tilt limit [deg], if it has one (empty: none).
   std::string_view tilt_limit_gain;
+  // The optimizer a tuning of it takes when none is named (empty: the tuner's own choice).
+  std::string_view default_optimizer;
 };
 
 // Every law, in a fixed order: the quadrotor laws of QuadrotorLaws (cascade-pid, backstepping,

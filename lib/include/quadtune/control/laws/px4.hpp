@@ -114,6 +114,11 @@ NamedGains px4_gains_for(NamedGains g, const VehicleParams& v);
 
 struct Px4Law : QuadrotorLawEntry<Px4MulticopterT, "px4", "px4-multicopter", "aerodrome"> {
   static constexpr std::string_view kTiltLimitGain = "MPC_TILTMAX_AIR";
+  // Measured on the x500's default tuning (docs/px4.md): from PX4's defaults, which miss the
+  // yaw phase-margin limit, AUGLAG over BOBYQA stalls at J 0.977 (1000 and 3000 evaluations,
+  // aerodrome's position ITAE worse than the start); Ipopt on the Jet gradient converges to
+  // 0.966 in 202, every scenario better.
+  static constexpr std::string_view kDefaultOptimizer = "ipopt";
   static Px4Options options(const auto& c) { return with_drive(Px4Options{}, c.drive); }
   static NamedGains gains_for_vehicle(NamedGains g, const VehicleParams& v) {
     return px4_gains_for(std::move(g), v);

@@ -12,7 +12,7 @@ namespace quadtune {
 using LinearizationJet = ceres::Jet<double, kStateSize + kInputSize>;
 
 // Derivatives with respect to a law's `Gains` gains: the gradient of a mission cost
-// (GradientJet below: cascade PID 18, backstepping 12, adaptive backstepping 16). The width is
+// (GradientJet below: cascade PID 18, backstepping 12, adaptive backstepping 16, px4 30). The width is
 // Gains rounded up to a multiple of the build's SIMD width (the PID's: portable 18, AVX 20, AVX-512
 // 24): Eigen vectorises a fixed-size vector with the widest packet that divides its size, so 18
 // derivatives would take nine 2-wide operations even with AVX-512, and 24 take three 8-wide ones.
@@ -35,8 +35,8 @@ using FewGainsJet = GainJetOf<4>;
 
 // Derivatives with respect to the closed loop of plant and law: 16 states, the law's
 // continuous-time loop states (PID 6 integrators, backstepping 4 filter states, adaptive
-// backstepping 12 filter and compensator states) and up to 4 signals injected where loops are
-// broken (linear/closed_loop_model.hpp).
+// backstepping 12 filter and compensator states, px4 13) and up to 4 signals injected where
+// loops are broken (linear/closed_loop_model.hpp); a model with more columns is built in passes.
 using ClosedLoopJet = ceres::Jet<double, 32>;
 
 }  // namespace quadtune

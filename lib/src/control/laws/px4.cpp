@@ -77,13 +77,13 @@ T clamp_to(const T& x, const T& lo, const T& hi) {
 }
 
 // A first-order low-pass at w [rad/s] on u with state z, returning the derivative of its
-// output: the filtered derivative s w/(s + w) u. dt > 0 steps it exactly (ZOH on u); dt = 0
-// gives the continuous form at the current state. z_rate receives ż.
+// output: the filtered derivative s w/(s + w) u. dt > 0 steps it exactly (ZOH on u; alpha =
+// 1 − e^{−w dt}); dt = 0 gives the continuous form at the current state. z_rate receives ż.
 template <typename T>
-T filtered_derivative(const T& u, T& z, double w, double dt, T& z_rate) {
+T filtered_derivative(const T& u, T& z, double w, double alpha, double dt, T& z_rate) {
   z_rate = w * (u - z);
   if (dt <= 0.0) return z_rate;
-  const T step = (1.0 - std::exp(-w * dt)) * (u - z);
+  const T step = alpha * (u - z);
   z += step;
   return step * (1.0 / dt);
 }
@@ -262,11 +262,18 @@ QuadInput<T> Px4MulticopterT<T>::control_law(const QuadState<T>& s, double dt,
   const T tilt_max = g[kTiltMax] * kDegToRad;
   heading_.at(r.psi.value);
   const double spsi_d = heading_.sin(), cpsi_d = heading_.cos();
+  const double w_yaw = kTwoPi * lane_value(g[kYawTorqueCutoff], 0);  // a parameter: no derivative
+  if (dt != alpha_dt_) {  // the filters' steps for this period, once
+    alpha_dt_ = dt;
+    a_dterm_ = 1.0 - std::exp(-w_dterm_ * dt);
+    a_veld_ = 1.0 - std::exp(-w_veld_ * dt);
+    a_yaw_ = 1.0 - std::exp(-w_yaw * dt);
+  }
 
   // --- Velocity derivative (MPC_VELD_LP) and the position and velocity loops ---
   std::array<T, 3> vel_dot;
   for (int j = 0; j < 3; ++j)
-    vel_dot[j] = filtered_derivative(s[idx::vx + j], veld_[j], w_veld_, dt, rate_[10 + j]);
+    vel_dot[j] = filtered_derivative(s[idx::vx + j], veld_[j], w_veld_, a_veld_, dt, rate_[10 + j]);
   const SignalSample* ref[3] = {&r.x, &r.y, &r.z};
   std::array<T, 3> vel_err{}, acc{};
   const bool position_mode = !ref_.attitude_mode;
@@ -412,7 +419,7 @@ QuadInput<T> Px4MulticopterT<T>::control_law(const QuadState<T>& s, double dt,
   const T int_lim[3] = {g[kRollIntLim], g[kPitchIntLim], g[kYawIntLim]};
   for (int j = 0; j < 3; ++j) {
     const T& omega = s[idx::p + j];
-    const T accel = filtered_derivative(omega, dterm_[j], w_dterm_, dt, rate_[3 + j]);
+    const T accel = filtered_derivative(omega, dterm_[j], w_dterm_, a_dterm_, dt, rate_[3 + j]);
     const T err = rate_sp[j] - omega;
     torque[j] = g[3 * j] * err + rate_int_[j] - g[3 * j + 2] * accel;
     const T fade = err * (1.0 / kIntegratorFadeRadS);
@@ -422,10 +429,9 @@ QuadInput<T> Px4MulticopterT<T>::control_law(const QuadState<T>& s, double dt,
       rate_int_[j] = clamp_to(T(rate_int_[j] + rate_[j] * dt), T(-int_lim[j]), int_lim[j]);
   }
   // MC_YAW_TQ_CUTOFF: a first-order low-pass on the yaw torque (0: none).
-  const double w_yaw = kTwoPi * lane_value(g[kYawTorqueCutoff], 0);  // a parameter: no derivative
   if (w_yaw > 0.0) {
     rate_[6] = w_yaw * (torque[2] - yaw_torque_);
-    if (dt > 0.0) yaw_torque_ += (1.0 - std::exp(-w_yaw * dt)) * (torque[2] - yaw_torque_);
+    if (dt > 0.0) yaw_torque_ += a_yaw_ * (torque[2] - yaw_torque_);
     torque[2] = yaw_torque_;
   } else {
     rate_[6] = T(0.0);

@@ -2,6 +2,7 @@
 // parameter file and their round trip.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -13,6 +14,9 @@
 #include "quadtune/linear/loop_analysis.hpp"
 #include "quadtune/model/vehicle_presets.hpp"
 #include "quadtune/sim/mission.hpp"
+#include "quadtune/tune/gain_problem.hpp"
+
+#include "gentle_scenario.hpp"
 
 using namespace quadtune;
 
@@ -148,4 +152,34 @@ TEST_CASE("A vehicle's .params: the law's parameters taken, K folded in, the res
   CHECK(value("MPC_THR_HOVER") == 0.6);
   CHECK(value("MC_PITCHRATE_P") == -1.0);  // not in the file: the law's own stays
   CHECK_THROWS_AS(parse_params_text("1 1 A 1 9 extra\n", "x.params"), InputError);
+}
+
+TEST_CASE("px4's Jet gradient on the x500, through its sensing, equals central differences",
+          "[px4][autodiff]") {
+  // The generic check (tune_gain_test) flies the thesis vehicle, which senses nothing; here the
+  // rates pass the x500's gyro filter and the law's own D-term filter, the estimates its hold,
+  // the commands its delay, and the noise (a function of seed, plant and tick) is the same
+  // in every evaluation.
+  GainTuningOptions o;
+  o.base = px4_mission(*vehicle_preset("x500"));
+  o.scenarios = {{quadtune::testing::gentle(), 1.0}};
+  GainProblem p(o);
+  REQUIRE(p.exact_gradient());
+  const int n = p.dimension();
+  REQUIRE(n == 20);
+  std::vector<double> z = p.start(), g(n);
+  for (double& zj : z) zj = std::max(zj, 0.1);  // off the bounds (see tune_gain_test)
+  p.cost(z.data(), g.data());
+  int informative = 0;
+  for (int j = 0; j < n; ++j) {
+    const double h = 1e-6;
+    std::vector<double> up = z, down = z;
+    up[j] += h;
+    down[j] -= h;
+    const double fd = (p.evaluate(up.data()).cost - p.evaluate(down.data()).cost) / (2.0 * h);
+    INFO(p.free_names()[j] << ": jet " << g[j] << ", difference " << fd);
+    CHECK(g[j] == Approx(fd).epsilon(1e-4).margin(1e-9));
+    informative += std::abs(fd) > 1e-8;
+  }
+  CHECK(informative >= 15);
 }

@@ -313,6 +313,8 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {sim, "--gains good.params", "good.params: a .params file holds PX4 parameters"},
       {sim, "--export-params e.params", "--export-params: PX4 parameters are the px4 law's"},
       {tune, "--controller px4 --export-params e.txt", "--export-params: e.txt: expected"},
+      {tune, "--constraint 'roll_rate.phase_margin_deg>=30'",
+       "constraint roll_rate.phase_margin_deg: the cascade-pid law has no loop roll_rate"},
   };
   for (const BadInput& c : cases) {
     const CommandResult r = run_command(c.tool, c.args + " --out o.json", dir);

@@ -70,7 +70,10 @@ TEST_CASE("PX4's defaults on the x500: a stable loop, sampled margins the contin
   // law's own D-term and yaw-torque low-passes); the rest the two models share.
   const Mission m = px4_mission(*vehicle_preset("x500"));
   const double T = SimulationOptions{}.dt_s;
-  for (LoopPoint p : kAllLoopPoints) {
+  // The six axis loops, then the cascade broken inside: at the rate and velocity set-points.
+  const std::vector<LoopPoint> loops = law_loop_points(m.controller.kind);
+  REQUIRE(loops.size() == 12);
+  for (LoopPoint p : loops) {
     INFO("loop " << loop_name(p));
     const LoopMargins c = loop_margins(loop_at(m, p, false));
     const LoopMargins s = loop_margins(loop_at(m, p, true));
@@ -79,6 +82,14 @@ TEST_CASE("PX4's defaults on the x500: a stable loop, sampled margins the contin
     CHECK(s.gain_crossover_rad_s == Approx(c.gain_crossover_rad_s).epsilon(0.05));
     CHECK(std::abs(s.phase_margin_deg - c.phase_margin_deg) <=
           c.gain_crossover_rad_s * T * 1.5 * kDeg + 0.5);
+  }
+  // Broken at a velocity set-point, the position loop is P/s behind a velocity loop that is
+  // near unity well below its own bandwidth: it crosses over near its P gain (MPC_XY_P 0.95,
+  // MPC_Z_P 1.0 rad/s; the velocity loops' lag moves it by less than 10 %).
+  const NamedGains g = mission_gains(m);
+  for (LoopPoint p : {LoopPoint::kVx, LoopPoint::kVz}) {
+    const double kp = g.get(p == LoopPoint::kVz ? "MPC_Z_P" : "MPC_XY_P");
+    CHECK(loop_margins(loop_at(m, p, false)).gain_crossover_rad_s == Approx(kp).epsilon(0.1));
   }
 }
 

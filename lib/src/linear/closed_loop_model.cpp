@@ -26,6 +26,18 @@ std::string_view loop_name(LoopPoint p) {
       return "x";
     case LoopPoint::kUy:
       return "y";
+    case LoopPoint::kRateP:
+      return "roll_rate";
+    case LoopPoint::kRateQ:
+      return "pitch_rate";
+    case LoopPoint::kRateR:
+      return "yaw_rate";
+    case LoopPoint::kVx:
+      return "vx";
+    case LoopPoint::kVy:
+      return "vy";
+    case LoopPoint::kVz:
+      return "vz";
   }
   return "?";
 }
@@ -44,8 +56,30 @@ std::string_view break_point_name(LoopPoint p) {
       return "ux";
     case LoopPoint::kUy:
       return "uy";
+    case LoopPoint::kRateP:
+      return "p_sp";
+    case LoopPoint::kRateQ:
+      return "q_sp";
+    case LoopPoint::kRateR:
+      return "r_sp";
+    case LoopPoint::kVx:
+      return "vx_sp";
+    case LoopPoint::kVy:
+      return "vy_sp";
+    case LoopPoint::kVz:
+      return "vz_sp";
   }
   return "?";
+}
+
+std::vector<LoopPoint> law_loop_points(ControllerKind kind) {
+  std::vector<LoopPoint> out(std::begin(kAllLoopPoints), std::end(kAllLoopPoints));
+  with_quadrotor_law_entry(kind, [&]<typename Entry>(std::type_identity<Entry>) {
+    if constexpr (requires { Entry::template Class<double>::kInnerLoopPoints; })
+      if (Entry::template Class<double>::kInnerLoopPoints)
+        out.insert(out.end(), std::begin(kInnerLoopPoints), std::end(kInnerLoopPoints));
+  });
+  return out;
 }
 
 namespace {
@@ -236,9 +270,9 @@ ClosedLoopModel continuous_closed_loop(const ControllerConfig& controller,
   QuadInput<double> u0;
   with_quadrotor_law(controller, nominal, ref, gains, [&](auto& law) {
     law.reset(0.0, trim.state);
-    for (LoopPoint p : kAllLoopPoints) law.break_loop(p, 0.0);
+    for (LoopPoint p : kEveryLoopPoint) law.break_loop(p, 0.0);
     u0 = law.update(0.0, trim.state, 0.0);
-    for (LoopPoint p : kAllLoopPoints) operating[static_cast<int>(p)] = law.loop_signal(p);
+    for (LoopPoint p : kEveryLoopPoint) operating[static_cast<int>(p)] = law.loop_signal(p);
     return 0;
   });
   std::vector<ClosedLoopJet> g;

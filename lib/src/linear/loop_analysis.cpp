@@ -34,7 +34,7 @@ LoopAnalysis analyze_continuous(const ControllerConfig& c, const VehicleParams& 
   sort_eigenvalues(a.eigenvalues);
   a.stable = std::all_of(a.eigenvalues.begin(), a.eigenvalues.end(),
                          [](std::complex<double> l) { return l.real() < 0.0; });
-  for (LoopPoint p : kAllLoopPoints) {
+  for (LoopPoint p : law_loop_points(c.kind)) {
     BrokenLoop b;
     b.point = p;
     b.loop_transfer = loop_transfer(continuous_closed_loop(c, nominal, plant, gains, at, {p}, T));
@@ -67,7 +67,7 @@ namespace {
 template <typename Controller>
 LoopAnalysis analyze_sampled(const QuadrotorPlant& plant, const Controller& c0,
                              const HoverTrim& trim, double T, const HoverPoint& at,
-                             const AnalysisOptions& o) {
+                             const AnalysisOptions& o, const std::vector<LoopPoint>& points) {
   LoopAnalysis a;
   if (o.open_loop_models) {
     a.open_loop = open_loop_model(plant, at, false);
@@ -82,7 +82,7 @@ LoopAnalysis analyze_sampled(const QuadrotorPlant& plant, const Controller& c0,
     a.eigenvalues.push_back(std::log(ev[i]) / T);  // continuous equivalent
   }
   sort_eigenvalues(a.eigenvalues);
-  for (LoopPoint p : kAllLoopPoints) {
+  for (LoopPoint p : points) {
     BrokenLoop b;
     b.point = p;
     b.loop_transfer = loop_transfer(sampled_closed_loop(plant, c0, trim, T, {p}));
@@ -123,7 +123,7 @@ LoopAnalysis analyze_mission(const Mission& m, const QuadrotorPlant& plant, cons
     c.linear_model();
     c.reset(0.0, trim.state);
     c.update(0.0, trim.state, T);
-    return analyze_sampled(rising, c, trim, T, at, o);
+    return analyze_sampled(rising, c, trim, T, at, o, law_loop_points(m.controller.kind));
   });
 }
 

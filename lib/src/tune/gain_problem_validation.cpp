@@ -8,6 +8,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "quadtune/linear/closed_loop_model.hpp"
 #include "quadtune/tune/margin_constraints.hpp"
 
 namespace quadtune {
@@ -91,6 +92,14 @@ bool validate(const GainTuningOptions& o, std::string* why) {
       return *why = "constraint " + c.name + ": margins need the rotor dynamics (ideal_rotors off)",
              false;
     if (!std::isfinite(c.bound)) return *why = "constraint " + c.name + ": bound not finite", false;
+    if (margin && mq.kind == MarginQuantity::Kind::kLoop) {
+      const std::vector<LoopPoint> loops = law_loop_points(o.base.controller.kind);
+      if (std::find(loops.begin(), loops.end(), mq.loop) == loops.end())
+        return *why = "constraint " + c.name + ": the " +
+                      std::string(law_name(o.base.controller.kind, ScenarioKind::kQuadrotor)) +
+                      " law has no loop " + std::string(loop_name(mq.loop)),
+               false;
+    }
   }
   if (!(o.residual_interval_s >= o.base.simulation.dt_s))
     return *why = "residual_interval_s must be at least the integration step", false;

@@ -33,7 +33,7 @@ bool parse_margin_quantity(const std::string& name, MarginQuantity* out) {
     out->kind = MarginQuantity::Kind::kMultiloop;
     return out->metric == MarginQuantity::Metric::kDiskMarginAlpha;
   }
-  for (LoopPoint p : kAllLoopPoints)
+  for (LoopPoint p : kEveryLoopPoint)
     if (loop == loop_name(p)) {
       out->kind = MarginQuantity::Kind::kLoop;
       out->loop = p;
@@ -44,7 +44,8 @@ bool parse_margin_quantity(const std::string& name, MarginQuantity* out) {
 
 std::string margin_quantity_help() {
   return "LOOP.gain_margin_db, LOOP.phase_margin_deg, LOOP.delay_margin_s, "
-         "LOOP.disk_margin_alpha (LOOP: z, roll, pitch, yaw, x, y), "
+         "LOOP.disk_margin_alpha (LOOP: z, roll, pitch, yaw, x, y; px4 also roll_rate, "
+         "pitch_rate, yaw_rate, vx, vy, vz), "
          "multiloop.disk_margin_alpha, max_real_eigenvalue";
 }
 

@@ -16,9 +16,11 @@
 namespace quadtune {
 
 // Points where a loop can be broken for margins (SPEC §6): the virtual inputs U1 … U4 and the
-// outer loops' thrust-direction outputs ux, uy.
-enum class LoopPoint { kU1 = 0, kU2, kU3, kU4, kUx, kUy };
-inline constexpr int kLoopPoints = 6;
+// outer loops' thrust-direction outputs ux, uy, which every law has; and, inside a cascade
+// that has them (a law with kInnerLoopPoints: px4), the body-rate set-points p, q, r and the
+// velocity set-points vx, vy, vz.
+enum class LoopPoint { kU1 = 0, kU2, kU3, kU4, kUx, kUy, kRateP, kRateQ, kRateR, kVx, kVy, kVz };
+inline constexpr int kLoopPoints = 12;
 
 template <typename T>
 class QuadrotorControllerBaseT {

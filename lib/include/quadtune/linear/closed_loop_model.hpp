@@ -31,9 +31,24 @@ struct ClosedLoopModel {
 
 // Loop names of the margins report: z (U1), roll (U2), pitch (U3), yaw (U4), x (ux), y (uy).
 std::string_view loop_name(LoopPoint p);
-std::string_view break_point_name(LoopPoint p);  // "U1" … "U4", "ux", "uy"
-inline constexpr LoopPoint kAllLoopPoints[kLoopPoints] = {
-    LoopPoint::kU1, LoopPoint::kU2, LoopPoint::kU3, LoopPoint::kU4, LoopPoint::kUx, LoopPoint::kUy};
+std::string_view break_point_name(LoopPoint p);  // "U1" … "U4", "ux", "uy", "p_sp", … "vz_sp"
+// The loops every law breaks: z, roll, pitch, yaw at the plant inputs, x, y at the outer loops'
+// outputs.
+inline constexpr LoopPoint kAllLoopPoints[6] = {LoopPoint::kU1, LoopPoint::kU2, LoopPoint::kU3,
+                                                LoopPoint::kU4, LoopPoint::kUx, LoopPoint::kUy};
+// Inside a cascade (laws with kInnerLoopPoints): the attitude loops broken at the rate
+// set-points, the position loops at the velocity set-points.
+inline constexpr LoopPoint kInnerLoopPoints[6] = {LoopPoint::kRateP, LoopPoint::kRateQ,
+                                                  LoopPoint::kRateR, LoopPoint::kVx,
+                                                  LoopPoint::kVy,    LoopPoint::kVz};
+// Every point there is, for the operating values.
+inline constexpr LoopPoint kEveryLoopPoint[kLoopPoints] = {
+    LoopPoint::kU1,    LoopPoint::kU2, LoopPoint::kU3,    LoopPoint::kU4,
+    LoopPoint::kUx,    LoopPoint::kUy, LoopPoint::kRateP, LoopPoint::kRateQ,
+    LoopPoint::kRateR, LoopPoint::kVx, LoopPoint::kVy,    LoopPoint::kVz};
+// The loops a controller's law breaks, in LoopPoint order: kAllLoopPoints, then
+// kInnerLoopPoints for a law that has them.
+std::vector<LoopPoint> law_loop_points(ControllerKind kind);
 
 // The continuous-time closed loop of any quadrotor law (the registry builds it in
 // ClosedLoopJet): plant states, then the law's continuous loop states (its loop_state_names()),

@@ -29,8 +29,8 @@ struct LoopAnalysis {
   ClosedLoopModel closed_loop;                    // no loop open
   std::vector<std::complex<double>> eigenvalues;  // of closed_loop.sys.A, by real part (desc.)
   bool stable = false;                            // every eigenvalue in Re < 0
-  std::vector<BrokenLoop> loops;                  // in kAllLoopPoints order
-  DiskMargin multiloop;                           // at U1 … U4 together (if asked)
+  std::vector<BrokenLoop> loops;  // law_loop_points order: loops[int(p)] is point p's
+  DiskMargin multiloop;           // at U1 … U4 together (if asked)
 };
 
 struct AnalysisOptions {

@@ -33,7 +33,7 @@ ClosedLoopModel sampled_closed_loop(const QuadrotorPlant& plant, const Controlle
   std::vector<double> d0(m, 0.0);
   {
     Controller c = at_trim;
-    for (LoopPoint p : kAllLoopPoints) c.break_loop(p, 0.0);
+    for (LoopPoint p : kEveryLoopPoint) c.break_loop(p, 0.0);
     c.update(t, trim.state, period_s);
     for (int k = 0; k < m; ++k) d0[k] = c.loop_signal(open[k]);
   }

@@ -294,6 +294,8 @@ QuadInput<T> Px4MulticopterT<T>::control_law(const QuadState<T>& s, double dt,
   }
   vel_err[2] = clamp_value(vel_err[2], -kDescentMax, kClimbMax);
   for (int j = first_axis; j < 3; ++j) {
+    vel_err[j] =
+        this->pass(static_cast<LoopPoint>(static_cast<int>(LoopPoint::kVx) + j), vel_err[j]);
     vel_err[j] -= s[idx::vx + j];
     const T &kp = j < 2 ? g[kXyVelP] : g[kZVelP], &kd = j < 2 ? g[kXyVelD] : g[kZVelD];
     acc[j] = ref[j]->accel + kp * vel_err[j] + vel_int_[j] - kd * vel_dot[j];
@@ -411,7 +413,9 @@ QuadInput<T> Px4MulticopterT<T>::control_law(const QuadState<T>& s, double dt,
                          g[kYawRateMax] * kDegToRad};
   std::array<T, 3> rate_sp;
   for (int j = 0; j < 3; ++j)
-    rate_sp[j] = clamp_to(T(e[j] * att_p[j] + R[2][j] * r.psi.rate), T(-rate_max[j]), rate_max[j]);
+    rate_sp[j] = this->pass(
+        static_cast<LoopPoint>(static_cast<int>(LoopPoint::kRateP) + j),
+        clamp_to(T(e[j] * att_p[j] + R[2][j] * r.psi.rate), T(-rate_max[j]), rate_max[j]));
 
   // --- Rate control (RateControl): P and I on the rate error, D on the filtered angular
   // acceleration, the integrator limited and faded for large errors ---

@@ -65,6 +65,9 @@ class Px4MulticopterT : public QuadrotorLawT<Px4MulticopterT<T>, T> {
   using QuadrotorLawT<Px4MulticopterT<T>, T>::update;
   static constexpr int kGains = 30;  // default_gains() order
   static constexpr bool kOwnsDtermFilter = true;
+  // Its loops also break inside the cascade: at the rate set-points (the attitude loops, the
+  // rate loops closed) and at the velocity set-points (the position loops).
+  static constexpr bool kInnerLoopPoints = true;
   // PX4's defaults (values, tuner bounds within PX4's documented ranges, units).
   static NamedGains default_gains();
 

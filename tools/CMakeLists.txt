@@ -4,7 +4,7 @@ add_library(quadtune-tool-support INTERFACE)
 target_include_directories(quadtune-tool-support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune-tool-support INTERFACE quadtune CLI11::CLI11)
 
-# MPI ranks for quadtune-tune and quadtune-bench (issue 13, tools/common/mpi_batch.hpp) when
+# MPI ranks for quadtune-tune and quadtune-bench (tools/common/mpi_batch.hpp) when
 # QUADTUNE_MPI. Link it first: Debian's Ipopt pulls in MUMPS's sequential build, whose libraries
 # define stub MPI_Init/MPI_Comm_rank (rank 0 of 1); linked after them, libmpi's would lose the
 # symbol lookup and every rank would think it is rank 0.
@@ -29,9 +29,8 @@ add_executable(quadtune-report report/main.cpp report/document.cpp report/sectio
 target_link_libraries(quadtune-report PRIVATE quadtune-tool-support)
 
 # quadtune-sim is a static executable: no dynamic loader, and no libstdc++, libm, libmvec or libc
-# to map and relocate at each start. A 10 ms scenario's whole run took 2.10 -> 1.75 ms (means of
-# three interleaved perf stat -r 200, against 1.13 ms for /bin/true; issue 15); in the default
-# 50 s run that is within the machine's noise. It links libquadtune's archive and, when the
+# to map and relocate at each start: a short run's start-up is a visible share of it (figures in
+# docs/benchmarks-history.md). It links libquadtune's archive and, when the
 # library uses it, libmvec's (the ensemble lanes' vector sin, cos and asin); none of the shared
 # libraries on quadtune's link line (glog, NLopt, Ipopt, libgomp), which a static link refuses
 # and the simulation never calls: were it to call one, this link would fail on its undefined

@@ -1,4 +1,4 @@
-// The processes of an MPI job (issue 13). `mpirun -np N quadtune-bench ...` spreads each block
+// The processes of an MPI job. `mpirun -np N quadtune-bench ...` spreads each block
 // of a batch comparison over the ranks and gathers it on rank 0; `mpirun -np N quadtune-tune ...`
 // runs the optimizer on rank 0 and spreads every evaluation's flights over the ranks (OpenMP
 // threads inside each). Rank 0 alone speaks and writes. Without MPI (QUADTUNE_MPI off) or

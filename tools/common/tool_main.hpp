@@ -24,7 +24,7 @@ inline constexpr int kExitInternal = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInterrupted = 130;
 
-// One signal policy for every tool (issue 12), for SIGINT (a terminal's Ctrl-C) and SIGTERM (a
+// One signal policy for every tool, for SIGINT (a terminal's Ctrl-C) and SIGTERM (a
 // scheduler, `timeout`, `kill`). A tool that keeps a best-so-far result passes a flag: the first
 // signal sets it, and the tool stops soon, writes what is complete and exits 130. A second
 // signal — or the first, for a tool without a flag — leaves at once with 130, after removing

@@ -237,7 +237,7 @@ void add_tune(Document& d, const json& j, const std::string& file, const std::st
   if (!v.validation.empty()) add_validation(d, v);
 }
 
-// The validation block of a tune report (issue 10): each scenario not tuned on, on every plant,
+// The validation block of a tune report: each scenario not tuned on, on every plant,
 // before and after, with the regression verdict.
 void add_validation(Document& d, const TuneReportView& v) {
   d.heading(3, "Validation on scenarios not tuned on");

@@ -54,13 +54,13 @@ TEST_CASE("The test law is in the registry and the tools' help from its one list
   CHECK(law.default_gains().size() == 12);
   CHECK(law.jet_gradient);
   CHECK(controller_name(pd) == "pd");
-  CHECK(controller_names_help() == "pid, backstepping, adaptive or pd");
+  CHECK(controller_names_help() == "pid, backstepping, adaptive, px4 or pd");
   ScratchDir dir("test-law-help");
   for (const char* tool : {QUADTUNE_SIM_BINARY, QUADTUNE_TUNE_BINARY, QUADTUNE_LINEARIZE_BINARY}) {
     const auto r = run_command(tool, "--help", dir.path());
     INFO(tool);
     CHECK(r.exit_code == 0);
-    CHECK(r.out.find("adaptive or pd") != std::string::npos);
+    CHECK(r.out.find("adaptive, px4 or pd") != std::string::npos);
   }
 }
 

@@ -124,7 +124,8 @@ void check_exact_gradient(ControllerKind kind, int gains, int informative_at_lea
 TEST_CASE("Exact gradients of J equal central differences for every law", "[tune][autodiff]") {
   for (const LawEntry* law : quadrotor_laws()) {
     int n = 0;  // the gains the tuner moves (a px4 rate limit, with equal bounds, is held)
-    for (const GainSpec& s : law->default_gains().specs()) n += s.lower < s.upper;
+    const NamedGains defaults = law->default_gains();
+    for (const GainSpec& s : defaults.specs()) n += s.lower < s.upper;
     INFO(law->name);
     check_exact_gradient(law->controller, n, (3 * n + 3) / 4);
   }

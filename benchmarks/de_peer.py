@@ -1,27 +1,32 @@
 #!/usr/bin/python3
-"""A peer for quadtune's tuner (issue 10, item 5): scipy's differential evolution on the same J.
+"""A peer for quadtune's tuner: scipy's differential evolution on the same J, over seeds.
 
-The problem is issue 4's single-scenario one: the thesis PID's 18 gains on `aerodrome`, the
-default cost weights, scaled bounds from `quadtune-sim --list-gains`. scipy evaluates J by
-flying `quadtune-sim` through its command line (one process per evaluation), with
+The problem is the single-scenario one: the thesis PID's 18 gains on `aerodrome`, the default
+cost weights, bounds from `quadtune-sim --list-gains`, no limits. scipy evaluates J by flying
+`quadtune-sim` through its command line (one process per evaluation), with
 
-    J = ITAE/(T^2/2) + yaw ITAE/(T^2/2) + 1e-3 effort/T + 0.1 saturation     (README "Tuning")
+    J = ITAE/(T^2/2) + yaw ITAE/(T^2/2) + 1e-3 effort/T + 0.1 saturation     (docs/tuning.md)
     J = 1000 (2 - t_f/T)                                        for a run failing at t_f
 
-Next to it the same problem is tuned by quadtune's own back ends (`quadtune-tune --scenario
-aerodrome --limits none --no-validate`). The table shows best J, evaluations and wall time at
-each budget. Printed, never asserted.
+on the square-root scale quadtune's tuner searches (g = lower + z^2 (upper - lower)), so that
+both search the same landscape. Next to it quadtune's own back ends
+(`quadtune-tune --scenario aerodrome --limits none --no-validate`) at each budget and seed.
 
-    benchmarks/de_peer.py [--budgets 400,2000] [--bin build/release] [--seed 1]
-                          [--optimizers nlopt:LN_BOBYQA,nlopt:GN_CRS2_LM] [--scale linear]
+DE (36 members, tol 0, no polish) flies whole generations and never stops early, so one run of
+the largest budget passes through every smaller one: its best after the first b evaluations is
+the best of a run of budget b with the same seed. Each seed is one DE run, read at every
+budget. The table prints the median and range over the seeds. Printed, never asserted.
 
-Needs python3-scipy (Debian). A 2000-evaluation DE run takes about two minutes here, most of
-it in process start-up and JSON, so its wall time is an upper bound of the peer's speed; the
-best J at a budget is the figure to compare.
+    benchmarks/de_peer.py [--budgets 400,1000,2000,10000] [--seeds 1,2,3] [--bin build/release]
+                          [--optimizers default,cmaes] [--scale sqrt|linear]
+
+Needs python3-scipy (Debian). One process per DE evaluation: its wall time is an upper bound of
+the peer's speed; the best J at a budget is the figure to compare.
 """
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -69,38 +74,48 @@ class SimCost:
                  1e-3 * m["effort_voltage"] / T + 0.1 * m["saturation_fraction"])
         self.evaluations += 1
         self.best = min(self.best, j)
+        if self.evaluations in getattr(self, "marks", []):
+            self.at[self.evaluations] = (self.best, time.monotonic() - self.t0)
         return j
 
 
-def de_row(sim, names, lower, upper, budget, seed, scale):
+def de_run(sim, names, lower, upper, budgets, seed, scale):
+    """One DE run of the largest budget; its best J and wall time at each budget."""
+    members = 2 * len(names)  # 36 for the PID
     with tempfile.TemporaryDirectory() as tmp:
         cost = SimCost(sim, names, lower, upper, scale, tmp)
-        members = 2 * len(names)  # 36 for the PID, as in the issue's measurement
-        t0 = time.monotonic()
+        cost.marks = sorted(budgets)
+        cost.at = {}
+        cost.t0 = time.monotonic()
         differential_evolution(cost, [(0.0, 1.0)] * len(names), popsize=2,
-                               maxiter=max(1, budget // members - 1), polish=False, seed=seed,
-                               tol=0.0, init="latinhypercube")
-        return cost.best, cost.evaluations, time.monotonic() - t0
+                               maxiter=-(-max(budgets) // members), polish=False,
+                               seed=seed, tol=0.0, init="latinhypercube")
+        return cost.at
 
 
 def quadtune_row(tune, optimizer, budget, seed):
     t0 = time.monotonic()
-    out = run([tune, "--scenario", "aerodrome", "--limits", "none", "--no-validate",
-               "--optimizer", optimizer, "--max-evals", str(budget), "--seed", str(seed)])
-    wall = time.monotonic() - t0
-    r = json.loads(out)
-    return r["best"]["cost"], r["evaluations"], wall, r["termination"]["reason"]
+    cmd = [tune, "--scenario", "aerodrome", "--limits", "none", "--no-validate", "--max-evals",
+           str(budget), "--seed", str(seed)]
+    if optimizer != "default":
+        cmd += ["--optimizer", optimizer]
+    r = json.loads(run(cmd))
+    return r["best"]["cost"], time.monotonic() - t0
+
+
+def summary(values):
+    v = sorted(values)
+    return f"{statistics.median(v):8.4f} [{v[0]:.4f}-{v[-1]:.4f}]"
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
     ap.add_argument("--bin", default="build/release")
-    ap.add_argument("--budgets", default="400,2000")
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--optimizers", default="nlopt:LN_BOBYQA,nlopt:LN_SBPLX,nlopt:GN_CRS2_LM,"
-                                            "nlopt:GN_ESCH,nlopt:G_MLSL_LDS")
-    ap.add_argument("--scale", choices=["linear", "sqrt"], default="linear",
-                    help="DE's variables: linear in the gain (as in issue 10) or quadtune's sqrt")
+    ap.add_argument("--budgets", default="400,1000,2000,10000")
+    ap.add_argument("--seeds", default="1,2,3")
+    ap.add_argument("--optimizers", default="default")
+    ap.add_argument("--scale", choices=["linear", "sqrt"], default="sqrt",
+                    help="DE's variables: quadtune's square-root scale (default) or linear")
     a = ap.parse_args()
     sim = os.path.join(a.bin, "tools", "quadtune-sim")
     tune = os.path.join(a.bin, "tools", "quadtune-tune")
@@ -108,16 +123,21 @@ def main():
     names = list(listing)
     lower = np.array([listing[n]["lower"] for n in names])
     upper = np.array([listing[n]["upper"] for n in names])
-    print(f"Problem: thesis PID, {len(names)} gains, aerodrome, default weights, seed {a.seed}")
-    print(f"{'tuner':34s} {'budget':>7s} {'best J':>9s} {'evals':>6s} {'wall [s]':>9s}  end")
-    for budget in [int(b) for b in a.budgets.split(",")]:
-        for opt in a.optimizers.split(","):
-            j, n, wall, why = quadtune_row(tune, opt, budget, a.seed)
-            print(f"{'quadtune ' + opt:34s} {budget:7d} {j:9.4f} {n:6d} {wall:9.1f}  {why}")
-        j, n, wall = de_row(sim, names, lower, upper, budget, a.seed, a.scale)
-        print(f"{'scipy DE (36 members, ' + a.scale + ')':34s} {budget:7d} {j:9.4f} {n:6d} "
-              f"{wall:9.1f}  budget")
-        sys.stdout.flush()
+    budgets = [int(b) for b in a.budgets.split(",")]
+    seeds = [int(s) for s in a.seeds.split(",")]
+    print(f"Problem: thesis PID, {len(names)} gains, aerodrome, default weights, "
+          f"seeds {a.seeds}; median [min-max] over the seeds")
+    print(f"{'tuner':34s} {'budget':>7s} {'best J':>24s} {'wall [s]':>24s}")
+    for opt in a.optimizers.split(","):
+        for budget in budgets:
+            rows = [quadtune_row(tune, opt, budget, s) for s in seeds]
+            print(f"{'quadtune ' + opt:34s} {budget:7d} {summary([r[0] for r in rows])} "
+                  f"{summary([r[1] for r in rows])}")
+            sys.stdout.flush()
+    runs = [de_run(sim, names, lower, upper, budgets, s, a.scale) for s in seeds]
+    for budget in budgets:
+        print(f"{'scipy DE (36 members, ' + a.scale + ')':34s} {budget:7d} "
+              f"{summary([r[budget][0] for r in runs])} {summary([r[budget][1] for r in runs])}")
 
 
 if __name__ == "__main__":

@@ -69,8 +69,9 @@ OptimizerOptions options(const std::string& name, int evals = 2000) {
 }  // namespace
 
 TEST_CASE("Every back end finds Rosenbrock's minimum at (1, 1)", "[tune][backend]") {
-  for (const char* name : {"nlopt:LN_BOBYQA", "nlopt:LN_NELDERMEAD", "nlopt:LD_LBFGS",
-                           "nlopt:LD_SLSQP", "nlopt:GN_CRS2_LM", "ceres", "ipopt"}) {
+  for (const char* name :
+       {"nlopt:LN_BOBYQA", "nlopt:LN_NELDERMEAD", "nlopt:LD_LBFGS", "nlopt:LD_SLSQP",
+        "nlopt:GN_CRS2_LM", "ceres", "ipopt", "cmaes", "cmaes+nlopt:LN_BOBYQA"}) {
     Rosenbrock p;
     const OptimizerOptions o = options(name, 20000);
     std::string why;
@@ -87,8 +88,8 @@ TEST_CASE("Every back end finds Rosenbrock's minimum at (1, 1)", "[tune][backend
 
 TEST_CASE("Constrained back ends stop on the constraint x + y <= 2 at (1.5, 0.5)",
           "[tune][backend]") {
-  for (const char* name :
-       {"ipopt", "nlopt:LN_COBYLA", "nlopt:LD_SLSQP", "nlopt:LD_MMA", "nlopt:GN_ISRES"}) {
+  for (const char* name : {"ipopt", "nlopt:LN_COBYLA", "nlopt:LD_SLSQP", "nlopt:LD_MMA",
+                           "nlopt:GN_ISRES", "cmaes", "cmaes+nlopt:LN_COBYLA"}) {
     ConstrainedQuadratic p;
     const OptimizerOptions o = options(name, 20000);
     std::string why;
@@ -115,10 +116,12 @@ TEST_CASE("Back ends refuse what they cannot do, with the reason", "[tune][backe
   CHECK_FALSE(parse_optimizer("nlopt:LN_NOPE", &o, &why));
   CHECK(why.find("LN_NOPE") != std::string::npos);
   CHECK_FALSE(parse_optimizer("scipy", &o, &why));
+  CHECK_FALSE(parse_optimizer("cmaes+nlopt:GN_CRS2_LM", &o, &why));  // a polish is local
+  CHECK(why.find("GN_CRS2_LM") != std::string::npos);
 }
 
 TEST_CASE("The evaluation budget and an interrupt stop every back end", "[tune][backend]") {
-  for (const char* name : {"nlopt:LN_BOBYQA", "nlopt:GN_CRS2_LM", "ceres", "ipopt"}) {
+  for (const char* name : {"nlopt:LN_BOBYQA", "nlopt:GN_CRS2_LM", "ceres", "ipopt", "cmaes"}) {
     Rosenbrock p;
     OptimizerOptions o = options(name, 12);
     const OptimizerResult r = optimize(p, o, RunControl{});
@@ -154,4 +157,54 @@ TEST_CASE("A stochastic NLopt search with the same seed gives the same result", 
   for (size_t i = 0; !differs && i < a.history.size(); ++i)
     differs = a.history[i].cost != c.history[i].cost;
   CHECK(differs);  // and another seed searches elsewhere
+}
+
+namespace {
+
+// An ellipsoid of condition 10⁴ in 8 variables, f = Σ 10^(4 (i − 1)/(n − 1)) (x_i − 0.3)², minimum
+// 0 at x = 0.3 (Hansen, "The CMA Evolution Strategy: A Tutorial", 2016, whose covariance
+// learns exactly such scales). Counts how the back end asks for its points.
+class Ellipsoid : public TuningProblem {
+ public:
+  int dimension() const override { return 8; }
+  std::vector<double> lower() const override { return std::vector<double>(8, 0.0); }
+  std::vector<double> upper() const override { return std::vector<double>(8, 1.0); }
+  std::vector<double> start() const override { return std::vector<double>(8, 0.9); }
+  double cost(const double* x, double*) override {
+    ++single;
+    double f = 0.0;
+    for (int i = 0; i < 8; ++i) f += std::pow(10.0, 4.0 * i / 7.0) * (x[i] - 0.3) * (x[i] - 0.3);
+    return f;
+  }
+  void evaluate_batch(const std::vector<std::vector<double>>& xs, std::vector<double>* costs,
+                      std::vector<double>* c) override {
+    ++batches;
+    largest = std::max(largest, xs.size());
+    TuningProblem::evaluate_batch(xs, costs, c);
+  }
+  int single = 0, batches = 0;
+  size_t largest = 0;
+};
+
+}  // namespace
+
+TEST_CASE("CMA-ES learns an ellipsoid's scales and asks for whole generations", "[tune][backend]") {
+  Ellipsoid p;
+  OptimizerOptions o = options("cmaes", 6000);
+  o.relative_tolerance = 1e-12;
+  const OptimizerResult r = optimize(p, o, RunControl{});
+  INFO(r.message << ", " << r.evaluations << " evaluations, J " << r.best_cost);
+  CHECK(r.best_cost < 1e-8);
+  for (double x : r.best_x) CHECK(x == Approx(0.3).margin(1e-4));
+  // λ = 4 + ⌊3 ln 8⌋ = 10 points a batch (Hansen's default), the start alone before them.
+  CHECK(p.largest >= 10);
+  CHECK(p.batches >= (r.evaluations - 1) / static_cast<int>(p.largest));
+  CHECK(p.batches > 20);
+  // The same seed gives the same search; another seed another.
+  Ellipsoid q, other;
+  const OptimizerResult again = optimize(q, o, RunControl{});
+  o.seed = 2;
+  const OptimizerResult elsewhere = optimize(other, o, RunControl{});
+  CHECK(again.best_x == r.best_x);
+  CHECK(elsewhere.best_x != r.best_x);
 }

@@ -126,10 +126,17 @@ inline TuneJob prepare_tune(Config cfg, const std::string& config_path, const Tu
       throw std::logic_error("the law's default optimizer: " + why);
   } else if (!settings.optimizer_given && !problem.constraints.empty()) {
     opt.algorithm = "AUGLAG";
+  } else if (!settings.optimizer_given) {
+    // Unconstrained: CMA-ES, its generations flown in lanes (docs/tuning.md has the
+    // measurement over seeds that chose it).
+    opt.backend = Backend::kCmaes;
+    opt.local_algorithm.clear();
   }
-  // Gradient back ends need a scale whose derivative does not vanish at a zero gain.
-  problem.variable_scale =
-      opt.uses_gradient() ? VariableScale::kLinear : VariableScale::kSquareRoot;
+  // Gradient back ends need a scale whose derivative does not vanish at a zero gain; CMA-ES
+  // searches the square-root scale even when a gradient algorithm polishes its best.
+  problem.variable_scale = opt.uses_gradient() && opt.backend != Backend::kCmaes
+                               ? VariableScale::kLinear
+                               : VariableScale::kSquareRoot;
   std::vector<Scenario> validation = settings.validation;
   if (!a.validate.empty()) {
     validation.clear();

@@ -141,6 +141,13 @@ double lane_value(const T& x, int /*lane*/) {
   return value_of(x);
 }
 
+// f of each lane's value of x, as a constant (no derivative): a parameter's derived quantity,
+// e.g. a filter's step from its corner (lanes.hpp has the ensemble's).
+template <typename T, typename F>
+T lanewise_constant(const T& x, F f) {
+  return T(f(value_of(x)));
+}
+
 // |x| with a derivative of sign(x) (0 at x = 0).
 template <typename T>
 T abs_value(const T& x) {

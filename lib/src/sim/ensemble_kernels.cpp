@@ -48,26 +48,40 @@ const Kernel* find_kernel(std::string_view isa) {
 void fly_in_own_lanes(const EnsembleFlightRequest& rq) {
   for (size_t first = 0; first < rq.count; first += kLaneWidth)
     fly_ensemble_request({rq.missions + first, std::min<size_t>(kLaneWidth, rq.count - first),
-                          rq.gains, rq.lanes + first});
+                          rq.gains + first, rq.lanes + first});
 }
 
-// Flies the missions in `k`, k.lanes an ensemble; what a wider kernel refuses (another layout)
-// or throws on goes to the build's own lanes, which throw the same error where it can be
-// reported.
-std::vector<LaneFlight> fly_in(const Kernel& k, std::span<const Mission> missions,
-                               const NamedGains& gains) {
+// Flies missions[i] with gains[i] in `k`, k.lanes an ensemble; what a wider kernel refuses
+// (another layout) or throws on goes to the build's own lanes, which throw the same error where
+// it can be reported.
+std::vector<LaneFlight> fly_in(const Kernel& k, std::span<const Mission* const> missions,
+                               std::span<const NamedGains* const> gains) {
   if (missions.empty() || missions.size() > static_cast<size_t>(kEnsembleGroup))
     throw std::invalid_argument("fly_in_lanes: 1 to " + std::to_string(kEnsembleGroup) +
                                 " missions");
+  if (gains.size() != missions.size())
+    throw std::invalid_argument("fly_in_lanes: one gain set per mission");
   std::vector<LaneFlight> out(missions.size());
   const size_t lanes = static_cast<size_t>(k.lanes);
   for (size_t first = 0; first < missions.size(); first += lanes) {
     const EnsembleFlightRequest rq{missions.data() + first,
-                                   std::min(lanes, missions.size() - first), &gains,
+                                   std::min(lanes, missions.size() - first), gains.data() + first,
                                    out.data() + first};
     if (!k.fly || k.fly(&rq, ensemble_interface_layout()) != 0) fly_in_own_lanes(rq);
   }
   return out;
+}
+
+// Every mission with the same gains.
+std::vector<LaneFlight> fly_in(const Kernel& k, std::span<const Mission> missions,
+                               const NamedGains& gains) {
+  if (missions.size() > static_cast<size_t>(kEnsembleGroup))
+    throw std::invalid_argument("fly_in_lanes: 1 to " + std::to_string(kEnsembleGroup) +
+                                " missions");
+  std::vector<const Mission*> m;
+  for (const Mission& x : missions) m.push_back(&x);
+  const std::vector<const NamedGains*> g(missions.size(), &gains);
+  return fly_in(k, m, g);
 }
 
 }  // namespace
@@ -96,8 +110,21 @@ std::vector<LaneFlight> fly_in_lanes(std::span<const Mission> missions, const Na
   return fly_in(kernels().front(), missions, gains);
 }
 
+std::vector<LaneFlight> fly_in_lanes(std::span<const Mission* const> missions,
+                                     std::span<const NamedGains* const> gains) {
+  return fly_in(kernels().front(), missions, gains);
+}
+
 std::vector<LaneFlight> fly_in_lanes_with(std::string_view isa, std::span<const Mission> missions,
                                           const NamedGains& gains) {
+  const Kernel* k = find_kernel(isa);
+  if (!k) throw std::invalid_argument("fly_in_lanes_with: no ensemble kernel " + std::string(isa));
+  return fly_in(*k, missions, gains);
+}
+
+std::vector<LaneFlight> fly_in_lanes_with(std::string_view isa,
+                                          std::span<const Mission* const> missions,
+                                          std::span<const NamedGains* const> gains) {
   const Kernel* k = find_kernel(isa);
   if (!k) throw std::invalid_argument("fly_in_lanes_with: no ensemble kernel " + std::string(isa));
   return fly_in(*k, missions, gains);

@@ -17,11 +17,13 @@
 namespace quadtune {
 
 // What one ensemble flight needs; every pointer is the caller's, valid for the call.
+// Lane i flies missions[i] with gains[i]: the missions share their law, reference, duration and
+// options and differ in their plant; the gains may differ from lane to lane (candidates).
 struct EnsembleFlightRequest {
-  const Mission* missions = nullptr;  // count of them, 1 … the kernel's lanes
-  std::size_t count = 0;              //
-  const NamedGains* gains = nullptr;  // the law's gains
-  LaneFlight* lanes = nullptr;        // count results, written by the flight
+  const Mission* const* missions = nullptr;  // count of them, 1 … the kernel's lanes
+  std::size_t count = 0;                     //
+  const NamedGains* const* gains = nullptr;  // count gain sets, each the law's gains
+  LaneFlight* lanes = nullptr;               // count results, written by the flight
 };
 
 // A number that differs when the layout of what crosses the interface differs (other headers,
@@ -39,9 +41,10 @@ inline std::uint64_t ensemble_interface_layout() {
 // and each kernel's entry fly.
 inline void fly_ensemble_request(const EnsembleFlightRequest& rq) {
   std::vector<QuadrotorPlant> plants;
-  for (std::size_t p = 0; p < rq.count; ++p) plants.push_back(mission_plant(rq.missions[p]));
-  const Mission& m0 = rq.missions[0];
-  with_ensemble_law(m0.controller, m0.vehicle, m0.scenario.reference, *rq.gains, [&](auto& law) {
+  for (std::size_t p = 0; p < rq.count; ++p) plants.push_back(mission_plant(*rq.missions[p]));
+  const Mission& m0 = *rq.missions[0];
+  const std::span<const NamedGains* const> gains(rq.gains, rq.count);
+  with_ensemble_law(m0.controller, m0.vehicle, m0.scenario.reference, gains, [&](auto& law) {
     const EnsembleFlight f = fly_ensemble(plants, law, m0.scenario, m0.simulation);
     const CostTerms<EnsembleScalar> terms = f.acc.terms();
     for (std::size_t p = 0; p < rq.count; ++p) {

@@ -9,6 +9,14 @@ namespace quadtune {
 OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, EvaluationRecorder& rec);
 OptimizerResult run_ceres(TuningProblem& p, const OptimizerOptions& o, EvaluationRecorder& rec);
 OptimizerResult run_ipopt(TuningProblem& p, const OptimizerOptions& o, EvaluationRecorder& rec);
+OptimizerResult run_cmaes(TuningProblem& p, const OptimizerOptions& o, EvaluationRecorder& rec);
+
+// One local NLopt search of `algorithm` from x (updated to its end) with at most max_evals
+// evaluations; a constrained problem takes LN_COBYLA when the algorithm takes no constraints.
+// Returns NLopt's word for how it ended.
+std::string nlopt_local_search(const std::string& algorithm, TuningProblem& p,
+                               const OptimizerOptions& o, EvaluationRecorder& rec,
+                               std::vector<double>& x, int max_evals, bool* converged);
 
 // NLopt algorithm names: global ones need finite bounds and get a local polish.
 bool nlopt_is_global(const std::string& algorithm);

@@ -49,9 +49,10 @@ std::vector<int> GainProblem::assign_flights(size_t points) const {
         case_cost_s_.empty() ? cases_[k % cases].scenario.duration_s : case_cost_s_[k % cases];
   // Whole ensemble groups go to one rank (their flights share one ensemble flight), the most
   // expensive first to the least loaded rank.
-  const size_t groups = total == 0 ? 0 : ensemble_group_of(total - 1) + 1;
+  size_t groups = 0;
+  for (size_t k = 0; k < total; ++k) groups = std::max(groups, lane_group_of(k, points) + 1);
   std::vector<double> group_cost(groups, 0.0);
-  for (size_t k = 0; k < total; ++k) group_cost[ensemble_group_of(k)] += cost[k];
+  for (size_t k = 0; k < total; ++k) group_cost[lane_group_of(k, points)] += cost[k];
   std::vector<size_t> order(groups);
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(),
@@ -64,24 +65,25 @@ std::vector<int> GainProblem::assign_flights(size_t points) const {
     load[r] += group_cost[g];
   }
   std::vector<int> owner(total, 0);
-  for (size_t k = 0; k < total; ++k) owner[k] = group_owner[ensemble_group_of(k)];
+  for (size_t k = 0; k < total; ++k) owner[k] = group_owner[lane_group_of(k, points)];
   return owner;
 }
 
 std::vector<GainProblem::CaseOutput> GainProblem::fly_all(
-    const std::vector<std::vector<double>>& zs, bool derivatives, bool residuals) const {
+    const std::vector<std::vector<double>>& zs, bool derivatives, bool residuals,
+    bool batch) const {
   if (!exchange_ || exchange_->size() == 1 || released_)
-    return fly_share(zs, derivatives, residuals, nullptr, 0);
+    return fly_share(zs, derivatives, residuals, batch, nullptr, 0);
   const size_t n = free_.size();
   const std::vector<int> owner = assign_flights(zs.size());
-  // The job: flights, derivatives, residuals, the number of points, the points, each flight's
-  // rank.
+  // The job: flights, derivatives, residuals, batch, the number of points, the points, each
+  // flight's rank.
   std::vector<double> job = {kFlightsJob, derivatives ? 1.0 : 0.0, residuals ? 1.0 : 0.0,
-                             static_cast<double>(zs.size())};
+                             batch ? 1.0 : 0.0, static_cast<double>(zs.size())};
   for (const std::vector<double>& z : zs) job.insert(job.end(), z.begin(), z.begin() + n);
   job.insert(job.end(), owner.begin(), owner.end());
   exchange_->broadcast(job);
-  std::vector<CaseOutput> out = fly_share(zs, derivatives, residuals, &owner, 0);
+  std::vector<CaseOutput> out = fly_share(zs, derivatives, residuals, batch, &owner, 0);
   const std::vector<std::vector<double>> parts = exchange_->gather({});
   for (size_t r = 1; r < parts.size(); ++r) {
     const double *p = parts[r].data(), *end = p + parts[r].size();
@@ -158,17 +160,18 @@ void GainProblem::serve() {
       plant_margins(job.data() + 1);
       continue;
     }
-    if (job.size() < 4) throw std::runtime_error("flight exchange: bad job");
-    const bool derivatives = job[1] != 0.0, residuals = job[2] != 0.0;
-    const size_t points = static_cast<size_t>(job[3]);
-    if (job.size() != 4 + points * (n + cases))
+    constexpr size_t kHead = 5;
+    if (job.size() < kHead) throw std::runtime_error("flight exchange: bad job");
+    const bool derivatives = job[1] != 0.0, residuals = job[2] != 0.0, batch = job[3] != 0.0;
+    const size_t points = static_cast<size_t>(job[4]);
+    if (job.size() != kHead + points * (n + cases))
       throw std::runtime_error("flight exchange: bad job");
     std::vector<std::vector<double>> zs(points);
     for (size_t i = 0; i < points; ++i)
-      zs[i].assign(job.begin() + 4 + static_cast<long>(i * n),
-                   job.begin() + 4 + static_cast<long>((i + 1) * n));
-    const std::vector<int> owner(job.begin() + 4 + static_cast<long>(points * n), job.end());
-    const std::vector<CaseOutput> out = fly_share(zs, derivatives, residuals, &owner, rank);
+      zs[i].assign(job.begin() + kHead + static_cast<long>(i * n),
+                   job.begin() + kHead + static_cast<long>((i + 1) * n));
+    const std::vector<int> owner(job.begin() + kHead + static_cast<long>(points * n), job.end());
+    const std::vector<CaseOutput> out = fly_share(zs, derivatives, residuals, batch, &owner, rank);
     std::vector<double> part;
     for (size_t k = 0; k < out.size(); ++k) {
       if (owner[k] != rank) continue;

@@ -93,49 +93,73 @@ bool GainProblem::flies_ensembles(bool derivatives, bool residuals) const {
   return !(jet && derivatives) && !residuals && flies_in_lanes(m, plants_.size());
 }
 
-void GainProblem::fly_ensemble_group(size_t i, size_t count, const double* z,
-                                     CaseOutput* out) const {
-  const std::vector<LaneFlight> lanes =
-      fly_in_lanes(std::span<const Mission>(&cases_[i], count), gains_at(z));
-  for (size_t p = 0; p < count; ++p) {
+void GainProblem::fly_lane_group(const std::vector<size_t>& group,
+                                 const std::vector<std::vector<double>>& zs,
+                                 CaseOutput* out) const {
+  const size_t C = cases_.size();
+  // Each point's gains once, however many of its plants ride in the group.
+  std::vector<NamedGains> point_gains;
+  std::vector<size_t> point_of;
+  for (size_t k : group) {
+    if (point_of.empty() || point_of.back() != k / C) {
+      point_of.push_back(k / C);
+      point_gains.push_back(gains_at(zs[k / C].data()));
+    }
+  }
+  std::vector<const Mission*> missions;
+  std::vector<const NamedGains*> gains;
+  for (size_t k : group) {
+    missions.push_back(&cases_[k % C]);
+    const size_t at =
+        static_cast<size_t>(std::find(point_of.begin(), point_of.end(), k / C) - point_of.begin());
+    gains.push_back(&point_gains[at]);
+  }
+  const std::vector<LaneFlight> lanes = fly_in_lanes(missions, gains);
+  for (size_t j = 0; j < group.size(); ++j) {
     CaseFlight<double> one;
-    one.status = lanes[p].status;
-    one.terms = lanes[p].terms;
-    one.final_position_error_m = lanes[p].final_position_error_m;
-    const size_t c = i + p;
-    out[p].result =
+    one.status = lanes[j].status;
+    one.terms = lanes[j].terms;
+    one.final_position_error_m = lanes[j].final_position_error_m;
+    const size_t c = group[j] % C;
+    CaseOutput& o = out[group[j]];
+    o.result =
         case_result(c / plants_.size(), c % plants_.size(), one.status, one.terms,
                     one.final_position_error_m, options_.weights, cases_[c].scenario.duration_s);
-    out[p].q = flight_quantities(one);
+    o.q = flight_quantities(one);
   }
 }
 
 std::vector<GainProblem::CaseOutput> GainProblem::fly_share(
-    const std::vector<std::vector<double>>& zs, bool derivatives, bool residuals,
+    const std::vector<std::vector<double>>& zs, bool derivatives, bool residuals, bool batch,
     const std::vector<int>* owner, int rank) const {
   const size_t cases = cases_.size(), total = zs.size() * cases;
   std::vector<CaseOutput> out(total);
   std::vector<size_t> mine;
   for (size_t k = 0; k < total; ++k)
     if (!owner || (*owner)[k] == rank) mine.push_back(k);
-  if (flies_ensembles(derivatives, residuals)) {
-    // Groups of up to kEnsembleGroup plants of one point and scenario (ensemble_group_of: a rank
-    // owns whole groups), so that results depend on neither threads nor ranks.
-    std::vector<std::pair<size_t, size_t>> groups;  // first flight, count
+  if (flies_ensembles(derivatives, residuals) ||
+      (batch && !derivatives && !residuals && flies_in_lanes(cases_.front(), 2))) {
+    // Lane groups of up to kEnsembleGroup flights of one scenario (lane_group_of: a rank owns
+    // whole groups), in the order of their first flight.
+    std::vector<std::vector<size_t>> groups;
+    std::vector<size_t> group_ids;
     for (size_t k : mine) {
-      if (!groups.empty() && ensemble_group_of(groups.back().first) == ensemble_group_of(k) &&
-          groups.back().first + groups.back().second == k)
-        ++groups.back().second;
-      else
-        groups.push_back({k, 1});
+      const size_t id = lane_group_of(k, zs.size());
+      const auto at = std::find(group_ids.begin(), group_ids.end(), id);
+      if (at == group_ids.end()) {
+        group_ids.push_back(id);
+        groups.push_back({k});
+      } else {
+        groups[static_cast<size_t>(at - group_ids.begin())].push_back(k);
+      }
     }
 #pragma omp parallel for schedule(dynamic, 1)
     for (long j = 0; j < static_cast<long>(groups.size()); ++j) {
-      const auto [k, count] = groups[static_cast<size_t>(j)];
-      if (count == 1)
-        out[k] = fly(k % cases, zs[k / cases].data(), derivatives, residuals);
+      const std::vector<size_t>& g = groups[static_cast<size_t>(j)];
+      if (g.size() == 1 && !batch)
+        out[g[0]] = fly(g[0] % cases, zs[g[0] / cases].data(), derivatives, residuals);
       else
-        fly_ensemble_group(k % cases, count, zs[k / cases].data(), &out[k]);
+        fly_lane_group(g, zs, out.data());
     }
     return out;
   }

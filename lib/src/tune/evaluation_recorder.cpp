@@ -19,9 +19,13 @@ EvaluationRecorder::EvaluationRecorder(TuningProblem& p, const OptimizerOptions&
       c_(p.constraints().size()) {}
 
 double EvaluationRecorder::violation(const double* x) {
-  const auto& specs = problem_.constraints();
-  if (specs.empty()) return 0.0;
+  if (problem_.constraints().empty()) return 0.0;
   problem_.constraint_values(x, c_.data(), nullptr);
+  return violation_of_values();
+}
+
+double EvaluationRecorder::violation_of_values() const {
+  const auto& specs = problem_.constraints();
   double v = 0.0;
   for (size_t i = 0; i < specs.size(); ++i) v = std::max(v, constraint_violation(specs[i], c_[i]));
   return v;
@@ -34,7 +38,29 @@ double EvaluationRecorder::cost(const double* x, double* gradient) {
 }
 
 void EvaluationRecorder::record(const double* x, double j) {
-  const double v = violation(x);
+  record_with_violation(x, j, violation(x));
+}
+
+void EvaluationRecorder::record_values(const double* x, double j, const double* c) {
+  if (c) std::copy(c, c + c_.size(), c_.begin());
+  record_with_violation(x, j, c ? violation_of_values() : 0.0);
+}
+
+size_t EvaluationRecorder::evaluate_batch(const std::vector<std::vector<double>>& xs,
+                                          std::vector<double>* costs,
+                                          std::vector<double>* constraints) {
+  if (should_stop()) return 0;
+  const size_t take =
+      std::min(xs.size(), static_cast<size_t>(std::max(0, remaining_evaluations())));
+  const std::vector<std::vector<double>> now(xs.begin(), xs.begin() + static_cast<long>(take));
+  const size_t m = c_.size();
+  problem_.evaluate_batch(now, costs, m > 0 ? constraints : nullptr);
+  for (size_t i = 0; i < take; ++i)
+    record_values(now[i].data(), (*costs)[i], m > 0 ? constraints->data() + i * m : nullptr);
+  return take;
+}
+
+void EvaluationRecorder::record_with_violation(const double* x, double j, double v) {
   const bool feasible = v <= kFeasibilityTolerance;
   const bool best_feasible = best_violation_ <= kFeasibilityTolerance;
   bool better = evaluations_ == 0;

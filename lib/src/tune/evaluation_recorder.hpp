@@ -18,6 +18,11 @@ class EvaluationRecorder {
   double cost(const double* x, double* gradient);
   // Records an evaluation the back end made itself (e.g. from residuals): cost J at x.
   void record(const double* x, double cost);
+  // Many points through the problem's batch evaluation, cut to the remaining budget and
+  // recorded in order: their costs and constraint values (rows of m). Returns how many were
+  // evaluated (0 once the budget is spent or an interrupt arrived).
+  size_t evaluate_batch(const std::vector<std::vector<double>>& xs, std::vector<double>* costs,
+                        std::vector<double>* constraints);
 
   // True once the budget is spent or an interrupt arrived; reason() says which.
   bool should_stop() const;
@@ -31,6 +36,10 @@ class EvaluationRecorder {
 
  private:
   double violation(const double* x);
+  // Records J at x with its constraint values c (m of them; null when m = 0).
+  void record_values(const double* x, double cost, const double* c);
+  void record_with_violation(const double* x, double cost, double violation);
+  double violation_of_values() const;  // of c_
 
   TuningProblem& problem_;
   const OptimizerOptions& options_;

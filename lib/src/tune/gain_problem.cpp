@@ -195,12 +195,46 @@ double GainProblem::cost(const double* z, double* gradient) {
 }
 
 void GainProblem::cost_batch(const std::vector<std::vector<double>>& zs, std::vector<double>* out) {
-  const std::vector<CaseOutput> all = fly_all(zs, false, false);
-  out->resize(zs.size());
+  evaluate_batch(zs, out, nullptr);
+}
+
+void GainProblem::evaluate_batch(const std::vector<std::vector<double>>& zs,
+                                 std::vector<double>* costs, std::vector<double>* constraints) {
+  const size_t m = options_.constraints.size();
+  const std::vector<CaseOutput> all = fly_all(zs, false, false, true);
+  costs->resize(zs.size());
+  if (constraints) constraints->assign(zs.size() * m, 0.0);
   GainEvaluation e;
   for (size_t c = 0; c < zs.size(); ++c) {
     aggregate(&all[c * cases_.size()], cases_.size(), &e, nullptr, nullptr);
-    (*out)[c] = e.cost;
+    (*costs)[c] = e.cost;
+    if (constraints) std::copy(e.constraints.begin(), e.constraints.end(), &(*constraints)[c * m]);
+  }
+  if (!constraints || std::find(margin_constraint_.begin(), margin_constraint_.end(), true) ==
+                          margin_constraint_.end())
+    return;
+  // The margins at hover of every point on every plant: independent analyses, in parallel here
+  // (or each point's plants over the ranks when distributed).
+  const size_t P = plants_.size(), N = zs.size();
+  std::vector<std::vector<std::vector<double>>> plant(N);
+  if (exchange_ && exchange_->size() > 1 && !released_) {
+    for (size_t c = 0; c < N; ++c) plant[c] = plant_margins(zs[c].data());
+  } else {
+    for (auto& v : plant) v.resize(P);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long j = 0; j < static_cast<long>(N * P); ++j) {
+      const size_t c = static_cast<size_t>(j) / P, p = static_cast<size_t>(j) % P;
+      const LoopAnalysis a = analyze(zs[c].data(), p);
+      std::vector<double>& v = plant[c][p];
+      v.assign(m, std::numeric_limits<double>::quiet_NaN());
+      for (size_t k = 0; k < m; ++k)
+        if (margin_constraint_[k]) v[k] = margin_value(a, margin_quantity_[k]);
+    }
+  }
+  for (size_t c = 0; c < N; ++c) {
+    const std::vector<double> w = worst_margins(plant[c]);
+    for (size_t k = 0; k < m; ++k)
+      if (margin_constraint_[k]) (*constraints)[c * m + k] = w[k];
   }
 }
 
@@ -244,21 +278,27 @@ LoopAnalysis GainProblem::analyze(const double* z, size_t plant) const {
 }
 
 std::vector<double> GainProblem::margin_values(const double* z) {
-  const size_t n = free_.size(), m = options_.constraints.size(), P = plants_.size();
+  const size_t n = free_.size();
   if (margin_cache_valid_ && std::equal(z, z + n, margin_at_.begin())) return margin_cache_;
-  const std::vector<std::vector<double>> plant = plant_margins(z);
+  const std::vector<double> out = worst_margins(plant_margins(z));
+  margin_at_.assign(z, z + n);
+  margin_cache_ = out;
+  margin_cache_valid_ = true;
+  return out;
+}
+
+std::vector<double> GainProblem::worst_margins(
+    const std::vector<std::vector<double>>& plant) const {
+  const size_t m = options_.constraints.size();
   std::vector<double> out(m, std::numeric_limits<double>::quiet_NaN());
   for (size_t k = 0; k < m; ++k) {
     if (!margin_constraint_[k]) continue;
     const ConstraintSpec& spec = options_.constraints[k];
-    for (size_t p = 0; p < P; ++p) {  // the worst plant binds
+    for (size_t p = 0; p < plant.size(); ++p) {  // the worst plant binds
       const double v = plant[p][k];
       if (p == 0 || (spec.at_most ? v > out[k] : v < out[k])) out[k] = v;
     }
   }
-  margin_at_.assign(z, z + n);
-  margin_cache_ = out;
-  margin_cache_valid_ = true;
   return out;
 }
 

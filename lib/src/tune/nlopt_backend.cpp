@@ -101,6 +101,14 @@ class SearchRandom {
 
 }  // namespace
 
+std::string nlopt_local_search(const std::string& algorithm, TuningProblem& p,
+                               const OptimizerOptions& o, EvaluationRecorder& rec,
+                               std::vector<double>& x, int max_evals, bool* converged) {
+  const std::string a =
+      !p.constraints().empty() && !nlopt_supports_constraints(algorithm) ? "LN_COBYLA" : algorithm;
+  return run_one(a, p, o, rec, x, max_evals, converged);
+}
+
 bool nlopt_is_global(const std::string& a) {
   return a.rfind("GN_", 0) == 0 || a.rfind("GD_", 0) == 0 || a.rfind("G_MLSL", 0) == 0;
 }

@@ -17,11 +17,14 @@ std::string OptimizerOptions::name() const {
       return "ceres";
     case Backend::kIpopt:
       return "ipopt";
+    case Backend::kCmaes:
+      return local_algorithm.empty() ? "cmaes" : "cmaes+nlopt:" + local_algorithm;
   }
   return "?";
 }
 
 bool OptimizerOptions::uses_gradient() const {
+  if (backend == Backend::kCmaes) return nlopt_uses_gradient(local_algorithm);
   return backend != Backend::kNlopt || nlopt_uses_gradient(algorithm);
 }
 
@@ -50,6 +53,19 @@ bool parse_optimizer(const std::string& text, OptimizerOptions* o, std::string* 
     o->backend = Backend::kIpopt;
     return true;
   }
+  if (text == "cmaes" || text.rfind("cmaes+nlopt:", 0) == 0) {
+    // "cmaes": the whole budget; "cmaes+nlopt:<LOCAL>": global_fraction of it, then a polish.
+    const std::string local = text == "cmaes" ? "" : text.substr(12);
+    if (!local.empty() && (static_cast<int>(nlopt_algorithm_from_string(local.c_str())) < 0 ||
+                           nlopt_is_global(local) || nlopt_needs_subsidiary(local))) {
+      *why = "cmaes polish: " + quoted_input(local) +
+             " is not a local NLopt algorithm (e.g. LN_BOBYQA, LD_MMA, LD_SLSQP)";
+      return false;
+    }
+    o->backend = Backend::kCmaes;
+    o->local_algorithm = local;
+    return true;
+  }
   if (text.rfind("nlopt:", 0) == 0) {
     const std::string a = text.substr(6);
     // nlopt_algorithm_from_string returns -1 for a name it does not know.
@@ -62,8 +78,8 @@ bool parse_optimizer(const std::string& text, OptimizerOptions* o, std::string* 
     o->algorithm = a;
     return true;
   }
-  *why =
-      "unknown optimizer " + quoted_input(text) + " (expected nlopt:<ALGORITHM>, ceres or ipopt)";
+  *why = "unknown optimizer " + quoted_input(text) +
+         " (expected nlopt:<ALGORITHM>, ceres, ipopt, cmaes or cmaes+nlopt:<LOCAL>)";
   return false;
 }
 
@@ -74,7 +90,8 @@ bool check_compatible(const OptimizerOptions& o, const TuningProblem& p, std::st
       *why = "variable " + std::to_string(i) + ": lower bound above upper bound";
       return false;
     }
-    if (o.backend == Backend::kNlopt && nlopt_is_global(o.algorithm) &&
+    if (((o.backend == Backend::kNlopt && nlopt_is_global(o.algorithm)) ||
+         o.backend == Backend::kCmaes) &&
         !(std::isfinite(lo[i]) && std::isfinite(hi[i]))) {
       *why = "global algorithm " + o.algorithm + " needs finite bounds on every variable";
       return false;
@@ -119,6 +136,8 @@ OptimizerResult optimize(TuningProblem& problem, const OptimizerOptions& o,
       return run_ceres(problem, o, rec);
     case Backend::kIpopt:
       return run_ipopt(problem, o, rec);
+    case Backend::kCmaes:
+      return run_cmaes(problem, o, rec);
   }
   return rec.result(Termination::kFailure, "unknown back end");
 }
@@ -127,6 +146,17 @@ void TuningProblem::cost_batch(const std::vector<std::vector<double>>& xs,
                                std::vector<double>* out) {
   out->resize(xs.size());
   for (size_t i = 0; i < xs.size(); ++i) (*out)[i] = cost(xs[i].data(), nullptr);
+}
+
+void TuningProblem::evaluate_batch(const std::vector<std::vector<double>>& xs,
+                                   std::vector<double>* costs, std::vector<double>* constraints) {
+  const size_t m = this->constraints().size();
+  costs->resize(xs.size());
+  if (constraints) constraints->assign(xs.size() * m, 0.0);
+  for (size_t i = 0; i < xs.size(); ++i) {
+    (*costs)[i] = cost(xs[i].data(), nullptr);
+    if (m > 0 && constraints) constraint_values(xs[i].data(), constraints->data() + i * m, nullptr);
+  }
 }
 
 }  // namespace quadtune

@@ -163,16 +163,38 @@ decltype(auto) with_gradient_jet(ControllerKind kind, std::size_t free_gains, F&
   return with_gradient_jet(kind, std::forward<F>(f));
 }
 
-// Builds the ensemble instance (plants in SIMD lanes, sim/ensemble_flight.hpp) of c's
-// law with `gains` in every lane and returns f(law). Every quadrotor law has one.
+// Builds the ensemble instance (plants in SIMD lanes, sim/ensemble_flight.hpp) of c's law with
+// lane i's gains from lane_gains[i] (1 … kLaneWidth sets; the lanes beyond repeat the last) and
+// returns f(law). Every quadrotor law has one; a lane's gains enter it as the NamedGains
+// constructor's would, so equal sets in every lane fly as that constructor's law.
+template <typename F>
+decltype(auto) with_ensemble_law(const ControllerConfig& c, const VehicleParams& nominal,
+                                 const QuadReference& reference,
+                                 std::span<const NamedGains* const> lane_gains, F&& f) {
+  if (lane_gains.empty() || lane_gains.size() > static_cast<std::size_t>(kLaneWidth))
+    throw std::invalid_argument("with_ensemble_law: 1 to kLaneWidth gain sets");
+  return with_quadrotor_law_entry(c.kind, [&]<typename Entry>(std::type_identity<Entry>) {
+    using Law = typename Entry::template Class<EnsembleScalar>;
+    const NamedGains defaults = Law::default_gains();
+    std::array<EnsembleScalar, Law::kGains> a;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(Law::kGains); ++k) {
+      const std::string& name = defaults.specs()[k].name;
+      for (int i = 0; i < kLaneWidth; ++i)
+        a[k].set(
+            i, lane_gains[std::min(static_cast<std::size_t>(i), lane_gains.size() - 1)]->get(name));
+    }
+    Law law(nominal, reference, a, Entry::options(c));
+    return f(law);
+  });
+}
+
+// The same with `gains` in every lane.
 template <typename F>
 decltype(auto) with_ensemble_law(const ControllerConfig& c, const VehicleParams& nominal,
                                  const QuadReference& reference, const NamedGains& gains, F&& f) {
-  return with_quadrotor_law_entry(c.kind, [&]<typename Entry>(std::type_identity<Entry>) {
-    typename Entry::template Class<EnsembleScalar> law(nominal, reference, gains,
-                                                       Entry::options(c));
-    return f(law);
-  });
+  const NamedGains* one[1] = {&gains};
+  return with_ensemble_law(c, nominal, reference, std::span<const NamedGains* const>(one),
+                           std::forward<F>(f));
 }
 
 // Builds the single-state example law of scenario s — MRAC on mrac-* (plant ẏ = y + 3u,

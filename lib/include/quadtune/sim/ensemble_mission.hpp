@@ -1,6 +1,7 @@
-// Missions that differ only in their plant, flown together in SIMD lanes: the one
-// place the batch comparison and robust tuning decide whether missions can share an ensemble
-// flight and fly it (plants, law, gains), as run_mission is for one mission.
+// Missions that differ only in their plant (and, for a tuner's candidates, their gains), flown
+// together in SIMD lanes: the one place the batch comparison and robust tuning decide whether
+// missions can share an ensemble flight and fly it (plants, law, gains), as run_mission is for
+// one mission.
 //
 // A portable x86-64 build carries, beside its own two-lane (SSE2) ensemble, the same ensemble
 // flight compiled for AVX2 (x86-64-v3, 4 lanes) and AVX-512 (x86-64-v4, 8 lanes), and flies the
@@ -54,9 +55,19 @@ inline constexpr int kEnsembleGroup = 8;
 // own perturbed plant) in the lanes of ensembles with `gains`: one LaneFlight per mission.
 std::vector<LaneFlight> fly_in_lanes(std::span<const Mission> missions, const NamedGains& gains);
 
+// Missions[i] flown with gains[i] (1 … kEnsembleGroup of each): candidate gain sets, crossed
+// with plants, in the lanes of ensembles. The missions share their law, reference, duration and
+// options. A lane's figures do not depend on what flies in the other lanes: each candidate's
+// are the same bits whatever it is flown with.
+std::vector<LaneFlight> fly_in_lanes(std::span<const Mission* const> missions,
+                                     std::span<const NamedGains* const> gains);
+
 // The same in the kernel named (ensemble_kernel_isas()): for the tests and the benchmarks.
 // Throws std::invalid_argument when it is not available here.
 std::vector<LaneFlight> fly_in_lanes_with(std::string_view isa, std::span<const Mission> missions,
                                           const NamedGains& gains);
+std::vector<LaneFlight> fly_in_lanes_with(std::string_view isa,
+                                          std::span<const Mission* const> missions,
+                                          std::span<const NamedGains* const> gains);
 
 }  // namespace quadtune

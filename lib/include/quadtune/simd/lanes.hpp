@@ -86,6 +86,12 @@ template <int K>
 double lane_value(const Lanes<K>& x, int lane) {
   return x[lane];
 }
+template <int K, typename F>
+Lanes<K> lanewise_constant(const Lanes<K>& x, F f) {
+  Lanes<K> out = x;
+  for (int i = 0; i < K; ++i) out.set(i, f(x[i]));
+  return out;
+}
 // Each lane of a where `when` holds, else of b (a mask lane is all ones or all zeros: with SSE2
 // alone, (a & m) | (b & ~m)).
 template <int K>

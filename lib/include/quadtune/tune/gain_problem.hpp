@@ -122,6 +122,8 @@ class GainProblem : public TuningProblem {
   std::vector<double> start() const override { return start_; }
   double cost(const double* z, double* gradient) override;
   void cost_batch(const std::vector<std::vector<double>>& zs, std::vector<double>* out) override;
+  void evaluate_batch(const std::vector<std::vector<double>>& zs, std::vector<double>* costs,
+                      std::vector<double>* constraints) override;
   int num_residuals() const override { return num_residuals_; }
   void residuals(const double* z, double* r, double* jacobian) override;
   const std::vector<ConstraintSpec>& constraints() const override { return options_.constraints; }
@@ -162,29 +164,36 @@ class GainProblem : public TuningProblem {
     std::vector<double> grad, q_grad, r, r_jac;
   };
   CaseOutput fly(size_t i, const double* z, bool derivatives, bool residuals) const;
-  // Cases i … i + count − 1 (plants of one scenario) at z in one ensemble flight, in double
-  // without residuals; count <= kEnsembleGroup and the law has an ensemble instance.
-  void fly_ensemble_group(size_t i, size_t count, const double* z, CaseOutput* out) const;
-  // True when the cases at a point fly in ensemble groups (ensemble_group_of).
+  // The flights `group` (of one scenario: candidates × plants) at their points in the lanes of
+  // one ensemble flight, in double without residuals; at most kEnsembleGroup of them.
+  void fly_lane_group(const std::vector<size_t>& group, const std::vector<std::vector<double>>& zs,
+                      CaseOutput* out) const;
+  // True when the cases at a point fly in lane groups (lane_group_of).
   bool flies_ensembles(bool derivatives, bool residuals) const;
-  // The ensemble group of flight k of an evaluation: its point, scenario and block of
-  // kEnsembleGroup plants, numbered in flight order.
-  size_t ensemble_group_of(size_t k) const {
+  // The lane group of flight k of an evaluation at `points` points: the flights of one scenario
+  // taken point-major (point, plant) in blocks of kEnsembleGroup, so that candidates share
+  // ensembles as plants do. A fixed function of k: results depend on neither threads nor ranks.
+  size_t lane_group_of(size_t k, size_t points) const {
     constexpr size_t G = kEnsembleGroup;
-    const size_t P = plants_.size(), blocks = (P + G - 1) / G;
-    const size_t c = k % cases_.size();
-    return (k / cases_.size() * (cases_.size() / P) + c / P) * blocks + (c % P) / G;
+    const size_t P = plants_.size(), C = cases_.size(), c = k % C;
+    const size_t blocks = (points * P + G - 1) / G;
+    return c / P * blocks + (k / C * P + c % P) / G;
   }
   // Every case at every point, in parallel (point-major); derivatives only on the Jet path.
-  // Distributed: rank 0 hands the job to every rank and gathers their parts.
+  // `batch`: a flight alone in its lane group flies in lanes too, so that a candidate's figures
+  // are the same bits whatever it is evaluated with (otherwise it flies the scalar kernel, to
+  // 1e-13 the same). Distributed: rank 0 hands the job to every rank and gathers their parts.
   std::vector<CaseOutput> fly_all(const std::vector<std::vector<double>>& zs, bool derivatives,
-                                  bool residuals) const;
+                                  bool residuals, bool batch = false) const;
   // The flights k of fly_all with owner[k] == rank (owner nullptr: all; the others left empty).
   std::vector<CaseOutput> fly_share(const std::vector<std::vector<double>>& zs, bool derivatives,
-                                    bool residuals, const std::vector<int>* owner, int rank) const;
+                                    bool residuals, bool batch, const std::vector<int>* owner,
+                                    int rank) const;
   // Each plant's margin-constraint values at z (NaN for the other constraints), spread over the
   // ranks when distributed.
   std::vector<std::vector<double>> plant_margins(const double* z) const;
+  // The margin constraints' values (worst plant) from each plant's values.
+  std::vector<double> worst_margins(const std::vector<std::vector<double>>& plant) const;
   // Which rank flies each flight of an evaluation at `points` points (case_distribution.cpp).
   std::vector<int> assign_flights(size_t points) const;
   FlightExchange* exchange_ = nullptr;

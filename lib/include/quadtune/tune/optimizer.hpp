@@ -1,8 +1,9 @@
 // Optimizer back ends behind one call: NLopt (any algorithm by name, a global search
 // polished by a local one), Ceres (trust region on the residual form), Ipopt (interior point
-// with the problem's nonlinear constraints). Every back end sees the problem only through
-// TuningProblem, stops on the same budget (evaluations, time, interrupt) and returns the best
-// point any evaluation found.
+// with the problem's nonlinear constraints), CMA-ES (a population search whose generations are
+// evaluated as batches, with restarts and an NLopt polish). Every back end sees the problem only
+// through TuningProblem, stops on the same budget (evaluations, time, interrupt) and returns the
+// best point any evaluation found.
 //
 //   OptimizerOptions o;
 //   std::string why;
@@ -19,7 +20,7 @@
 
 namespace quadtune {
 
-enum class Backend { kNlopt, kCeres, kIpopt };
+enum class Backend { kNlopt, kCeres, kIpopt, kCmaes };
 
 struct OptimizerOptions {
   Backend backend = Backend::kNlopt;
@@ -33,12 +34,19 @@ struct OptimizerOptions {
   // NLopt local algorithms: once a restart from the best point gains nothing, restart from a
   // random point within ±perturbation of each range around it (0: stop instead).
   double perturbation = 0.1;
-  unsigned long seed = 0;      // NLopt stochastic algorithms
-  std::string name() const;    // "nlopt:LN_BOBYQA", "ceres", "ipopt"
+  unsigned long seed = 0;  // NLopt stochastic algorithms, CMA-ES
+  int population = 0;      // CMA-ES: the first run's λ (0: 4 + ⌊3 ln n⌋)
+  // CMA-ES: the first step σ0 as a fraction of each range. Small, because a gain vector far
+  // from a flying one crashes: on the thesis PID's aerodrome problem 0.08 found lower J than
+  // 0.3, 0.15 or 0.05 over seeds 1–5 (docs/tuning.md).
+  double cmaes_initial_step = 0.08;
+  std::string name() const;    // "nlopt:LN_BOBYQA", "ceres", "ipopt", "cmaes"
   bool uses_gradient() const;  // Ceres, Ipopt and NLopt's LD_ / GD_ algorithms
 };
 
-// "nlopt:<ALGORITHM>", "ceres" or "ipopt" into o; false with the reason otherwise.
+// "nlopt:<ALGORITHM>", "ceres", "ipopt", "cmaes" (CMA-ES on the whole budget) or
+// "cmaes+nlopt:<LOCAL>" (CMA-ES on global_fraction of it, then LOCAL polishes its best) into o;
+// false with the reason otherwise.
 bool parse_optimizer(const std::string& text, OptimizerOptions* o, std::string* why);
 
 // The problem and back end agree (constraints need a constrained algorithm, Ceres needs

@@ -38,6 +38,11 @@ class TuningProblem {
   // Many costs at once (no gradients): the problem may evaluate them in parallel. The default
   // calls cost() in order.
   virtual void cost_batch(const std::vector<std::vector<double>>& xs, std::vector<double>* out);
+  // Many points' costs and constraint values at once (constraints: xs.size() rows of m, row
+  // major; may be null when m = 0), what a population back end asks for. A point's values are
+  // the same whatever it is evaluated with. The default calls cost() and constraint_values().
+  virtual void evaluate_batch(const std::vector<std::vector<double>>& xs,
+                              std::vector<double>* costs, std::vector<double>* constraints);
 
   // Least-squares form (0 residuals: none). residuals(x, r, J): r has num_residuals() values,
   // J (if not null) is row-major num_residuals() x dimension().

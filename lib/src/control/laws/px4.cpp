@@ -262,12 +262,13 @@ QuadInput<T> Px4MulticopterT<T>::control_law(const QuadState<T>& s, double dt,
   const T tilt_max = g[kTiltMax] * kDegToRad;
   heading_.at(r.psi.value);
   const double spsi_d = heading_.sin(), cpsi_d = heading_.cos();
-  const double w_yaw = kTwoPi * lane_value(g[kYawTorqueCutoff], 0);  // a parameter: no derivative
+  // The yaw-torque corner is a parameter (no derivative), lane by lane for candidates in lanes.
+  const T w_yaw = lanewise_constant(g[kYawTorqueCutoff], [](double hz) { return kTwoPi * hz; });
   if (dt != alpha_dt_) {  // the filters' steps for this period, once
     alpha_dt_ = dt;
     a_dterm_ = 1.0 - std::exp(-w_dterm_ * dt);
     a_veld_ = 1.0 - std::exp(-w_veld_ * dt);
-    a_yaw_ = 1.0 - std::exp(-w_yaw * dt);
+    a_yaw_ = lanewise_constant(w_yaw, [dt](double w) { return 1.0 - std::exp(-w * dt); });
   }
 
   // --- Velocity derivative (MPC_VELD_LP) and the position and velocity loops ---
@@ -407,7 +408,9 @@ QuadInput<T> Px4MulticopterT<T>::control_law(const QuadState<T>& s, double dt,
   const T wh = yaw_weight * h;
   const T cw = cos(wh), sw = sin(wh);
   const T e[3] = {2.0 * (rb * cw + rc * sw), 2.0 * (rc * cw - rb * sw), 2.0 * ra * sw};
-  const T yaw_p = lane_value(yaw_weight, 0) > 1e-4 ? T(g[kYawP] / yaw_weight) : g[kYawP];
+  const auto yaw_weighted = yaw_weight > T(1e-4);
+  const T yaw_p =
+      select(yaw_weighted, T(g[kYawP] / select(yaw_weighted, yaw_weight, T(1.0))), g[kYawP]);
   const T att_p[3] = {g[kRollP], g[kPitchP], yaw_p};
   const T rate_max[3] = {g[kRollRateMax] * kDegToRad, g[kPitchRateMax] * kDegToRad,
                          g[kYawRateMax] * kDegToRad};
@@ -433,13 +436,12 @@ QuadInput<T> Px4MulticopterT<T>::control_law(const QuadState<T>& s, double dt,
       rate_int_[j] = clamp_to(T(rate_int_[j] + rate_[j] * dt), T(-int_lim[j]), int_lim[j]);
   }
   // MC_YAW_TQ_CUTOFF: a first-order low-pass on the yaw torque (0: none).
-  if (w_yaw > 0.0) {
-    rate_[6] = w_yaw * (torque[2] - yaw_torque_);
-    if (dt > 0.0) yaw_torque_ += a_yaw_ * (torque[2] - yaw_torque_);
-    torque[2] = yaw_torque_;
-  } else {
-    rate_[6] = T(0.0);
-  }
+  const auto yaw_filtered = w_yaw > T(0.0);
+  rate_[6] = select(yaw_filtered, T(w_yaw * (torque[2] - yaw_torque_)), T(0.0));
+  if (dt > 0.0)
+    yaw_torque_ =
+        select(yaw_filtered, T(yaw_torque_ + a_yaw_ * (torque[2] - yaw_torque_)), yaw_torque_);
+  torque[2] = select(yaw_filtered, yaw_torque_, torque[2]);
 
   // --- Normalized thrust and torques in physical units, through the loop points ---
   VirtualInputs<T>& u = this->u_;

@@ -95,8 +95,9 @@ class Px4MulticopterT : public QuadrotorLawT<Px4MulticopterT<T>, T> {
   std::array<T, kGains> g_;
   Px4Normalization norm_;
   double arm_m_;
-  double w_dterm_, w_veld_;                                              // filter corners [rad/s]
-  double alpha_dt_ = -1.0, a_dterm_ = 0.0, a_veld_ = 0.0, a_yaw_ = 0.0;  // their steps at dt
+  double w_dterm_, w_veld_;                                // filter corners [rad/s]
+  double alpha_dt_ = -1.0, a_dterm_ = 0.0, a_veld_ = 0.0;  // their steps at dt
+  T a_yaw_ = T(0.0);  // MC_YAW_TQ_CUTOFF's step at dt (each lane its own)
   std::array<T, 3> rate_int_{}, dterm_{}, vel_int_{}, veld_{};
   T yaw_torque_{0.0};
   std::array<T, kContinuousStates> rate_{};  // the states' time derivatives at the last update

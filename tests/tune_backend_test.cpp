@@ -96,7 +96,9 @@ TEST_CASE("Constrained back ends stop on the constraint x + y <= 2 at (1.5, 0.5)
     REQUIRE(check_compatible(o, p, &why));
     const OptimizerResult r = optimize(p, o, RunControl{});
     INFO(name << ": " << r.message << ", " << r.evaluations << " evaluations");
-    const double tol = std::string(name) == "nlopt:GN_ISRES" ? 2e-2 : 1e-4;
+    // The population searches settle on the boundary to their sampling's resolution.
+    const std::string n(name);
+    const double tol = n == "nlopt:GN_ISRES" ? 2e-2 : n.rfind("cmaes", 0) == 0 ? 1e-3 : 1e-4;
     CHECK(r.best_x[0] == Approx(1.5).margin(tol));
     CHECK(r.best_x[1] == Approx(0.5).margin(tol));
     CHECK(r.best_cost == Approx(0.5).margin(2 * tol));

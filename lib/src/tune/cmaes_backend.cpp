@@ -1,7 +1,7 @@
 // CMA-ES back end: the covariance matrix adaptation evolution strategy, (μ/μ_w, λ) with
-// weighted recombination, cumulative step-size adaptation and rank-one plus rank-μ covariance
-// updates (Hansen, "The CMA Evolution Strategy: A Tutorial", arXiv:1604.00772, 2016, Table 1
-// and eqs. (39)–(47)), restarted with a doubled population when a run stalls (IPOP-CMA-ES,
+// weighted recombination, cumulative step-size adaptation and rank-one plus active rank-μ
+// covariance updates (Hansen, "The CMA Evolution Strategy: A Tutorial", arXiv:1604.00772, 2016,
+// Table 1 and eqs. (39)–(47)), restarted with a doubled population when a run stalls (IPOP-CMA-ES,
 // Auger & Hansen, CEC 2005). Each generation's λ candidates are one batch of the problem
 // (TuningProblem::evaluate_batch), so that they fly together in lanes, threads and ranks.
 //
@@ -56,15 +56,17 @@ struct Ranked {
   }
 };
 
-// The strategy parameters of Hansen's Table 1 for dimension n and population lambda.
+// The strategy parameters of Hansen's Table 1 for dimension n and population lambda, with the
+// negative weights of active CMA (Hansen 2016, eq. (53); Jastrebski & Arnold 2006): the μ best
+// move the mean, all λ shape the covariance, the worst ones shrinking it where they lie.
 struct Strategy {
   int n, lambda, mu;
-  Eigen::VectorXd w;
-  double mu_eff, c_sigma, d_sigma, c_c, c_1, c_mu, chi_n;
-  Strategy(int dim, int pop) : n(dim), lambda(pop), mu(pop / 2), w(pop / 2) {
-    for (int i = 0; i < mu; ++i) w[i] = std::log(0.5 * (lambda + 1)) - std::log(i + 1.0);
-    w /= w.sum();
-    mu_eff = 1.0 / w.squaredNorm();
+  Eigen::VectorXd w;  // λ recombination weights: μ positive (sum 1), then negative
+  double mu_eff, c_sigma, d_sigma, c_c, c_1, c_mu, chi_n, weight_sum;
+  Strategy(int dim, int pop, bool active) : n(dim), lambda(pop), mu(pop / 2), w(pop) {
+    for (int i = 0; i < lambda; ++i) w[i] = std::log(0.5 * (lambda + 1)) - std::log(i + 1.0);
+    const double pos = w.head(mu).sum();
+    mu_eff = pos * pos / w.head(mu).squaredNorm();
     c_sigma = (mu_eff + 2.0) / (n + mu_eff + 5.0);
     d_sigma = 1.0 + 2.0 * std::max(0.0, std::sqrt((mu_eff - 1.0) / (n + 1.0)) - 1.0) + c_sigma;
     c_c = (4.0 + mu_eff / n) / (n + 4.0 + 2.0 * mu_eff / n);
@@ -72,6 +74,18 @@ struct Strategy {
     c_mu =
         std::min(1.0 - c_1, 2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((n + 2.0) * (n + 2.0) + mu_eff));
     chi_n = std::sqrt(n) * (1.0 - 1.0 / (4.0 * n) + 1.0 / (21.0 * n * n));  // E‖N(0, I)‖
+    const int m = lambda - mu;
+    const Eigen::VectorXd neg = w.tail(m);
+    const double neg_sum = -neg.sum();
+    const double mu_eff_neg = neg_sum > 0.0 ? neg_sum * neg_sum / neg.squaredNorm() : 0.0;
+    const double alpha = std::min({1.0 + c_1 / c_mu, 1.0 + 2.0 * mu_eff_neg / (mu_eff + 2.0),
+                                   (1.0 - c_1 - c_mu) / (n * c_mu)});
+    w.head(mu) /= pos;
+    if (active && neg_sum > 0.0)
+      w.tail(m) *= alpha / neg_sum;
+    else
+      w.tail(m).setZero();
+    weight_sum = w.sum();
   }
 };
 
@@ -103,7 +117,7 @@ OptimizerResult run_cmaes(TuningProblem& p, const OptimizerOptions& o, Evaluatio
       for (int i = 0; i < n; ++i) mean[i] = random.uniform();
     }
     ++runs;
-    const Strategy s(n, lambda);
+    const Strategy s(n, lambda, true);
     // The search runs in the unit cube u = (x − lower) / range.
     double sigma = o.cmaes_initial_step;
     Eigen::MatrixXd C = Eigen::MatrixXd::Identity(n, n), B = C;
@@ -148,7 +162,7 @@ OptimizerResult run_cmaes(TuningProblem& p, const OptimizerOptions& o, Evaluatio
       std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
       // Recombination and the evolution paths (Hansen eqs. (41)–(45)).
       Eigen::VectorXd y_w = Eigen::VectorXd::Zero(n);
-      for (int i = 0; i < s.mu; ++i) y_w += s.w[i] * y[order[i]];
+      for (int i = 0; i < s.mu; ++i) y_w += s.w[i] * y[order[i]];  // the positive weights
       mean += sigma * y_w;
       const Eigen::VectorXd c_inv_half_y = B * (B.transpose() * y_w).cwiseQuotient(D);
       p_sigma = (1.0 - s.c_sigma) * p_sigma +
@@ -159,10 +173,17 @@ OptimizerResult run_cmaes(TuningProblem& p, const OptimizerOptions& o, Evaluatio
       p_c =
           (1.0 - s.c_c) * p_c + (h_sigma ? std::sqrt(s.c_c * (2.0 - s.c_c) * s.mu_eff) : 0.0) * y_w;
       // Covariance: rank-one and rank-μ updates (eq. (47)).
+      // A negative weight acts on y scaled to the length n of a typical step (eq. (46)).
       Eigen::MatrixXd rank_mu = Eigen::MatrixXd::Zero(n, n);
-      for (int i = 0; i < s.mu; ++i) rank_mu += s.w[i] * y[order[i]] * y[order[i]].transpose();
+      for (int i = 0; i < lambda; ++i) {
+        const Eigen::VectorXd& yi = y[order[i]];
+        double wi = s.w[i];
+        if (wi == 0.0) continue;
+        if (wi < 0.0) wi *= n / (B.transpose() * yi).cwiseQuotient(D).squaredNorm();
+        rank_mu += wi * yi * yi.transpose();
+      }
       const double lost = h_sigma ? 0.0 : s.c_c * (2.0 - s.c_c);
-      C = (1.0 - s.c_1 - s.c_mu) * C + s.c_1 * (p_c * p_c.transpose() + lost * C) +
+      C = (1.0 - s.c_1 - s.c_mu * s.weight_sum) * C + s.c_1 * (p_c * p_c.transpose() + lost * C) +
           s.c_mu * rank_mu;
       sigma *= std::exp(s.c_sigma / s.d_sigma * (ps_norm / s.chi_n - 1.0));
       C = 0.5 * (C + C.transpose());

@@ -210,3 +210,47 @@ TEST_CASE("CMA-ES learns an ellipsoid's scales and asks for whole generations", 
   CHECK(again.best_x == r.best_x);
   CHECK(elsewhere.best_x != r.best_x);
 }
+
+namespace {
+
+// Rastrigin's function on [0, 1]⁴ about 0.3, f = Σ 10 (x − 0.3)² + 1 − cos(10π (x − 0.3)):
+// minimum 0 at 0.3 among local minima 0.2 apart, where a local search from 0.9 stops short.
+class Rastrigin : public Ellipsoid {
+ public:
+  int dimension() const override { return 4; }
+  std::vector<double> lower() const override { return std::vector<double>(4, 0.0); }
+  std::vector<double> upper() const override { return std::vector<double>(4, 1.0); }
+  std::vector<double> start() const override { return std::vector<double>(4, 0.9); }
+  double cost(const double* x, double*) override {
+    double f = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      const double d = x[i] - 0.3;
+      f += 10.0 * d * d + 1.0 - std::cos(10.0 * M_PI * d);
+    }
+    return f;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("A local search's restarts run eight at once, the same on every run", "[tune][backend]") {
+  auto run = [] {
+    Rastrigin p;
+    OptimizerOptions o = options("nlopt:LN_BOBYQA", 1500);
+    o.relative_tolerance = 1e-6;
+    o.perturbation = 0.3;
+    const OptimizerResult r = optimize(p, o, RunControl{});
+    return std::make_tuple(r, p.largest, p.batches);
+  };
+  const auto [a, largest, batches] = run();
+  const auto [b, largest_b, batches_b] = run();
+  INFO(a.message << ", J " << a.best_cost);
+  CHECK(largest == 8);  // the restarts' points come eight to a batch
+  CHECK(batches > 10);
+  CHECK(a.best_x == b.best_x);  // threads or not, the same search
+  CHECK(a.history.size() == b.history.size());
+  CHECK(a.evaluations <= 1500);
+  // The first search stops in a local minimum (f ≈ 1 per coordinate off 0.3); the restarts
+  // reach the global one.
+  CHECK(a.best_cost < 1e-6);
+}

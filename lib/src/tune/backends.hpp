@@ -18,6 +18,14 @@ std::string nlopt_local_search(const std::string& algorithm, TuningProblem& p,
                                const OptimizerOptions& o, EvaluationRecorder& rec,
                                std::vector<double>& x, int max_evals, bool* converged);
 
+// Derivative-free NLopt searches of `algorithm` from each of `starts` at once, each with at
+// most max_evals_each evaluations, their points evaluated together in batches (so that they fly
+// in lanes); the recorder keeps the best of all. Returns a summary of how they ended.
+std::string nlopt_lockstep_search(const std::string& algorithm, TuningProblem& p,
+                                  const OptimizerOptions& o, EvaluationRecorder& rec,
+                                  const std::vector<std::vector<double>>& starts,
+                                  int max_evals_each);
+
 // NLopt algorithm names: global ones need finite bounds and get a local polish.
 bool nlopt_is_global(const std::string& algorithm);
 bool nlopt_uses_gradient(const std::string& algorithm);

@@ -87,6 +87,8 @@ std::string run_one(const std::string& algorithm, TuningProblem& p, const Optimi
 }
 
 constexpr int kAuglagRound = 150;  // evaluations per round of NLopt's AUGLAG
+// Perturbed restarts flown at once: a lane group's worth of candidates.
+constexpr int kLockstepSearches = 8;
 
 // Uniform numbers in [0, 1) from a 64-bit Mersenne Twister with our own mapping (the same
 // sequence on every platform, unlike std::uniform_real_distribution).
@@ -179,6 +181,35 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
     }
     const OptimizerResult so_far = rec.result(Termination::kConverged, "");
     x = so_far.best_x;
+    // A derivative-free search restarts kLockstepSearches at once, their points evaluated
+    // together: from the best point and (or, once that gains nothing, only) from points
+    // perturbed around it, while the budget gives each what a local model needs.
+    const int together = std::min<int>(
+        kLockstepSearches, rec.remaining_evaluations() / std::max(1, 4 * p.dimension()));
+    if (together > 1 && !nlopt_uses_gradient(local)) {
+      std::vector<std::vector<double>> starts;
+      for (int k = 0; k < together; ++k) {
+        std::vector<double> s = so_far.best_x;
+        if (k == 0 && gained) {
+          starts.push_back(std::move(s));
+          continue;
+        }
+        for (size_t i = 0; i < s.size(); ++i) {
+          const double kick = o.perturbation * (hi[i] - lo[i]) * (2.0 * random.uniform() - 1.0);
+          s[i] = std::clamp(s[i] + kick, lo[i], hi[i]);
+        }
+        starts.push_back(std::move(s));
+      }
+      perturbed += gained ? together - 1 : together;
+      ++restarts;
+      const std::string again = nlopt_lockstep_search(
+          local, p, o, rec, starts, budget(rec.remaining_evaluations() / together));
+      converged = true;
+      const double after = rec.result(Termination::kConverged, "").best_cost;
+      gained = after < so_far.best_cost - o.relative_tolerance * std::abs(so_far.best_cost);
+      if (restarts <= 2) message += "; restart " + std::to_string(restarts) + ": " + again;
+      continue;
+    }
     if (!gained) {
       for (size_t i = 0; i < x.size(); ++i) {
         const double kick = o.perturbation * (hi[i] - lo[i]) * (2.0 * random.uniform() - 1.0);

@@ -128,7 +128,7 @@ def main():
     print(f"Problem: thesis PID, {len(names)} gains, aerodrome, default weights, "
           f"seeds {a.seeds}; median [min-max] over the seeds")
     print(f"{'tuner':34s} {'budget':>7s} {'best J':>24s} {'wall [s]':>24s}")
-    for opt in a.optimizers.split(","):
+    for opt in [o for o in a.optimizers.split(",") if o]:
         for budget in budgets:
             rows = [quadtune_row(tune, opt, budget, s) for s in seeds]
             print(f"{'quadtune ' + opt:34s} {budget:7d} {summary([r[0] for r in rows])} "

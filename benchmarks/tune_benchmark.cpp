@@ -34,13 +34,21 @@ GainTuningOptions default_problem(int samples) {
   return o;
 }
 
-// Evaluations of J per second: `rounds` batches of `batch` distinct candidates.
+// Evaluations of J per second: `rounds` batches of `batch` distinct candidates (candidates in
+// lanes), or with batch 1 one cost() at a time (the scalar kernel a sequential back end flies).
 double rate(GainProblem& p, int batch, int rounds) {
   std::vector<std::vector<double>> zs(batch, p.start());
   for (int c = 0; c < batch; ++c) zs[c][0] = 0.01 * c + 0.02;  // distinct points (x.kp)
   std::vector<double> out;
   const auto t0 = std::chrono::steady_clock::now();
-  for (int r = 0; r < rounds; ++r) p.cost_batch(zs, &out);
+  for (int r = 0; r < rounds; ++r) {
+    if (batch == 1) {
+      zs[0][0] = 0.02 + 0.001 * r;  // a new point each time (the problem caches the last)
+      p.cost(zs[0].data(), nullptr);
+    } else {
+      p.cost_batch(zs, &out);
+    }
+  }
   return batch * rounds / seconds_since(t0);
 }
 
@@ -59,6 +67,7 @@ int main(int argc, char** argv) {
   };
   for (const Row& row : {Row{"one case, one candidate at a time", 0, 1, 24},
                          Row{"one case, batch of 8 candidates", 0, 8, 3},
+                         Row{"one case, batch of 24 candidates", 0, 24, 2},
                          Row{"robust 1 + 7 plants, one candidate", 7, 1, 3},
                          Row{"robust 1 + 63 plants, one candidate", 63, 1, 1}}) {
     GainProblem p(default_problem(row.samples));
@@ -95,7 +104,7 @@ int main(int argc, char** argv) {
               "to 1 % of ref", "evals", "time [s]", "termination");
   for (const char* name :
        {"nlopt:LN_BOBYQA", "nlopt:LN_SBPLX", "nlopt:LN_COBYLA", "nlopt:GN_CRS2_LM",
-        "nlopt:GN_ISRES", "nlopt:LD_LBFGS", "nlopt:LD_SLSQP", "ceres", "ipopt"}) {
+        "nlopt:GN_ISRES", "nlopt:LD_LBFGS", "nlopt:LD_SLSQP", "ceres", "ipopt", "cmaes"}) {
     GainProblem p(default_problem(0));
     OptimizerOptions o;
     std::string why;

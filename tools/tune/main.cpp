@@ -85,8 +85,8 @@ int main(int argc, char** argv) {
                  "write the best px4 gains as a QGroundControl FILE.params");
   auto* optimizer_opt =
       app.add_option("--optimizer", optimizer,
-                     "nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA, nlopt:GN_CRS2_LM, nlopt:LD_SLSQP), "
-                     "ceres or ipopt");
+                     "cmaes (the unconstrained default), cmaes+nlopt:<LOCAL>, nlopt:<ALGORITHM> "
+                     "(e.g. nlopt:LN_BOBYQA, nlopt:AUGLAG, nlopt:LD_SLSQP), ceres or ipopt");
   app.add_option("--max-evals", a.max_evals, "evaluation budget (default 1000, at most 1e7)")
       ->check(tools::integer_in(1, 10000000));
   app.add_option("--max-time", a.max_time, "wall-clock budget [s] (default: none)")

@@ -43,7 +43,8 @@ double rate(GainProblem& p, int batch, int rounds) {
   const auto t0 = std::chrono::steady_clock::now();
   for (int r = 0; r < rounds; ++r) {
     if (batch == 1) {
-      zs[0][0] = 0.02 + 0.001 * r;  // a new point each time (the problem caches the last)
+      static int calls = 0;  // a new point every time: the problem caches the last one
+      zs[0][0] = 0.02 + 1e-4 * ++calls;
       p.cost(zs[0].data(), nullptr);
     } else {
       p.cost_batch(zs, &out);

@@ -2,6 +2,8 @@
 // budget and returns the recorder's best.
 #pragma once
 
+#include <nlopt.hpp>
+
 #include "evaluation_recorder.hpp"
 
 namespace quadtune {
@@ -17,6 +19,12 @@ OptimizerResult run_cmaes(TuningProblem& p, const OptimizerOptions& o, Evaluatio
 std::string nlopt_local_search(const std::string& algorithm, TuningProblem& p,
                                const OptimizerOptions& o, EvaluationRecorder& rec,
                                std::vector<double>& x, int max_evals, bool* converged);
+
+// An NLopt search of `algorithm` on p's bounds with o's tolerances, first step and (for MLSL
+// and the augmented Lagrangians) subsidiary, at most max_evals evaluations; the caller sets the
+// objective and constraints.
+nlopt::opt nlopt_configured(const std::string& algorithm, const TuningProblem& p,
+                            const OptimizerOptions& o, int max_evals);
 
 // Derivative-free NLopt searches of `algorithm` from each of `starts` at once, each with at
 // most max_evals_each evaluations, their points evaluated together in batches (so that they fly

@@ -133,9 +133,7 @@ std::string nlopt_lockstep_search(const std::string& algorithm, TuningProblem& p
                                   const OptimizerOptions& o, EvaluationRecorder& rec,
                                   const std::vector<std::vector<double>>& starts,
                                   int max_evals_each) {
-  const unsigned n = static_cast<unsigned>(p.dimension());
   const size_t m = p.constraints().size();
-  const std::vector<double> lo = p.lower(), hi = p.upper();
   Lockstep lockstep(starts.size(), m);
   std::vector<Search> searches(starts.size());
   std::vector<std::string> ends(starts.size());
@@ -144,26 +142,11 @@ std::string nlopt_lockstep_search(const std::string& algorithm, TuningProblem& p
     searches[i] = {&lockstep, i, &p, {}, {}, 0.0, false};
     threads.emplace_back([&, i] {
       try {
-        nlopt::opt opt(algorithm.c_str(), n);
-        opt.set_lower_bounds(lo);
-        opt.set_upper_bounds(hi);
+        nlopt::opt opt = nlopt_configured(algorithm, p, o, max_evals_each);
         opt.set_min_objective(search_objective, &searches[i]);
         if (m > 0)
           opt.add_inequality_mconstraint(search_constraints, &searches[i],
                                          std::vector<double>(m, 1e-8));
-        if (nlopt_needs_subsidiary(algorithm)) {
-          nlopt::opt local(nlopt_subsidiary(algorithm, o.local_algorithm, m > 0).c_str(), n);
-          local.set_xtol_rel(o.relative_tolerance);
-          local.set_ftol_rel(o.relative_tolerance);
-          opt.set_local_optimizer(local);
-        }
-        opt.set_maxeval(std::max(1, max_evals_each));
-        opt.set_xtol_rel(o.relative_tolerance);
-        opt.set_ftol_rel(o.relative_tolerance);
-        std::vector<double> step(n);
-        for (unsigned j = 0; j < n; ++j)
-          step[j] = std::max(1e-12, o.initial_step * (hi[j] - lo[j]));
-        opt.set_initial_step(step);
         std::vector<double> x = starts[i];
         double f = 0.0;
         ends[i] = nlopt_result_to_string(static_cast<nlopt_result>(opt.optimize(x, f)));

@@ -46,27 +46,13 @@ std::string run_one(const std::string& algorithm, TuningProblem& p, const Optimi
                     EvaluationRecorder& rec, std::vector<double>& x, int max_evals,
                     bool* converged) {
   const unsigned n = static_cast<unsigned>(p.dimension());
-  nlopt::opt opt(algorithm.c_str(), n);
+  nlopt::opt opt = nlopt_configured(algorithm, p, o, max_evals);
   const std::vector<double> lo = p.lower(), hi = p.upper();
-  opt.set_lower_bounds(lo);
-  opt.set_upper_bounds(hi);
   Context ctx{&p, &rec, {}};
   opt.set_min_objective(objective, &ctx);
   const size_t m = p.constraints().size();
   if (m > 0) opt.add_inequality_mconstraint(constraints, &ctx, std::vector<double>(m, 1e-8));
-  if (nlopt_needs_subsidiary(algorithm)) {
-    nlopt::opt local(nlopt_subsidiary(algorithm, o.local_algorithm, m > 0).c_str(), n);
-    local.set_xtol_rel(o.relative_tolerance);
-    local.set_ftol_rel(o.relative_tolerance);
-    opt.set_local_optimizer(local);
-  }
-  opt.set_maxeval(std::max(1, max_evals));
   if (o.max_time_s > 0.0) opt.set_maxtime(std::max(1e-3, o.max_time_s - rec.elapsed_s()));
-  opt.set_xtol_rel(o.relative_tolerance);
-  opt.set_ftol_rel(o.relative_tolerance);
-  std::vector<double> step(n);
-  for (unsigned i = 0; i < n; ++i) step[i] = std::max(1e-12, o.initial_step * (hi[i] - lo[i]));
-  opt.set_initial_step(step);
   for (unsigned i = 0; i < n; ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
   nlopt::srand(o.seed);  // stochastic algorithms: the same seed gives the same search
   double f = 0.0;
@@ -102,6 +88,29 @@ class SearchRandom {
 };
 
 }  // namespace
+
+nlopt::opt nlopt_configured(const std::string& algorithm, const TuningProblem& p,
+                            const OptimizerOptions& o, int max_evals) {
+  const unsigned n = static_cast<unsigned>(p.dimension());
+  nlopt::opt opt(algorithm.c_str(), n);
+  const std::vector<double> lo = p.lower(), hi = p.upper();
+  opt.set_lower_bounds(lo);
+  opt.set_upper_bounds(hi);
+  if (nlopt_needs_subsidiary(algorithm)) {
+    const bool constrained = !p.constraints().empty();
+    nlopt::opt local(nlopt_subsidiary(algorithm, o.local_algorithm, constrained).c_str(), n);
+    local.set_xtol_rel(o.relative_tolerance);
+    local.set_ftol_rel(o.relative_tolerance);
+    opt.set_local_optimizer(local);
+  }
+  opt.set_maxeval(std::max(1, max_evals));
+  opt.set_xtol_rel(o.relative_tolerance);
+  opt.set_ftol_rel(o.relative_tolerance);
+  std::vector<double> step(n);
+  for (unsigned i = 0; i < n; ++i) step[i] = std::max(1e-12, o.initial_step * (hi[i] - lo[i]));
+  opt.set_initial_step(step);
+  return opt;
+}
 
 std::string nlopt_local_search(const std::string& algorithm, TuningProblem& p,
                                const OptimizerOptions& o, EvaluationRecorder& rec,

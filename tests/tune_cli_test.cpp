@@ -133,23 +133,24 @@ TEST_CASE("quadtune-tune's default pipeline on a small budget gives a whole, tru
             .epsilon(1e-12));
 }
 
-// Issue 10, item 4: the single-scenario problem of issue 4 (aerodrome alone, default weights,
-// 18 PID gains, no limits, seed 1): J <= 1.30 within 400 evaluations (issue 4 ended at 1.325).
-TEST_CASE("Single-scenario tuning reaches J <= 1.30 in 400 evaluations", "[cli][tune][long]") {
+// The single-scenario problem (aerodrome alone, default weights, 18 PID gains, no limits,
+// seed 1) with the unconstrained default, CMA-ES: J <= 1.25 within 400 evaluations (seeds 1–5
+// end at 1.1188–1.2060, docs/tuning.md; BOBYQA, the default before it, at 1.1375–1.2053).
+TEST_CASE("Single-scenario tuning reaches J <= 1.25 in 400 evaluations", "[cli][tune][long]") {
   const ScratchDir scratch("tune-single");
   const fs::path& dir = scratch.path();
   const CommandResult r = run_command(
       kTune, "--scenario aerodrome --limits none --no-validate --seed 1 --max-evals 400", dir);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.out);
-  CHECK(j["optimizer"] == "nlopt:LN_BOBYQA");
+  CHECK(j["optimizer"] == "cmaes");
   CHECK(j["objective"]["normalised"] == false);
   CHECK(j["constraints"].empty());
   CHECK(j["validation"].empty());
   const double j0 = j["initial"]["cost"], j1 = j["best"]["cost"];
   INFO("J " << j0 << " -> " << j1);
   CHECK(j0 == Approx(4.96).epsilon(1e-3));  // README: ITAE 6150 m s² / 1250 s² + yaw, effort
-  CHECK(j1 <= 1.30);
+  CHECK(j1 <= 1.25);
   double best = j0;
   for (const auto& h : j["history"]) {
     CHECK(h[2].get<double>() <= best);  // unconstrained: the best so far never rises

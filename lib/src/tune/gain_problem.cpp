@@ -208,7 +208,9 @@ void GainProblem::evaluate_batch(const std::vector<std::vector<double>>& zs,
   for (size_t c = 0; c < zs.size(); ++c) {
     aggregate(&all[c * cases_.size()], cases_.size(), &e, nullptr, nullptr);
     (*costs)[c] = e.cost;
-    if (constraints) std::copy(e.constraints.begin(), e.constraints.end(), &(*constraints)[c * m]);
+    if (constraints && m > 0)
+      std::copy(e.constraints.begin(), e.constraints.end(),
+                constraints->begin() + static_cast<long>(c * m));
   }
   if (!constraints || std::find(margin_constraint_.begin(), margin_constraint_.end(), true) ==
                           margin_constraint_.end())

@@ -112,6 +112,9 @@ OptimizerResult run_cmaes(TuningProblem& p, const OptimizerOptions& o, Evaluatio
   int runs = 0;
   // Restarts (IPOP): each with twice the population, from a uniform random point of the box.
   while (!rec.should_stop() && rec.evaluations() < cma_budget) {
+    // A population larger than the budget left could not fly one generation: the memory a run
+    // takes is bounded by the budget, not by how often it restarted.
+    if (runs > 0 && 2 * lambda > cma_budget - rec.evaluations()) break;
     if (runs > 0) {
       lambda *= 2;
       for (int i = 0; i < n; ++i) mean[i] = random.uniform();

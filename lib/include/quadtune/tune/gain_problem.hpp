@@ -1,4 +1,4 @@
-// Gain tuning as a TuningProblem (issues 4, 10): the free gains of a controller as variables
+// Gain tuning as a TuningProblem: the free gains of a controller as variables
 // z in [0, 1], by default g = lower + z² (upper − lower) — a square-root scale, so that a step
 // in z changes a small gain (Table 3.3's x.kp is 3.5 % of its range) by a similar fraction as a
 // large one, and zero stays reachable (measured: BOBYQA on aerodrome reaches J 1.08 in 400

@@ -448,8 +448,10 @@ TEST_CASE("Signals during tune, bench and report leave complete outputs and no t
   struct Run {
     std::string tool, args, output;
   };
+  // The tuning run is long enough (2000 evaluations) that every signal of the schedule lands
+  // while it searches, whichever back end is the default.
   const std::vector<Run> runs = {
-      {tune, "--scenario helix --limits none --max-evals 200 --threads 2 --out o.json", "o.json"},
+      {tune, "--scenario helix --limits none --max-evals 2000 --threads 2 --out o.json", "o.json"},
       {bench, "--samples 3 --threads 2 --out o.json", "o.json"},
       {report,
        fixtures + "/report/sim.json " + fixtures + "/report/sim.csv " + fixtures +

@@ -257,6 +257,8 @@ TEST_CASE("Hostile inputs exit 2 with one message that names the place, and writ
       {tune, "--scenario ''", "unknown scenario \"\""},
       {tune, "--max-time nan", "--max-time: expected a number in"},
       {tune, "--optimizer ''", "unknown optimizer"},
+      {tune, "--optimizer cmaes+nlopt:GN_CRS2_LM", "\"GN_CRS2_LM\" is not a local NLopt algorithm"},
+      {tune, "--optimizer cmaes+ceres", "unknown optimizer \"cmaes+ceres\""},
       {bench, "--controller ''", "--controller: an empty controller name"},
       {bench, "--tuned nowhere.json", "nowhere.json: cannot open file"},
       {bench, "--scenario mrac-sine", "single-state example"},

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "gentle_scenario.hpp"
+#include "quadtune/io/sim_report.hpp"
 #include "quadtune/tune/gain_problem.hpp"
 
 using namespace quadtune;
@@ -112,4 +113,61 @@ TEST_CASE("Tuning flights spread over two ranks give the one-process values bit 
     CHECK(e2.cases[k].terms.position_itae == e1.cases[k].terms.position_itae);
   }
   CHECK(other2.cost == alone.evaluate(z_other.data()).cost);
+}
+
+TEST_CASE("Validation flights spread over two ranks give the one-process validation bit for bit",
+          "[tune][mpi]") {
+  GainTuningOptions o;
+  o.scenarios = {{quadtune::testing::gentle(), 1.0}};
+  o.free = {"x.kp", "x.kd", "U2.kp", "U3.kd"};
+  o.robust.samples = 2;  // 3 plants
+  o.robust.seed = 4;
+  Scenario steps;  // steps on x and z: step metrics travel too
+  steps.name = "steps";
+  steps.duration_s = 3.0;
+  steps.reference.x = Signal::piecewise({0.5}, {0.0, 0.4});
+  steps.reference.y = Signal::constant(0.0);
+  steps.reference.z = Signal::piecewise({1.0}, {0.0, -0.2});
+  steps.reference.psi = Signal::constant(0.0);
+  const std::vector<Scenario> held_out = {quadtune::testing::gentle(), steps};
+  GainProblem alone(o);
+  std::vector<double> z = alone.start();
+  z[0] *= 1.3;
+  z[2] *= 0.8;
+  // The oracle: every flight in this process.
+  const std::vector<ScenarioValidation> one = validate_gains(
+      o.base, alone.plants(), held_out, alone.start_gains(), alone.gains_at(z.data()));
+
+  Mailbox box;
+  ThreadExchange x0(box, 0), x1(box, 1);
+  GainProblem root(o), worker(o);
+  root.set_validation(held_out, {});
+  worker.set_validation(held_out, {});
+  worker.distribute(&x1);
+  std::thread rank1([&] { worker.serve(); });
+  root.distribute(&x0);
+  const double J = root.cost(z.data(), nullptr);  // an evaluation before: the jobs interleave
+  const std::vector<ScenarioValidation> two = root.validate(z.data());
+  root.release();
+  rank1.join();
+
+  CHECK(J == alone.cost(z.data(), nullptr));
+  REQUIRE(two.size() == one.size());
+  for (size_t s = 0; s < one.size(); ++s) {
+    CHECK(two[s].scenario.name == one[s].scenario.name);
+    CHECK(two[s].regressed == one[s].regressed);
+    REQUIRE(two[s].flights.size() == 3);
+    for (size_t p = 0; p < 3; ++p) {
+      const ValidationFlight &a = one[s].flights[p], &b = two[s].flights[p];
+      CHECK(b.plant == a.plant);
+      CHECK(b.why == a.why);
+      CHECK(b.initial.status.failed == a.initial.status.failed);
+      CHECK(b.best.status.failed == a.best.status.failed);
+      CHECK(metrics_to_json(b.initial.metrics).dump() == metrics_to_json(a.initial.metrics).dump());
+      CHECK(metrics_to_json(b.best.metrics).dump() == metrics_to_json(a.best.metrics).dump());
+    }
+  }
+  // The tuned gains differ from the start: the two halves of each pair are different flights.
+  CHECK(one[0].flights[0].best.metrics.position.itae !=
+        one[0].flights[0].initial.metrics.position.itae);
 }

@@ -197,8 +197,8 @@ inline TuneOutcome run_tune(const TuneJob& job, GainProblem& tuning, int threads
   }
   ValidationOptions checks;
   checks.stop = control.interrupt;
-  outcome.validation = validate_gains(job.mission, tuning.plants(), job.validation,
-                                      tuning.start_gains(), best, checks);
+  tuning.set_validation(job.validation, checks);
+  outcome.validation = tuning.validate(r.best_x.data());
   // A stop in any phase after the search marks the run interrupted too: its report then holds
   // the best gains and the scenarios verified before the stop.
   if (control.interrupt && control.interrupt->load() &&

@@ -140,11 +140,15 @@ int main(int argc, char** argv) {
     // Every rank's handlers are in before rank 0's start line says the run is under way (a
     // SIGINT from then on interrupts every rank, none dies of it).
     ranks.synchronize();
-    // Under MPI rank 0 optimizes and the other ranks fly their share of every evaluation until
-    // it releases them (after run_tune, or when `tuning` goes out of scope on rank 0).
+    // Under MPI rank 0 optimizes and the other ranks fly their share of every evaluation and of
+    // the validation until it releases them (after run_tune, or when `tuning` goes out of scope
+    // on rank 0).
     if (ranks.size() > 1) tuning.distribute(&exchange);
     if (!ranks.root()) {
       try {
+        ValidationOptions checks;  // as run_tune sets them on rank 0
+        checks.stop = &g_interrupted;
+        tuning.set_validation(job.validation, checks);
         tuning.serve();
       } catch (const std::exception& e) {
         ranks.fail("quadtune-tune", std::string("internal error: ") + e.what(),

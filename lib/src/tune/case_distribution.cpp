@@ -22,7 +22,7 @@ namespace {
 
 static_assert(std::is_trivially_copyable_v<CaseResult>, "CaseResult travels as bytes");
 // What rank 0 asks of the others (the first value of a job; an empty job releases them).
-constexpr double kFlightsJob = 0.0, kMarginsJob = 1.0;
+constexpr double kFlightsJob = 0.0, kMarginsJob = 1.0, kValidationJob = 2.0;
 constexpr size_t kResultDoubles = (sizeof(CaseResult) + sizeof(double) - 1) / sizeof(double);
 
 void append(std::vector<double>& buf, const std::vector<double>& v) {
@@ -160,6 +160,12 @@ void GainProblem::serve() {
       plant_margins(job.data() + 1);
       continue;
     }
+    if (job[0] == kValidationJob) {
+      if (job.size() != 2 + n || job[1] != static_cast<double>(validation_.size()))
+        throw std::runtime_error("flight exchange: bad validation job");
+      validate(job.data() + 2);
+      continue;
+    }
     constexpr size_t kHead = 5;
     if (job.size() < kHead) throw std::runtime_error("flight exchange: bad job");
     const bool derivatives = job[1] != 0.0, residuals = job[2] != 0.0, batch = job[3] != 0.0;
@@ -187,6 +193,24 @@ void GainProblem::serve() {
     }
     exchange_->gather(part);
   }
+}
+
+void GainProblem::set_validation(std::vector<Scenario> scenarios, ValidationOptions o) {
+  validation_ = std::move(scenarios);
+  validation_options_ = o;
+}
+
+std::vector<ScenarioValidation> GainProblem::validate(const double* z) {
+  const bool spread = exchange_ && exchange_->size() > 1 && !released_;
+  if (spread && exchange_->rank() == 0) {
+    // The scenario count lets every rank check it holds the same validation.
+    std::vector<double> job = {kValidationJob, static_cast<double>(validation_.size())};
+    job.insert(job.end(), z, z + free_.size());
+    exchange_->broadcast(job);
+  }
+  ValidationOptions o = validation_options_;
+  o.exchange = spread ? exchange_ : nullptr;
+  return validate_gains(options_.base, plants_, validation_, gains_, gains_at(z), o);
 }
 
 void GainProblem::release() {

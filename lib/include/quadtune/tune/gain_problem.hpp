@@ -37,6 +37,7 @@
 #include "quadtune/tune/margin_constraints.hpp"
 #include "quadtune/tune/plant_sampling.hpp"
 #include "quadtune/tune/problem.hpp"
+#include "quadtune/tune/validation.hpp"
 
 namespace quadtune {
 
@@ -153,6 +154,12 @@ class GainProblem : public TuningProblem {
   void distribute(FlightExchange* x) { exchange_ = x; }
   void serve();
   void release();
+
+  // The validation of tuned gains (validation.hpp) on scenarios set alike on every rank: the
+  // start's gains and those at z, flown on the base mission over the problem's plants. Called on
+  // rank 0, it has every rank fly its share (until release()); the result is rank 0's.
+  void set_validation(std::vector<Scenario> scenarios, ValidationOptions o);
+  std::vector<ScenarioValidation> validate(const double* z);
   ~GainProblem() override;
 
  private:
@@ -198,6 +205,8 @@ class GainProblem : public TuningProblem {
   std::vector<int> assign_flights(size_t points) const;
   FlightExchange* exchange_ = nullptr;
   bool released_ = false;
+  std::vector<Scenario> validation_;
+  ValidationOptions validation_options_;
   mutable std::vector<double> case_cost_s_;  // simulated seconds each case flew last time
   void aggregate(const CaseOutput* cases, size_t n_cases, GainEvaluation* e,
                  std::vector<double>* grad, std::vector<double>* constraint_jac) const;

@@ -18,6 +18,7 @@
 
 #include "quadtune/control/named_gains.hpp"
 #include "quadtune/sim/mission.hpp"
+#include "quadtune/tune/flight_exchange.hpp"
 #include "quadtune/tune/plant_sampling.hpp"
 
 namespace quadtune {
@@ -40,9 +41,14 @@ struct ValidationOptions {
   // Not owned. Once it reads true no further flight starts, and only the scenarios whose every
   // flight was done are returned (an interrupted tuning reports what it verified).
   const std::atomic<bool>* stop = nullptr;
+  // Not owned. With more than one process every rank calls validate_gains with the same
+  // arguments and flies its share of the flights; rank 0 gets the whole validation, the other
+  // ranks an empty list. nullptr: this process flies them all.
+  FlightExchange* exchange = nullptr;
 };
 
-// Flies every scenario × plant with both gain sets (OpenMP; results in a fixed order).
+// Flies every scenario × plant with both gain sets (OpenMP, and over the processes of
+// o.exchange; results in a fixed order, the same bits however they were spread).
 // Scenarios come back in their order; after a stop, the first ones that were flown whole.
 std::vector<ScenarioValidation> validate_gains(const Mission& base,
                                                const std::vector<PlantSample>& plants,

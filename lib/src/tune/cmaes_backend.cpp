@@ -63,16 +63,17 @@ struct Strategy {
   int n, lambda, mu;
   Eigen::VectorXd w;  // λ recombination weights: μ positive (sum 1), then negative
   double mu_eff, c_sigma, d_sigma, c_c, c_1, c_mu, chi_n, weight_sum;
-  Strategy(int dim, int pop, bool active) : n(dim), lambda(pop), mu(pop / 2), w(pop) {
+  // `rate` multiplies Hansen's covariance learning rates c_1 and c_μ.
+  Strategy(int dim, int pop, bool active, double rate) : n(dim), lambda(pop), mu(pop / 2), w(pop) {
     for (int i = 0; i < lambda; ++i) w[i] = std::log(0.5 * (lambda + 1)) - std::log(i + 1.0);
     const double pos = w.head(mu).sum();
     mu_eff = pos * pos / w.head(mu).squaredNorm();
     c_sigma = (mu_eff + 2.0) / (n + mu_eff + 5.0);
     d_sigma = 1.0 + 2.0 * std::max(0.0, std::sqrt((mu_eff - 1.0) / (n + 1.0)) - 1.0) + c_sigma;
     c_c = (4.0 + mu_eff / n) / (n + 4.0 + 2.0 * mu_eff / n);
-    c_1 = 2.0 / ((n + 1.3) * (n + 1.3) + mu_eff);
-    c_mu =
-        std::min(1.0 - c_1, 2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((n + 2.0) * (n + 2.0) + mu_eff));
+    c_1 = std::min(0.5, rate * 2.0 / ((n + 1.3) * (n + 1.3) + mu_eff));
+    c_mu = std::min(1.0 - c_1,
+                    rate * 2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((n + 2.0) * (n + 2.0) + mu_eff));
     chi_n = std::sqrt(n) * (1.0 - 1.0 / (4.0 * n) + 1.0 / (21.0 * n * n));  // E‖N(0, I)‖
     const int m = lambda - mu;
     const Eigen::VectorXd neg = w.tail(m);
@@ -108,6 +109,12 @@ OptimizerResult run_cmaes(TuningProblem& p, const OptimizerOptions& o, Evaluatio
   const std::vector<double> x0 = p.start();
   for (int i = 0; i < n; ++i) mean[i] = (std::clamp(x0[i], lo[i], hi[i]) - lo[i]) / range[i];
   int lambda = o.population > 0 ? o.population : 4 + static_cast<int>(3.0 * std::log(n));
+  // Hansen's rates learn the covariance in the order of 10 n² evaluations; a budget of a few
+  // hundred per variable ends before that. The default factor raises them so that it is learnt
+  // within the budget, and keeps them where the budget leaves time.
+  const double rate = o.cmaes_learning_rate > 0.0
+                          ? o.cmaes_learning_rate
+                          : std::clamp(25.0 * n * n / std::max(1, cma_budget), 1.0, 4.0);
   std::string message;
   int runs = 0;
   // Restarts (IPOP): each with twice the population, from a uniform random point of the box.
@@ -120,7 +127,7 @@ OptimizerResult run_cmaes(TuningProblem& p, const OptimizerOptions& o, Evaluatio
       for (int i = 0; i < n; ++i) mean[i] = random.uniform();
     }
     ++runs;
-    const Strategy s(n, lambda, true);
+    const Strategy s(n, lambda, true, rate);
     // The search runs in the unit cube u = (x − lower) / range.
     double sigma = o.cmaes_initial_step;
     Eigen::MatrixXd C = Eigen::MatrixXd::Identity(n, n), B = C;

@@ -40,6 +40,11 @@ struct OptimizerOptions {
   // from a flying one crashes: on the thesis PID's aerodrome problem 0.08 found lower J than
   // 0.3, 0.15 or 0.05 over seeds 1–5 (docs/tuning.md).
   double cmaes_initial_step = 0.08;
+  // CMA-ES: a factor on Hansen's covariance learning rates c_1 and c_μ; 0: clamp(25 n² / B, 1, 4)
+  // for n variables and a budget of B evaluations. On the thesis PID's aerodrome problem (n 18)
+  // the factor 4 found lower J at 400, 1000 and 2000 evaluations over seeds 1–10 than 1, 3 or 5,
+  // and 1 the lower minimum at 10 000 (docs/tuning.md).
+  double cmaes_learning_rate = 0.0;
   std::string name() const;    // "nlopt:LN_BOBYQA", "ceres", "ipopt", "cmaes"
   bool uses_gradient() const;  // Ceres, Ipopt and NLopt's LD_ / GD_ algorithms
 };

@@ -119,3 +119,35 @@ TEST_CASE("A batch's costs and limits do not depend on the thread count", "[tune
     }
   }
 }
+
+TEST_CASE("Margins analysed beside the flights are the analysis alone, bit for bit",
+          "[tune][lanes]") {
+  // One process analyses the margin limits in the flights' parallel schedule, for one point
+  // (constraint_values after its flight) and for a batch; the oracle is the analysis with no
+  // flight at all (margin_values on a fresh problem), which must give the same bits.
+  GainTuningOptions o;
+  o.scenarios = {{builtin_scenario("helix").value(), 1.0}};
+  o.constraints = default_limits(35.0);
+  o.robust.samples = 1;  // two plants: the worst binds
+  const size_t m = o.constraints.size();
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    GainProblem flown(o), alone(o);
+    const std::vector<std::vector<double>> zs = candidates_near(flown, 3, 11);
+    std::vector<double> costs, batch;
+    flown.evaluate_batch(zs, &costs, &batch);
+    for (size_t i = 0; i < zs.size(); ++i) {
+      std::vector<double> c(m);
+      flown.cost(zs[i].data(), nullptr);
+      flown.constraint_values(zs[i].data(), c.data(), nullptr);
+      const std::vector<double> oracle = alone.margin_values(zs[i].data());
+      for (size_t k = 1; k < m; ++k) {  // 0 is the peak tilt, from the flight
+        INFO(o.constraints[k].name << " candidate " << i << " threads " << threads);
+        CHECK(std::isfinite(oracle[k]));
+        CHECK(c[k] == oracle[k]);
+        CHECK(batch[i * m + k] == oracle[k]);
+      }
+    }
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}

@@ -70,10 +70,9 @@ std::vector<int> GainProblem::assign_flights(size_t points) const {
 }
 
 std::vector<GainProblem::CaseOutput> GainProblem::fly_all(
-    const std::vector<std::vector<double>>& zs, bool derivatives, bool residuals,
-    bool batch) const {
-  if (!exchange_ || exchange_->size() == 1 || released_)
-    return fly_share(zs, derivatives, residuals, batch, nullptr, 0);
+    const std::vector<std::vector<double>>& zs, bool derivatives, bool residuals, bool batch,
+    std::vector<PlantMargins>* margins) const {
+  if (!distributed()) return fly_share(zs, derivatives, residuals, batch, nullptr, 0, margins);
   const size_t n = free_.size();
   const std::vector<int> owner = assign_flights(zs.size());
   // The job: flights, derivatives, residuals, batch, the number of points, the points, each
@@ -109,12 +108,16 @@ std::vector<GainProblem::CaseOutput> GainProblem::fly_all(
     const CaseResult& c = out[k].result;
     case_cost_s_[k % cases] = c.failed ? c.failure_time_s : cases_[k % cases].scenario.duration_s;
   }
+  if (margins) {  // each point's analyses over the ranks in turn
+    margins->clear();
+    for (const std::vector<double>& z : zs) margins->push_back(plant_margins(z.data()));
+  }
   return out;
 }
 
-std::vector<std::vector<double>> GainProblem::plant_margins(const double* z) const {
+GainProblem::PlantMargins GainProblem::plant_margins(const double* z) const {
   const size_t P = plants_.size(), m = options_.constraints.size();
-  const bool spread = exchange_ && exchange_->size() > 1 && !released_;
+  const bool spread = distributed();
   const size_t rank = spread ? static_cast<size_t>(exchange_->rank()) : 0,
                size = spread ? static_cast<size_t>(exchange_->size()) : 1;
   if (spread && rank == 0) {
@@ -128,11 +131,7 @@ std::vector<std::vector<double>> GainProblem::plant_margins(const double* z) con
 #pragma omp parallel for schedule(dynamic, 1)
   for (long j = 0; j < mine; ++j) {
     const size_t p = rank + static_cast<size_t>(j) * size;
-    const LoopAnalysis a = analyze(z, p);
-    std::vector<double>& v = out[p];
-    v.assign(m, std::numeric_limits<double>::quiet_NaN());
-    for (size_t k = 0; k < m; ++k)
-      if (margin_constraint_[k]) v[k] = margin_value(a, margin_quantity_[k]);
+    out[p] = plant_margin_values(z, p);
   }
   if (!spread) return out;
   std::vector<double> part;
@@ -201,7 +200,7 @@ void GainProblem::set_validation(std::vector<Scenario> scenarios, ValidationOpti
 }
 
 std::vector<ScenarioValidation> GainProblem::validate(const double* z) {
-  const bool spread = exchange_ && exchange_->size() > 1 && !released_;
+  const bool spread = distributed();
   if (spread && exchange_->rank() == 0) {
     // The scenario count lets every rank check it holds the same validation.
     std::vector<double> job = {kValidationJob, static_cast<double>(validation_.size())};

@@ -131,17 +131,19 @@ void GainProblem::fly_lane_group(const std::vector<size_t>& group,
 
 std::vector<GainProblem::CaseOutput> GainProblem::fly_share(
     const std::vector<std::vector<double>>& zs, bool derivatives, bool residuals, bool batch,
-    const std::vector<int>* owner, int rank) const {
+    const std::vector<int>* owner, int rank, std::vector<PlantMargins>* margins) const {
   const size_t cases = cases_.size(), total = zs.size() * cases;
   std::vector<CaseOutput> out(total);
   std::vector<size_t> mine;
   for (size_t k = 0; k < total; ++k)
     if (!owner || (*owner)[k] == rank) mine.push_back(k);
-  if (flies_ensembles(derivatives, residuals) ||
-      (batch && !derivatives && !residuals && flies_in_lanes(cases_.front(), 2))) {
-    // Lane groups of up to kEnsembleGroup flights of one scenario (lane_group_of: a rank owns
-    // whole groups), in the order of their first flight.
-    std::vector<std::vector<size_t>> groups;
+  // The flights' tasks: lane groups of up to kEnsembleGroup flights of one scenario
+  // (lane_group_of: a rank owns whole groups), in the order of their first flight, or one
+  // flight each.
+  const bool lanes = flies_ensembles(derivatives, residuals) ||
+                     (batch && !derivatives && !residuals && flies_in_lanes(cases_.front(), 2));
+  std::vector<std::vector<size_t>> groups;
+  if (lanes) {
     std::vector<size_t> group_ids;
     for (size_t k : mine) {
       const size_t id = lane_group_of(k, zs.size());
@@ -153,20 +155,27 @@ std::vector<GainProblem::CaseOutput> GainProblem::fly_share(
         groups[static_cast<size_t>(at - group_ids.begin())].push_back(k);
       }
     }
-#pragma omp parallel for schedule(dynamic, 1)
-    for (long j = 0; j < static_cast<long>(groups.size()); ++j) {
-      const std::vector<size_t>& g = groups[static_cast<size_t>(j)];
-      if (g.size() == 1 && !batch)
-        out[g[0]] = fly(g[0] % cases, zs[g[0] / cases].data(), derivatives, residuals);
-      else
-        fly_lane_group(g, zs, out.data());
-    }
-    return out;
+  } else {
+    for (size_t k : mine) groups.push_back({k});
   }
+  // The margin analyses, when asked, follow the flights in the same dynamic schedule: they fill
+  // the threads a flight fewer than the threads leaves idle.
+  const size_t P = plants_.size();
+  if (margins) margins->assign(zs.size(), PlantMargins(P));
+  const long flights = static_cast<long>(groups.size());
+  const long tasks = flights + (margins ? static_cast<long>(zs.size() * P) : 0);
 #pragma omp parallel for schedule(dynamic, 1)
-  for (long j = 0; j < static_cast<long>(mine.size()); ++j) {
-    const size_t k = mine[static_cast<size_t>(j)];
-    out[k] = fly(k % cases, zs[k / cases].data(), derivatives, residuals);
+  for (long j = 0; j < tasks; ++j) {
+    if (j >= flights) {
+      const size_t a = static_cast<size_t>(j - flights);
+      (*margins)[a / P][a % P] = plant_margin_values(zs[a / P].data(), a % P);
+      continue;
+    }
+    const std::vector<size_t>& g = groups[static_cast<size_t>(j)];
+    if (g.size() == 1 && (!lanes || !batch))
+      out[g[0]] = fly(g[0] % cases, zs[g[0] / cases].data(), derivatives, residuals);
+    else
+      fly_lane_group(g, zs, out.data());
   }
   return out;
 }

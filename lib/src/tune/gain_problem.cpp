@@ -136,7 +136,13 @@ void GainProblem::ensure(const double* z, bool derivatives, bool residuals) {
   std::vector<CaseOutput> cases;
   const bool exact = exact_gradient();
   if (!derivatives || exact) {
-    cases = fly_all({at_}, derivatives, residuals);
+    // The margin constraints' analyses at z fly beside the flights when one process flies them
+    // all (constrained back ends ask for them at every point).
+    std::vector<PlantMargins> margins;
+    const bool with_margins =
+        !distributed() && has_margin_constraints() && !(margin_cache_valid_ && at_ == margin_at_);
+    cases = fly_all({at_}, derivatives, residuals, false, with_margins ? &margins : nullptr);
+    if (with_margins) cache_margins(at_.data(), worst_margins(margins[0]));
   } else {
     // Central differences: the point itself and 2n neighbours, all cases, in one parallel batch.
     std::vector<std::vector<double>> zs(1 + 2 * n, at_);
@@ -201,7 +207,10 @@ void GainProblem::cost_batch(const std::vector<std::vector<double>>& zs, std::ve
 void GainProblem::evaluate_batch(const std::vector<std::vector<double>>& zs,
                                  std::vector<double>* costs, std::vector<double>* constraints) {
   const size_t m = options_.constraints.size();
-  const std::vector<CaseOutput> all = fly_all(zs, false, false, true);
+  const bool with_margins = constraints && has_margin_constraints();
+  std::vector<PlantMargins> plant;  // [point][plant][constraint]: the margins at hover
+  const std::vector<CaseOutput> all =
+      fly_all(zs, false, false, true, with_margins ? &plant : nullptr);
   costs->resize(zs.size());
   if (constraints) constraints->assign(zs.size() * m, 0.0);
   GainEvaluation e;
@@ -212,27 +221,8 @@ void GainProblem::evaluate_batch(const std::vector<std::vector<double>>& zs,
       std::copy(e.constraints.begin(), e.constraints.end(),
                 constraints->begin() + static_cast<long>(c * m));
   }
-  if (!constraints || std::find(margin_constraint_.begin(), margin_constraint_.end(), true) ==
-                          margin_constraint_.end())
-    return;
-  // The margins at hover of every point on every plant: independent analyses, in parallel here
-  // (or each point's plants over the ranks when distributed).
-  const size_t P = plants_.size(), N = zs.size();
-  std::vector<std::vector<std::vector<double>>> plant(N);
-  if (exchange_ && exchange_->size() > 1 && !released_) {
-    for (size_t c = 0; c < N; ++c) plant[c] = plant_margins(zs[c].data());
-  } else {
-    for (auto& v : plant) v.resize(P);
-#pragma omp parallel for schedule(dynamic, 1)
-    for (long j = 0; j < static_cast<long>(N * P); ++j) {
-      const size_t c = static_cast<size_t>(j) / P, p = static_cast<size_t>(j) % P;
-      const LoopAnalysis a = analyze(zs[c].data(), p);
-      std::vector<double>& v = plant[c][p];
-      v.assign(m, std::numeric_limits<double>::quiet_NaN());
-      for (size_t k = 0; k < m; ++k)
-        if (margin_constraint_[k]) v[k] = margin_value(a, margin_quantity_[k]);
-    }
-  }
+  if (!with_margins) return;
+  const size_t N = zs.size();
   for (size_t c = 0; c < N; ++c) {
     const std::vector<double> w = worst_margins(plant[c]);
     for (size_t k = 0; k < m; ++k)
@@ -250,9 +240,7 @@ void GainProblem::constraint_values(const double* z, double* c, double* jacobian
   ensure(z, jacobian != nullptr, false);
   std::copy(eval_.constraints.begin(), eval_.constraints.end(), c);
   if (jacobian) std::copy(constraint_jac_.begin(), constraint_jac_.end(), jacobian);
-  if (std::find(margin_constraint_.begin(), margin_constraint_.end(), true) ==
-      margin_constraint_.end())
-    return;
+  if (!has_margin_constraints()) return;
   const size_t n = free_.size(), m = options_.constraints.size();
   const std::vector<double> v = margin_values(z);
   for (size_t k = 0; k < m; ++k)
@@ -279,14 +267,26 @@ LoopAnalysis GainProblem::analyze(const double* z, size_t plant) const {
   return analyze_mission(m, make_plant(m.vehicle, m.scenario), gains_at(z), HoverPoint{}, ao);
 }
 
+std::vector<double> GainProblem::plant_margin_values(const double* z, size_t p) const {
+  const size_t m = options_.constraints.size();
+  const LoopAnalysis a = analyze(z, p);
+  std::vector<double> v(m, std::numeric_limits<double>::quiet_NaN());
+  for (size_t k = 0; k < m; ++k)
+    if (margin_constraint_[k]) v[k] = margin_value(a, margin_quantity_[k]);
+  return v;
+}
+
 std::vector<double> GainProblem::margin_values(const double* z) {
   const size_t n = free_.size();
   if (margin_cache_valid_ && std::equal(z, z + n, margin_at_.begin())) return margin_cache_;
-  const std::vector<double> out = worst_margins(plant_margins(z));
-  margin_at_.assign(z, z + n);
-  margin_cache_ = out;
+  cache_margins(z, worst_margins(plant_margins(z)));
+  return margin_cache_;
+}
+
+void GainProblem::cache_margins(const double* z, std::vector<double> values) {
+  margin_at_.assign(z, z + free_.size());
+  margin_cache_ = std::move(values);
   margin_cache_valid_ = true;
-  return out;
 }
 
 std::vector<double> GainProblem::worst_margins(

@@ -190,15 +190,22 @@ class GainProblem : public TuningProblem {
   // `batch`: a flight alone in its lane group flies in lanes too, so that a candidate's figures
   // are the same bits whatever it is evaluated with (otherwise it flies the scalar kernel, to
   // 1e-13 the same). Distributed: rank 0 hands the job to every rank and gathers their parts.
+  // `margins` (if not null): each point's plant_margins too, analysed beside the flights.
+  using PlantMargins = std::vector<std::vector<double>>;  // [plant][constraint]
   std::vector<CaseOutput> fly_all(const std::vector<std::vector<double>>& zs, bool derivatives,
-                                  bool residuals, bool batch = false) const;
-  // The flights k of fly_all with owner[k] == rank (owner nullptr: all; the others left empty).
+                                  bool residuals, bool batch = false,
+                                  std::vector<PlantMargins>* margins = nullptr) const;
+  // The flights k of fly_all with owner[k] == rank (owner nullptr: all; the others left empty),
+  // and every point's margins on every plant when `margins` is not null.
   std::vector<CaseOutput> fly_share(const std::vector<std::vector<double>>& zs, bool derivatives,
                                     bool residuals, bool batch, const std::vector<int>* owner,
-                                    int rank) const;
+                                    int rank, std::vector<PlantMargins>* margins = nullptr) const;
   // Each plant's margin-constraint values at z (NaN for the other constraints), spread over the
   // ranks when distributed.
-  std::vector<std::vector<double>> plant_margins(const double* z) const;
+  PlantMargins plant_margins(const double* z) const;
+  // Plant p's margin-constraint values at z (NaN for the other constraints).
+  std::vector<double> plant_margin_values(const double* z, size_t p) const;
+  bool distributed() const { return exchange_ && exchange_->size() > 1 && !released_; }
   // The margin constraints' values (worst plant) from each plant's values.
   std::vector<double> worst_margins(const std::vector<std::vector<double>>& plant) const;
   // Which rank flies each flight of an evaluation at `points` points (case_distribution.cpp).
@@ -225,6 +232,11 @@ class GainProblem : public TuningProblem {
   bool needs_multiloop_ = false;
   std::vector<double> margin_at_, margin_cache_;
   bool margin_cache_valid_ = false;
+  void cache_margins(const double* z, std::vector<double> values);
+  bool has_margin_constraints() const {
+    return std::find(margin_constraint_.begin(), margin_constraint_.end(), true) !=
+           margin_constraint_.end();
+  }
 
   GainTuningOptions options_;
   bool square_root_ = true;  // variable_scale

@@ -4,6 +4,7 @@
 // tune report's content).
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -168,6 +169,15 @@ inline TuneJob prepare_tune(Config cfg, const std::string& config_path, const Tu
   return job;
 }
 
+// The validation every rank sets alike (rank 0 in run_tune, the serving ranks before serve()):
+// the job's scenarios, stopped by `stop`.
+inline void set_job_validation(GainProblem& tuning, const TuneJob& job,
+                               const std::atomic<bool>* stop) {
+  ValidationOptions checks;
+  checks.stop = stop;
+  tuning.set_validation(job.validation, checks);
+}
+
 // Runs the optimizer on `tuning` (built from job.problem) and verifies the result: every case
 // at the start and the best point, each training scenario flown by quadtune-sim's own path, the
 // margins at hover (with rotor dynamics) and the validation flights.
@@ -195,9 +205,7 @@ inline TuneOutcome run_tune(const TuneJob& job, GainProblem& tuning, int threads
     outcome.initial_analysis = tuning.analyze(z0.data());
     outcome.best_analysis = tuning.analyze(r.best_x.data());
   }
-  ValidationOptions checks;
-  checks.stop = control.interrupt;
-  tuning.set_validation(job.validation, checks);
+  set_job_validation(tuning, job, control.interrupt);
   outcome.validation = tuning.validate(r.best_x.data());
   // A stop in any phase after the search marks the run interrupted too: its report then holds
   // the best gains and the scenarios verified before the stop.

@@ -146,9 +146,7 @@ int main(int argc, char** argv) {
     if (ranks.size() > 1) tuning.distribute(&exchange);
     if (!ranks.root()) {
       try {
-        ValidationOptions checks;  // as run_tune sets them on rank 0
-        checks.stop = &g_interrupted;
-        tuning.set_validation(job.validation, checks);
+        tools::set_job_validation(tuning, job, &g_interrupted);
         tuning.serve();
       } catch (const std::exception& e) {
         ranks.fail("quadtune-tune", std::string("internal error: ") + e.what(),

@@ -1,7 +1,8 @@
 // Tuning throughput and back-end convergence (issue 4), printed, never asserted.
 //
 //   1. Evaluations per second of J on 1 and 2 threads: one case (aerodrome, nominal), a batch of
-//      candidates, and a robust objective over 1 + 7 and 1 + 63 plants.
+//      candidates, a robust objective over 1 + 7 and 1 + 63 plants, and the default product's
+//      point (three scenarios, J and the 13 default limits' values).
 //   2. For each back end on the default problem (thesis PID, aerodrome, 18 free gains): wall
 //      time and evaluations until J is within 1 % of the best J of a long reference run, and
 //      where it ends.
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "quadtune/tune/default_tuning.hpp"
 #include "quadtune/tune/gain_problem.hpp"
 #include "quadtune/tune/optimizer.hpp"
 
@@ -34,6 +36,16 @@ GainTuningOptions default_problem(int samples) {
   return o;
 }
 
+// quadtune-tune's with no arguments: its three training scenarios and its 13 limits.
+GainTuningOptions default_product() {
+  GainTuningOptions o;
+  o.scenarios.clear();
+  for (const std::string& name : default_training_scenarios())
+    o.scenarios.push_back({builtin_scenario(name).value(), 1.0});
+  o.constraints = default_limits();
+  return o;
+}
+
 // Evaluations of J per second: `rounds` batches of `batch` distinct candidates (candidates in
 // lanes), or with batch 1 one cost() at a time (the scalar kernel a sequential back end flies).
 double rate(GainProblem& p, int batch, int rounds) {
@@ -46,6 +58,10 @@ double rate(GainProblem& p, int batch, int rounds) {
       static int calls = 0;  // a new point every time: the problem caches the last one
       zs[0][0] = 0.02 + 1e-4 * ++calls;
       p.cost(zs[0].data(), nullptr);
+      if (!p.constraints().empty()) {
+        std::vector<double> c(p.constraints().size());
+        p.constraint_values(zs[0].data(), c.data(), nullptr);
+      }
     } else {
       p.cost_batch(zs, &out);
     }
@@ -65,14 +81,16 @@ int main(int argc, char** argv) {
   struct Row {
     const char* name;
     int samples, batch, rounds;
+    bool product = false;  // the default product's point instead of one case
   };
   for (const Row& row : {Row{"one case, one candidate at a time", 0, 1, 24},
                          Row{"one case, batch of 8 candidates", 0, 8, 3},
                          Row{"one case, batch of 24 candidates", 0, 24, 2},
                          Row{"robust 1 + 7 plants, one candidate", 7, 1, 3},
-                         Row{"robust 1 + 63 plants, one candidate", 63, 1, 1}}) {
-    GainProblem p(default_problem(row.samples));
-    const int cases = row.samples + 1;
+                         Row{"robust 1 + 63 plants, one candidate", 63, 1, 1},
+                         Row{"default product, one candidate + limits", 0, 1, 24, true}}) {
+    GainProblem p(row.product ? default_product() : default_problem(row.samples));
+    const int cases = row.product ? 3 : row.samples + 1;
     omp_set_num_threads(1);
     const double r1 = rate(p, row.batch, row.rounds);
     omp_set_num_threads(2);

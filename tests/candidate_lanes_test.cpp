@@ -15,6 +15,7 @@
 #include "quadtune/model/vehicle_presets.hpp"
 #include "quadtune/tune/default_tuning.hpp"
 #include "quadtune/tune/gain_problem.hpp"
+#include "quadtune/tune/margin_constraints.hpp"
 
 using namespace quadtune;
 
@@ -150,4 +151,32 @@ TEST_CASE("Margins analysed beside the flights are the analysis alone, bit for b
     }
   }
   omp_set_num_threads(omp_get_num_procs());
+}
+
+TEST_CASE("The margin limits read the report's analysis, disk margins included when limited",
+          "[tune][lanes]") {
+  // The limits' analyses skip the disk margins unless a limit reads one; every value a limit
+  // reads must still be the full analysis's (the report's: GainProblem::analyze) bit for bit.
+  GainTuningOptions o;
+  o.scenarios = {{builtin_scenario("helix").value(), 1.0}};
+  o.constraints = default_limits(35.0);
+  for (bool disk : {false, true}) {
+    if (disk) o.constraints.push_back({"roll.disk_margin_alpha", 0.2, false});
+    GainProblem p(o);
+    const std::vector<std::vector<double>> zs = candidates_near(p, 8, 7);
+    int stable = 0;  // an unstable closed loop has every margin 0: the values must differ
+    for (const std::vector<double>& z : zs) {
+      const std::vector<double> v = p.margin_values(z.data());
+      const LoopAnalysis full = p.analyze(z.data());
+      stable += full.stable ? 1 : 0;
+      for (size_t k = 1; k < o.constraints.size(); ++k) {  // 0 is the peak tilt
+        MarginQuantity q;
+        REQUIRE(parse_margin_quantity(o.constraints[k].name, &q));
+        INFO(o.constraints[k].name);
+        CHECK(std::isfinite(v[k]));
+        CHECK(v[k] == margin_value(full, q));
+      }
+    }
+    CHECK(stable >= 2);
+  }
 }

@@ -96,6 +96,25 @@ TEST_CASE("The disk margin equals 1/max|S − 1/2| found by brute force", "[line
   CHECK(m.disk.gain_upper == Approx((2 + m.disk.alpha) / (2 - m.disk.alpha)));
 }
 
+TEST_CASE("Margins without the disk margin are the same crossings, bit for bit",
+          "[linear][margins]") {
+  // A tuner whose limits read no disk margin skips it (MarginOptions::disk_margin): the gain,
+  // phase and delay margins come from the same sweep and refinement, so they keep their bits;
+  // the disk margin keeps its default (α 0). L as above: GM 2.5, PM 35.4°.
+  const StateSpace L = from_transfer_function({24.0}, {1.0, 6.0, 11.0, 6.0});
+  MarginOptions no_disk;
+  no_disk.disk_margin = false;
+  const LoopMargins full = loop_margins(L), crossings = loop_margins(L, no_disk);
+  CHECK(crossings.gain_margin_db == full.gain_margin_db);
+  CHECK(crossings.phase_margin_deg == full.phase_margin_deg);
+  CHECK(crossings.delay_margin_s == full.delay_margin_s);
+  CHECK(crossings.gain_crossover_rad_s == full.gain_crossover_rad_s);
+  CHECK(crossings.phase_crossover_rad_s == full.phase_crossover_rad_s);
+  CHECK(full.gain_margin_db == Approx(20.0 * std::log10(2.5)).epsilon(1e-3));
+  CHECK(full.disk.alpha > 0.0);
+  CHECK(crossings.disk.alpha == 0.0);
+}
+
 TEST_CASE("An unstable loop is reported so, with no disk margin", "[linear][margins]") {
   // L = 100/((s+1)(s+2)(s+3)): |L(j√11)| = 100/60 > 1 at the phase crossover: GM < 0 dB and the
   // closed loop is unstable (Routh: 6·11 < 6 + 100).

@@ -85,14 +85,12 @@ double wrap_deg(double a) {  // to (−180, 180]
   return a - 180.0;
 }
 
-// Largest of f over the grid, refined around the best grid point.
-double peak(const std::function<double(double)>& f, const std::vector<double>& w, double* where) {
+// Largest of f over the grid w, where it takes the values v, refined around the best grid point.
+double peak(const std::function<double(double)>& f, const std::vector<double>& w,
+            const std::vector<double>& v, double* where) {
   size_t best = 0;
-  std::vector<double> v(w.size());
-  for (size_t i = 0; i < w.size(); ++i) {
-    v[i] = f(w[i]);
+  for (size_t i = 0; i < w.size(); ++i)
     if (v[i] > v[best]) best = i;
-  }
   const double a = w[best == 0 ? 0 : best - 1], c = w[std::min(best + 1, w.size() - 1)];
   double at = w[best];
   const double refined = a < c ? golden_max(f, a, c, &at) : v[best];
@@ -102,6 +100,12 @@ double peak(const std::function<double(double)>& f, const std::vector<double>& w
   }
   *where = w[best];
   return v[best];
+}
+
+double peak(const std::function<double(double)>& f, const std::vector<double>& w, double* where) {
+  std::vector<double> v(w.size());
+  for (size_t i = 0; i < w.size(); ++i) v[i] = f(w[i]);
+  return peak(f, w, v, where);
 }
 
 // Osborne balancing: diagonal d minimising (approximately) σ̄(diag(d) M diag(d)⁻¹).
@@ -186,14 +190,15 @@ LoopMargins loop_margins(const StateSpace& L, const MarginOptions& options) {
     if (c.value < r.phase_margin_deg)
       r.phase_margin_deg = c.value, r.gain_crossover_rad_s = c.frequency_rad_s;
   for (const Crossing& c : r.delay_margins) r.delay_margin_s = std::min(r.delay_margin_s, c.value);
+  if (!o.disk_margin) return r;
   r.closed_loop_stable = feedback_is_stable(L);
   if (r.closed_loop_stable) {
-    auto s_minus_half = [&](double x) {
-      const std::complex<double> l = f.siso(x);
-      return std::abs(1.0 / (1.0 + l) - 0.5);
-    };
+    auto s_minus_half_of = [](std::complex<double> l) { return std::abs(1.0 / (1.0 + l) - 0.5); };
+    auto s_minus_half = [&](double x) { return s_minus_half_of(f.siso(x)); };
+    std::vector<double> v(w.size());  // on the grid, from the response already computed
+    for (size_t i = 0; i < w.size(); ++i) v[i] = s_minus_half_of(g[i]);
     double at = 0.0;
-    const double p = peak(s_minus_half, w, &at);
+    const double p = peak(s_minus_half, w, v, &at);
     r.disk = disk_margin_from_alpha(1.0 / p, at);
   } else {
     r.disk = disk_margin_from_alpha(0.0, std::numeric_limits<double>::quiet_NaN());

@@ -50,6 +50,9 @@ GainProblem::GainProblem(GainTuningOptions o)
     margin_constraint_.push_back(margin);
     margin_quantity_.push_back(q);
     needs_multiloop_ = needs_multiloop_ || (margin && q.kind == MarginQuantity::Kind::kMultiloop);
+    needs_disk_margin_ =
+        needs_disk_margin_ || (margin && q.kind == MarginQuantity::Kind::kLoop &&
+                               q.metric == MarginQuantity::Metric::kDiskMarginAlpha);
   }
   plants_ = sample_plants(options_.robust);
   const CostWeights& w = options_.weights;
@@ -260,16 +263,21 @@ void GainProblem::constraint_values(const double* z, double* c, double* jacobian
 }
 
 LoopAnalysis GainProblem::analyze(const double* z, size_t plant) const {
+  return analyze(z, plant, false);
+}
+
+LoopAnalysis GainProblem::analyze(const double* z, size_t plant, bool limits_only) const {
   const Mission& m = cases_[plant];  // scenario 0 on that plant
   AnalysisOptions ao;
   ao.open_loop_models = false;
   ao.multiloop = needs_multiloop_;
+  ao.margins.disk_margin = !limits_only || needs_disk_margin_;
   return analyze_mission(m, make_plant(m.vehicle, m.scenario), gains_at(z), HoverPoint{}, ao);
 }
 
 std::vector<double> GainProblem::plant_margin_values(const double* z, size_t p) const {
   const size_t m = options_.constraints.size();
-  const LoopAnalysis a = analyze(z, p);
+  const LoopAnalysis a = analyze(z, p, true);
   std::vector<double> v(m, std::numeric_limits<double>::quiet_NaN());
   for (size_t k = 0; k < m; ++k)
     if (margin_constraint_[k]) v[k] = margin_value(a, margin_quantity_[k]);

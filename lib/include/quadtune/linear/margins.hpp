@@ -26,6 +26,9 @@ struct MarginOptions {
   double min_frequency_rad_s = 1e-4;
   double max_frequency_rad_s = 1e4;
   int points_per_decade = 15;  // crossings closer than a factor 10^(1/15) = 1.17 may be missed
+  // The disk margin and the stability of the loop closed alone, which it needs (a report's);
+  // without them LoopMargins keeps its defaults there (a tuner whose limits read neither).
+  bool disk_margin = true;
 };
 
 struct Crossing {
@@ -53,6 +56,7 @@ struct LoopMargins {
   double delay_margin_s = kInf;
   DiskMargin disk;
   bool closed_loop_stable = true;  // of 1/(1 + L): every eigenvalue of A − B(1+D)⁻¹C in Re < 0
+                                   // (with MarginOptions::disk_margin only)
 };
 
 // Margins of the SISO loop L (B n x 1, C 1 x n, D 1 x 1).

@@ -219,6 +219,9 @@ class GainProblem : public TuningProblem {
                  std::vector<double>* grad, std::vector<double>* constraint_jac) const;
   // Makes sure the values (and derivatives, residuals) at z are in the cache.
   void ensure(const double* z, bool derivatives, bool residuals);
+  // analyze(z, plant); `limits_only`: only what the margin limits read (no disk margins unless
+  // a limit reads one), the same bits for every quantity it does compute.
+  LoopAnalysis analyze(const double* z, size_t plant, bool limits_only) const;
 
  public:
   // The linear analysis of the gains at z on plant p (scenario 0's perturbation of it), and the
@@ -230,6 +233,7 @@ class GainProblem : public TuningProblem {
   std::vector<bool> margin_constraint_;
   std::vector<MarginQuantity> margin_quantity_;
   bool needs_multiloop_ = false;
+  bool needs_disk_margin_ = false;  // a limit reads a loop's disk margin
   std::vector<double> margin_at_, margin_cache_;
   bool margin_cache_valid_ = false;
   void cache_margins(const double* z, std::vector<double> values);

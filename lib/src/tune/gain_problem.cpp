@@ -259,7 +259,7 @@ void GainProblem::constraint_values(const double* z, double* c, double* jacobian
     for (size_t k = 0; k < m; ++k)
       if (margin_constraint_[k]) jacobian[k * n + j] = (vu[k] - vd[k]) / (up[j] - down[j]);
   }
-  margin_values(z);  // leave the cache at z
+  cache_margins(z, v);  // leave the cache at z: its values, not analysed again
 }
 
 LoopAnalysis GainProblem::analyze(const double* z, size_t plant) const {

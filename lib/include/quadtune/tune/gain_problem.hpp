@@ -190,7 +190,8 @@ class GainProblem : public TuningProblem {
   // `batch`: a flight alone in its lane group flies in lanes too, so that a candidate's figures
   // are the same bits whatever it is evaluated with (otherwise it flies the scalar kernel, to
   // 1e-13 the same). Distributed: rank 0 hands the job to every rank and gathers their parts.
-  // `margins` (if not null): each point's plant_margins too, analysed beside the flights.
+  // `margins` (if not null; one process only, a distributed problem analyses over the ranks
+  // after the flights): each point's plant_margins too, analysed in the flights' schedule.
   using PlantMargins = std::vector<std::vector<double>>;  // [plant][constraint]
   std::vector<CaseOutput> fly_all(const std::vector<std::vector<double>>& zs, bool derivatives,
                                   bool residuals, bool batch = false,

@@ -7,8 +7,9 @@
 // The assignment balances the ranks by the longest-processing-time rule (Graham 1969: at most
 // 4/3 of the optimum) on each flight's predicted cost: the simulated time the same case flew at
 // the previous evaluation (a failed flight stops early and costs less); the full duration
-// before the first. The margin constraints' analyses at hover (one per plant) are spread the
-// same way, plant p to rank p mod N.
+// before the first. The margin constraints' analyses at hover (one per point and plant) go in
+// turn: analysis a (point-major) to rank a mod N, in the same job as the flights, so that one
+// exchange serves a whole batch; a single point's analyses alone (plant_margins) likewise.
 #include <algorithm>
 #include <cstring>
 #include <limits>
@@ -75,15 +76,17 @@ std::vector<GainProblem::CaseOutput> GainProblem::fly_all(
   if (!distributed()) return fly_share(zs, derivatives, residuals, batch, nullptr, 0, margins);
   const size_t n = free_.size();
   const std::vector<int> owner = assign_flights(zs.size());
-  // The job: flights, derivatives, residuals, batch, the number of points, the points, each
-  // flight's rank.
-  std::vector<double> job = {kFlightsJob, derivatives ? 1.0 : 0.0, residuals ? 1.0 : 0.0,
-                             batch ? 1.0 : 0.0, static_cast<double>(zs.size())};
+  // The job: flights, derivatives, residuals, batch, margins, the number of points, the points,
+  // each flight's rank.
+  std::vector<double> job = {kFlightsJob,           derivatives ? 1.0 : 0.0,
+                             residuals ? 1.0 : 0.0, batch ? 1.0 : 0.0,
+                             margins ? 1.0 : 0.0,   static_cast<double>(zs.size())};
   for (const std::vector<double>& z : zs) job.insert(job.end(), z.begin(), z.begin() + n);
   job.insert(job.end(), owner.begin(), owner.end());
   exchange_->broadcast(job);
-  std::vector<CaseOutput> out = fly_share(zs, derivatives, residuals, batch, &owner, 0);
+  std::vector<CaseOutput> out = fly_share(zs, derivatives, residuals, batch, &owner, 0, margins);
   const std::vector<std::vector<double>> parts = exchange_->gather({});
+  const size_t P = plants_.size(), m = options_.constraints.size();
   for (size_t r = 1; r < parts.size(); ++r) {
     const double *p = parts[r].data(), *end = p + parts[r].size();
     for (size_t k = 0; k < out.size(); ++k) {
@@ -100,6 +103,12 @@ std::vector<GainProblem::CaseOutput> GainProblem::fly_all(
       p = take(p, end, c.r);
       p = take(p, end, c.r_jac);
     }
+    if (!margins) continue;
+    for (size_t a = r; a < zs.size() * P; a += parts.size()) {
+      if (static_cast<size_t>(end - p) < m) throw std::runtime_error("flight exchange: short part");
+      (*margins)[a / P][a % P].assign(p, p + m);
+      p += m;
+    }
   }
   // What each case flew this time predicts its cost at the next evaluation.
   const size_t cases = cases_.size();
@@ -107,10 +116,6 @@ std::vector<GainProblem::CaseOutput> GainProblem::fly_all(
   for (size_t k = 0; k < out.size(); ++k) {
     const CaseResult& c = out[k].result;
     case_cost_s_[k % cases] = c.failed ? c.failure_time_s : cases_[k % cases].scenario.duration_s;
-  }
-  if (margins) {  // each point's analyses over the ranks in turn
-    margins->clear();
-    for (const std::vector<double>& z : zs) margins->push_back(plant_margins(z.data()));
   }
   return out;
 }
@@ -165,10 +170,11 @@ void GainProblem::serve() {
       validate(job.data() + 2);
       continue;
     }
-    constexpr size_t kHead = 5;
+    constexpr size_t kHead = 6;
     if (job.size() < kHead) throw std::runtime_error("flight exchange: bad job");
-    const bool derivatives = job[1] != 0.0, residuals = job[2] != 0.0, batch = job[3] != 0.0;
-    const size_t points = static_cast<size_t>(job[4]);
+    const bool derivatives = job[1] != 0.0, residuals = job[2] != 0.0, batch = job[3] != 0.0,
+               with_margins = job[4] != 0.0;
+    const size_t points = static_cast<size_t>(job[5]);
     if (job.size() != kHead + points * (n + cases))
       throw std::runtime_error("flight exchange: bad job");
     std::vector<std::vector<double>> zs(points);
@@ -176,7 +182,9 @@ void GainProblem::serve() {
       zs[i].assign(job.begin() + kHead + static_cast<long>(i * n),
                    job.begin() + kHead + static_cast<long>((i + 1) * n));
     const std::vector<int> owner(job.begin() + kHead + static_cast<long>(points * n), job.end());
-    const std::vector<CaseOutput> out = fly_share(zs, derivatives, residuals, batch, &owner, rank);
+    std::vector<PlantMargins> margins;
+    const std::vector<CaseOutput> out = fly_share(zs, derivatives, residuals, batch, &owner, rank,
+                                                  with_margins ? &margins : nullptr);
     std::vector<double> part;
     for (size_t k = 0; k < out.size(); ++k) {
       if (owner[k] != rank) continue;
@@ -190,6 +198,10 @@ void GainProblem::serve() {
       append(part, c.r);
       append(part, c.r_jac);
     }
+    const size_t P = plants_.size(), size = static_cast<size_t>(exchange_->size());
+    if (with_margins)
+      for (size_t a = static_cast<size_t>(rank); a < points * P; a += size)
+        part.insert(part.end(), margins[a / P][a % P].begin(), margins[a / P][a % P].end());
     exchange_->gather(part);
   }
 }

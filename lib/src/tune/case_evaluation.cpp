@@ -159,15 +159,21 @@ std::vector<GainProblem::CaseOutput> GainProblem::fly_share(
     for (size_t k : mine) groups.push_back({k});
   }
   // The margin analyses, when asked, follow the flights in the same dynamic schedule: they fill
-  // the threads a flight fewer than the threads leaves idle.
+  // the threads a flight fewer than the threads leaves idle. Distributed, this rank's: analysis
+  // a (point-major) is rank a mod N's (case_distribution.cpp).
   const size_t P = plants_.size();
-  if (margins) margins->assign(zs.size(), PlantMargins(P));
+  std::vector<size_t> analyses;
+  if (margins) {
+    margins->assign(zs.size(), PlantMargins(P));
+    const size_t ranks = owner ? static_cast<size_t>(exchange_->size()) : 1;
+    for (size_t a = static_cast<size_t>(rank); a < zs.size() * P; a += ranks) analyses.push_back(a);
+  }
   const long flights = static_cast<long>(groups.size());
-  const long tasks = flights + (margins ? static_cast<long>(zs.size() * P) : 0);
+  const long tasks = flights + static_cast<long>(analyses.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (long j = 0; j < tasks; ++j) {
     if (j >= flights) {
-      const size_t a = static_cast<size_t>(j - flights);
+      const size_t a = analyses[static_cast<size_t>(j - flights)];
       (*margins)[a / P][a % P] = plant_margin_values(zs[a / P].data(), a % P);
       continue;
     }

@@ -139,11 +139,11 @@ void GainProblem::ensure(const double* z, bool derivatives, bool residuals) {
   std::vector<CaseOutput> cases;
   const bool exact = exact_gradient();
   if (!derivatives || exact) {
-    // The margin constraints' analyses at z fly beside the flights when one process flies them
-    // all (constrained back ends ask for them at every point).
+    // The margin constraints' analyses at z run beside the flights (constrained back ends ask
+    // for them at every point).
     std::vector<PlantMargins> margins;
     const bool with_margins =
-        !distributed() && has_margin_constraints() && !(margin_cache_valid_ && at_ == margin_at_);
+        has_margin_constraints() && !(margin_cache_valid_ && at_ == margin_at_);
     cases = fly_all({at_}, derivatives, residuals, false, with_margins ? &margins : nullptr);
     if (with_margins) cache_margins(at_.data(), worst_margins(margins[0]));
   } else {

@@ -190,14 +190,15 @@ class GainProblem : public TuningProblem {
   // `batch`: a flight alone in its lane group flies in lanes too, so that a candidate's figures
   // are the same bits whatever it is evaluated with (otherwise it flies the scalar kernel, to
   // 1e-13 the same). Distributed: rank 0 hands the job to every rank and gathers their parts.
-  // `margins` (if not null; one process only, a distributed problem analyses over the ranks
-  // after the flights): each point's plant_margins too, analysed in the flights' schedule.
+  // `margins` (if not null): each point's plant_margins too, analysed in the flights' schedule
+  // (distributed: in the same job, spread over the ranks).
   using PlantMargins = std::vector<std::vector<double>>;  // [plant][constraint]
   std::vector<CaseOutput> fly_all(const std::vector<std::vector<double>>& zs, bool derivatives,
                                   bool residuals, bool batch = false,
                                   std::vector<PlantMargins>* margins = nullptr) const;
   // The flights k of fly_all with owner[k] == rank (owner nullptr: all; the others left empty),
-  // and every point's margins on every plant when `margins` is not null.
+  // and, when `margins` is not null, the margins of every point on every plant (with owner:
+  // those of analyses a ≡ rank mod the ranks, a point-major; the others left empty).
   std::vector<CaseOutput> fly_share(const std::vector<std::vector<double>>& zs, bool derivatives,
                                     bool residuals, bool batch, const std::vector<int>* owner,
                                     int rank, std::vector<PlantMargins>* margins = nullptr) const;

@@ -8,8 +8,8 @@
 // 4/3 of the optimum) on each flight's predicted cost: the simulated time the same case flew at
 // the previous evaluation (a failed flight stops early and costs less); the full duration
 // before the first. The margin constraints' analyses at hover (one per point and plant) go in
-// turn: analysis a (point-major) to rank a mod N, in the same job as the flights, so that one
-// exchange serves a whole batch; a single point's analyses alone (plant_margins) likewise.
+// turn (analyses_of), in the same job as the flights, so that one exchange serves a whole
+// batch; a single point's analyses alone (plant_margins) likewise.
 #include <algorithm>
 #include <cstring>
 #include <limits>
@@ -104,7 +104,7 @@ std::vector<GainProblem::CaseOutput> GainProblem::fly_all(
       p = take(p, end, c.r_jac);
     }
     if (!margins) continue;
-    for (size_t a = r; a < zs.size() * P; a += parts.size()) {
+    for (size_t a : analyses_of(zs.size(), r, parts.size())) {
       if (static_cast<size_t>(end - p) < m) throw std::runtime_error("flight exchange: short part");
       (*margins)[a / P][a % P].assign(p, p + m);
       p += m;
@@ -130,23 +130,27 @@ GainProblem::PlantMargins GainProblem::plant_margins(const double* z) const {
     job.insert(job.end(), z, z + free_.size());
     exchange_->broadcast(job);
   }
-  // This process's plants p ≡ rank (mod size), each analysed at hover.
+  // This process's share of the plants (the analyses of one point), each analysed at hover.
   std::vector<std::vector<double>> out(P);
-  const long mine = static_cast<long>(P > rank ? (P - rank + size - 1) / size : 0);
+  const std::vector<size_t> mine = analyses_of(1, rank, size);
 #pragma omp parallel for schedule(dynamic, 1)
-  for (long j = 0; j < mine; ++j) {
-    const size_t p = rank + static_cast<size_t>(j) * size;
+  for (long j = 0; j < static_cast<long>(mine.size()); ++j) {
+    const size_t p = mine[static_cast<size_t>(j)];
     out[p] = plant_margin_values(z, p);
   }
   if (!spread) return out;
   std::vector<double> part;
-  for (size_t p = rank; p < P; p += size) part.insert(part.end(), out[p].begin(), out[p].end());
+  for (size_t p : mine) part.insert(part.end(), out[p].begin(), out[p].end());
   const std::vector<std::vector<double>> parts = exchange_->gather(part);
   for (size_t r = 1; r < parts.size(); ++r) {
-    if (parts[r].size() != m * ((P - r + size - 1) / size))
+    const std::vector<size_t> theirs = analyses_of(1, r, size);
+    if (parts[r].size() != m * theirs.size())
       throw std::runtime_error("flight exchange: short margins part");
     const double* q = parts[r].data();
-    for (size_t p = r; p < P; p += size, q += m) out[p].assign(q, q + m);
+    for (size_t p : theirs) {
+      out[p].assign(q, q + m);
+      q += m;
+    }
   }
   return out;
 }
@@ -200,7 +204,7 @@ void GainProblem::serve() {
     }
     const size_t P = plants_.size(), size = static_cast<size_t>(exchange_->size());
     if (with_margins)
-      for (size_t a = static_cast<size_t>(rank); a < points * P; a += size)
+      for (size_t a : analyses_of(points, static_cast<size_t>(rank), size))
         part.insert(part.end(), margins[a / P][a % P].begin(), margins[a / P][a % P].end());
     exchange_->gather(part);
   }

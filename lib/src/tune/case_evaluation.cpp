@@ -159,14 +159,13 @@ std::vector<GainProblem::CaseOutput> GainProblem::fly_share(
     for (size_t k : mine) groups.push_back({k});
   }
   // The margin analyses, when asked, follow the flights in the same dynamic schedule: they fill
-  // the threads a flight fewer than the threads leaves idle. Distributed, this rank's: analysis
-  // a (point-major) is rank a mod N's (case_distribution.cpp).
+  // the threads a flight fewer than the threads leaves idle. Distributed, this rank's share.
   const size_t P = plants_.size();
   std::vector<size_t> analyses;
   if (margins) {
     margins->assign(zs.size(), PlantMargins(P));
     const size_t ranks = owner ? static_cast<size_t>(exchange_->size()) : 1;
-    for (size_t a = static_cast<size_t>(rank); a < zs.size() * P; a += ranks) analyses.push_back(a);
+    analyses = analyses_of(zs.size(), static_cast<size_t>(rank), ranks);
   }
   const long flights = static_cast<long>(groups.size());
   const long tasks = flights + static_cast<long>(analyses.size());

@@ -198,7 +198,7 @@ class GainProblem : public TuningProblem {
                                   std::vector<PlantMargins>* margins = nullptr) const;
   // The flights k of fly_all with owner[k] == rank (owner nullptr: all; the others left empty),
   // and, when `margins` is not null, the margins of every point on every plant (with owner:
-  // those of analyses a ≡ rank mod the ranks, a point-major; the others left empty).
+  // those of analyses_of this rank; the others left empty).
   std::vector<CaseOutput> fly_share(const std::vector<std::vector<double>>& zs, bool derivatives,
                                     bool residuals, bool batch, const std::vector<int>* owner,
                                     int rank, std::vector<PlantMargins>* margins = nullptr) const;
@@ -212,6 +212,14 @@ class GainProblem : public TuningProblem {
   std::vector<double> worst_margins(const std::vector<std::vector<double>>& plant) const;
   // Which rank flies each flight of an evaluation at `points` points (case_distribution.cpp).
   std::vector<int> assign_flights(size_t points) const;
+  // The margin analyses at hover of `points` points that rank `rank` of `ranks` runs, in
+  // order: analysis a (point-major: point a / plants, plant a % plants) for a ≡ rank mod ranks.
+  // The analyses are short and alike, so they go in turn rather than by predicted cost.
+  std::vector<size_t> analyses_of(size_t points, size_t rank, size_t ranks) const {
+    std::vector<size_t> out;
+    for (size_t a = rank; a < points * plants_.size(); a += ranks) out.push_back(a);
+    return out;
+  }
   FlightExchange* exchange_ = nullptr;
   bool released_ = false;
   std::vector<Scenario> validation_;

@@ -182,10 +182,12 @@ class Ellipsoid : public TuningProblem {
                       std::vector<double>* c) override {
     ++batches;
     largest = std::max(largest, xs.size());
+    sizes.push_back(xs.size());
     TuningProblem::evaluate_batch(xs, costs, c);
   }
   int single = 0, batches = 0;
   size_t largest = 0;
+  std::vector<size_t> sizes;  // of each batch, in order
 };
 
 }  // namespace
@@ -240,16 +242,24 @@ TEST_CASE("A local search's restarts run eight at once, the same on every run", 
     o.relative_tolerance = 1e-6;
     o.perturbation = 0.3;
     const OptimizerResult r = optimize(p, o, RunControl{});
-    return std::make_tuple(r, p.largest, p.batches);
+    return std::make_tuple(r, p.largest, p.batches, p.sizes);
   };
-  const auto [a, largest, batches] = run();
-  const auto [b, largest_b, batches_b] = run();
+  const auto [a, largest, batches, sizes] = run();
+  const auto [b, largest_b, batches_b, sizes_b] = run();
   INFO(a.message << ", J " << a.best_cost);
   CHECK(largest == 8);  // the restarts' points come eight to a batch
   CHECK(batches > 10);
   CHECK(a.best_x == b.best_x);  // threads or not, the same search
   CHECK(a.history.size() == b.history.size());
   CHECK(a.evaluations <= 1500);
+  // A search that ends while budget remains is followed in its slot: the batches stay eight wide
+  // until fewer than a local model's evaluations (4 per variable, 16) are left, and the lanes
+  // spend the budget instead of a sequential restart after them.
+  CHECK(sizes == sizes_b);
+  size_t part_full = 0;
+  for (size_t s : sizes) part_full += s < 8 ? s : 0;
+  CHECK(part_full <= 16 + 8);
+  CHECK(a.evaluations == 1500);
   // The first search stops in a local minimum (f ≈ 1 per coordinate off 0.3); the restarts
   // reach the global one.
   CHECK(a.best_cost < 1e-6);

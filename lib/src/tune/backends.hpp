@@ -2,6 +2,7 @@
 // budget and returns the recorder's best.
 #pragma once
 
+#include <functional>
 #include <nlopt.hpp>
 
 #include "evaluation_recorder.hpp"
@@ -26,13 +27,20 @@ std::string nlopt_local_search(const std::string& algorithm, TuningProblem& p,
 nlopt::opt nlopt_configured(const std::string& algorithm, const TuningProblem& p,
                             const OptimizerOptions& o, int max_evals);
 
+// When a lockstep search ends before the budget does: true with the start and evaluation budget
+// of the next search in its slot (the `count`th refill of `slot`), false to leave the slot
+// empty. It must depend only on its arguments and the recorder's state.
+using LockstepRefill =
+    std::function<bool(size_t slot, int count, std::vector<double>* start, int* max_evals)>;
+
 // Derivative-free NLopt searches of `algorithm` from each of `starts` at once, each with at
 // most max_evals_each evaluations, their points evaluated together in batches (so that they fly
-// in lanes); the recorder keeps the best of all. Returns a summary of how they ended.
+// in lanes), each slot refilled while `refill` says so; the recorder keeps the best of all.
+// Returns a summary of how they ended.
 std::string nlopt_lockstep_search(const std::string& algorithm, TuningProblem& p,
                                   const OptimizerOptions& o, EvaluationRecorder& rec,
                                   const std::vector<std::vector<double>>& starts,
-                                  int max_evals_each);
+                                  int max_evals_each, const LockstepRefill& refill);
 
 // NLopt algorithm names: global ones need finite bounds and get a local polish.
 bool nlopt_is_global(const std::string& algorithm);

@@ -30,6 +30,8 @@ class EvaluationRecorder {
   int evaluations() const { return evaluations_; }
   int remaining_evaluations() const { return options_.max_evaluations - evaluations_; }
   double elapsed_s() const;
+  // The best point so far (by the same rule as result()).
+  const std::vector<double>& best_x() const { return best_x_; }
 
   // The result so far, with termination t and message.
   OptimizerResult result(Termination t, std::string message) const;

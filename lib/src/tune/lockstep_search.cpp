@@ -2,8 +2,11 @@
 // evaluated together: each search's objective (and constraint) call hands its point to the
 // coordinator and waits; once every search still running has a point waiting, the coordinator
 // evaluates them as one batch (TuningProblem::evaluate_batch, in search order) and hands each
-// its values. A search's sequence of points depends only on its own values, and a batch only on
-// which searches are running, so the result is the same on every run.
+// its values. A search that ends while budget remains may be followed in its slot by another
+// (the caller's refill), so that the batch stays full. A search's sequence of points depends
+// only on its own values, a refill's start only on the values so far (it is chosen while every
+// other search waits), and a batch only on which searches are running, so the result is the
+// same on every run.
 #include <algorithm>
 #include <condition_variable>
 #include <exception>
@@ -33,6 +36,15 @@ class Lockstep {
     *cost = s.cost;
     *c = s.c;
     return true;
+  }
+
+  // Whether slot i takes another search, and from where: asked with the other searches waiting
+  // (none is pending until this one is), so the recorder holds still.
+  bool refill(const LockstepRefill& next, size_t i, int count, std::vector<double>* start,
+              int* max_evals) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (slots_[i].stopped || failure_) return false;
+    return next(i, count, start, max_evals);
   }
 
   void finished(size_t i) {
@@ -132,30 +144,36 @@ void search_constraints(unsigned m, double* result, unsigned n, const double* x,
 std::string nlopt_lockstep_search(const std::string& algorithm, TuningProblem& p,
                                   const OptimizerOptions& o, EvaluationRecorder& rec,
                                   const std::vector<std::vector<double>>& starts,
-                                  int max_evals_each) {
+                                  int max_evals_each, const LockstepRefill& refill) {
   const size_t m = p.constraints().size();
   Lockstep lockstep(starts.size(), m);
   std::vector<Search> searches(starts.size());
   std::vector<std::string> ends(starts.size());
+  std::vector<int> refills(starts.size(), 0);
   std::vector<std::thread> threads;
   for (size_t i = 0; i < starts.size(); ++i) {
     searches[i] = {&lockstep, i, &p, {}, {}, 0.0, false};
     threads.emplace_back([&, i] {
-      try {
-        nlopt::opt opt = nlopt_configured(algorithm, p, o, max_evals_each);
-        opt.set_min_objective(search_objective, &searches[i]);
-        if (m > 0)
-          opt.add_inequality_mconstraint(search_constraints, &searches[i],
-                                         std::vector<double>(m, 1e-8));
-        std::vector<double> x = starts[i];
-        double f = 0.0;
-        ends[i] = nlopt_result_to_string(static_cast<nlopt_result>(opt.optimize(x, f)));
-      } catch (const nlopt::forced_stop&) {
-        ends[i] = "NLOPT_FORCED_STOP";
-      } catch (const nlopt::roundoff_limited&) {
-        ends[i] = "NLOPT_ROUNDOFF_LIMITED";
-      } catch (const std::exception& e) {
-        ends[i] = std::string("NLOPT_FAILURE: ") + e.what();
+      std::vector<double> x = starts[i];
+      int max_evals = max_evals_each;
+      for (;;) {
+        try {
+          nlopt::opt opt = nlopt_configured(algorithm, p, o, max_evals);
+          opt.set_min_objective(search_objective, &searches[i]);
+          if (m > 0)
+            opt.add_inequality_mconstraint(search_constraints, &searches[i],
+                                           std::vector<double>(m, 1e-8));
+          double f = 0.0;
+          ends[i] = nlopt_result_to_string(static_cast<nlopt_result>(opt.optimize(x, f)));
+        } catch (const nlopt::forced_stop&) {
+          ends[i] = "NLOPT_FORCED_STOP";
+        } catch (const nlopt::roundoff_limited&) {
+          ends[i] = "NLOPT_ROUNDOFF_LIMITED";
+        } catch (const std::exception& e) {
+          ends[i] = std::string("NLOPT_FAILURE: ") + e.what();
+        }
+        if (!lockstep.refill(refill, i, refills[i] + 1, &x, &max_evals)) break;
+        ++refills[i];
       }
       lockstep.finished(i);
     });
@@ -168,7 +186,11 @@ std::string nlopt_lockstep_search(const std::string& algorithm, TuningProblem& p
   }
   for (std::thread& t : threads) t.join();
   if (failure) std::rethrow_exception(failure);
-  return std::to_string(starts.size()) + " searches at once, the first " + ends.front();
+  int more = 0;
+  for (int r : refills) more += r;
+  return std::to_string(starts.size()) + " searches at once" +
+         (more > 0 ? " and " + std::to_string(more) + " more in their slots" : std::string()) +
+         ", the first " + ends.front();
 }
 
 }  // namespace quadtune

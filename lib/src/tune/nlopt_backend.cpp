@@ -87,6 +87,17 @@ class SearchRandom {
   std::mt19937_64 engine_;
 };
 
+// A random point within ±perturbation of each range around x, clamped to the bounds.
+std::vector<double> perturbed(std::vector<double> x, const std::vector<double>& lo,
+                              const std::vector<double>& hi, double perturbation,
+                              SearchRandom& random) {
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double kick = perturbation * (hi[i] - lo[i]) * (2.0 * random.uniform() - 1.0);
+    x[i] = std::clamp(x[i] + kick, lo[i], hi[i]);
+  }
+  return x;
+}
+
 }  // namespace
 
 nlopt::opt nlopt_configured(const std::string& algorithm, const TuningProblem& p,
@@ -180,7 +191,7 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
   // the whole budget and never loses the best point (the recorder keeps it).
   SearchRandom random(o.seed);
   const std::vector<double> lo = p.lower(), hi = p.upper();
-  int restarts = 0, perturbed = 0;
+  int restarts = 0, kicked = 0;
   bool gained = true, budget_spent = false;
   while (!local.empty() && converged && !rec.should_stop()) {
     if (!gained && !(o.perturbation > 0.0)) break;  // converged, and no perturbed restarts asked
@@ -197,22 +208,28 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
         kLockstepSearches, rec.remaining_evaluations() / std::max(1, 4 * p.dimension()));
     if (together > 1 && !nlopt_uses_gradient(local)) {
       std::vector<std::vector<double>> starts;
-      for (int k = 0; k < together; ++k) {
-        std::vector<double> s = so_far.best_x;
-        if (k == 0 && gained) {
-          starts.push_back(std::move(s));
-          continue;
-        }
-        for (size_t i = 0; i < s.size(); ++i) {
-          const double kick = o.perturbation * (hi[i] - lo[i]) * (2.0 * random.uniform() - 1.0);
-          s[i] = std::clamp(s[i] + kick, lo[i], hi[i]);
-        }
-        starts.push_back(std::move(s));
-      }
-      perturbed += gained ? together - 1 : together;
+      for (int k = 0; k < together; ++k)
+        starts.push_back(k == 0 && gained
+                             ? so_far.best_x
+                             : perturbed(so_far.best_x, lo, hi, o.perturbation, random));
+      kicked += gained ? together - 1 : together;
       ++restarts;
+      // A search that ends while a model's worth of budget remains is followed in its slot by
+      // one from a point perturbed around the best so far, each slot's starts drawn from their
+      // own stream, so that the lanes stay full instead of the budget going to a sequential
+      // restart afterwards.
+      const int model = 4 * p.dimension();
+      const LockstepRefill refill = [&](size_t slot, int count, std::vector<double>* start,
+                                        int* max_evals) {
+        const int left = rec.remaining_evaluations();
+        if (rec.should_stop() || left < model || !(o.perturbation > 0.0)) return false;
+        SearchRandom stream(o.seed ^ (0x9E3779B97F4A7C15ull * (slot * 4096 + count + 1)));
+        *start = perturbed(rec.best_x(), lo, hi, o.perturbation, stream);
+        *max_evals = budget(std::max(model, left / together));
+        return true;
+      };
       const std::string again = nlopt_lockstep_search(
-          local, p, o, rec, starts, budget(rec.remaining_evaluations() / together));
+          local, p, o, rec, starts, budget(rec.remaining_evaluations() / together), refill);
       converged = true;
       const double after = rec.result(Termination::kConverged, "").best_cost;
       gained = after < so_far.best_cost - o.relative_tolerance * std::abs(so_far.best_cost);
@@ -220,11 +237,8 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
       continue;
     }
     if (!gained) {
-      for (size_t i = 0; i < x.size(); ++i) {
-        const double kick = o.perturbation * (hi[i] - lo[i]) * (2.0 * random.uniform() - 1.0);
-        x[i] = std::clamp(x[i] + kick, lo[i], hi[i]);
-      }
-      ++perturbed;
+      x = perturbed(std::move(x), lo, hi, o.perturbation, random);
+      ++kicked;
     }
     ++restarts;
     const std::string again =
@@ -236,7 +250,7 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
       message += "; restart " + std::to_string(restarts) + ": " + again;
   }
   if (restarts > 0)
-    message += "; " + std::to_string(restarts) + " restart(s), " + std::to_string(perturbed) +
+    message += "; " + std::to_string(restarts) + " restart(s), " + std::to_string(kicked) +
                " from perturbed points";
   if (budget_spent)
     message += "; " + std::to_string(rec.remaining_evaluations()) +

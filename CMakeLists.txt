@@ -61,11 +61,11 @@ endif()
 # GCC's generic x86-64 tuning zeroes a fixed-size block of more than 128 bytes with `rep stosq`,
 # which takes tens of cycles to start. Every ceres::Jet<double, 18> that an Eigen state
 # default-constructs zeroes its 144 bytes of derivatives, so the portable PID gradient spent
-# about a third of its time there (issue 15). Vector stores up to 2 KiB instead: the portable
-# gradient/Pid_aerodrome 371 -> 225 ms (README, Benchmarks). Only how memory is cleared changes.
+# about a third of its time there. Vector stores up to 2 KiB instead (docs/benchmarks.md).
+# Only how memory is cleared changes.
 # Copies likewise: a native build tuned for AMD Zen 1 (-march=native picks -mtune=znver1) copied
 # each Jet's 160 bytes of derivatives with a call to memcpy, 20 % of the native PID gradient's
-# time on such a processor; vector moves up to 2 KiB instead (README, Benchmarks). Only how
+# time on such a processor; vector moves up to 2 KiB instead (docs/benchmarks.md). Only how
 # memory is copied changes.
 include(CheckCXXCompilerFlag)
 foreach(operation MEMSET MEMCPY)
@@ -130,7 +130,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/quadtuneConfig.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quadtune)
 if(QUADTUNE_BUILD_TESTS)
   add_subdirectory(tests)
-  # MPI (issue 13): 2 ranks write what one process writes; an interrupted MPI run leaves a
+  # MPI: 2 ranks write what one process writes; an interrupted MPI run leaves a
   # whole report; a lost rank ends the job and leaves nothing.
   if(QUADTUNE_MPI AND QUADTUNE_BUILD_TOOLS)
     foreach(mode equal interrupt rank-lost)

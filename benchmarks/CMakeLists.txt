@@ -1,6 +1,6 @@
 # quadtune-bench, the batch comparison of controllers: a tool, always built.
 add_executable(quadtune-bench bench_main.cpp)
-# `mpirun -np N quadtune-bench` spreads the flights over N ranks (issue 13) when MPI is found.
+# `mpirun -np N quadtune-bench` spreads the flights over N ranks when MPI is found.
 target_link_libraries(quadtune-bench PRIVATE quadtune-mpi-support quadtune-tool-support)
 
 # Throughput micro-benchmarks (printed, never asserted).

@@ -65,7 +65,7 @@ void f(const double* s, const double* V, const Trig& tr, double* ds) {
   // Both rotor loops unrolled (the pragmas) rather than left to GCC's loop vectorizer: the
   // native build read a stage's four rotor rows, stored one by one, as one 256-bit load (a
   // failed store-to-load forward), and the second loop ran behind a run-time alias check. The
-  // whole loop took 11.7 ms native and 10.7 portable that way, 10.0 and 10.4 unrolled (issue 15).
+  // whole loop took 11.7 ms native and 10.7 portable that way, 10.0 and 10.4 unrolled.
 #pragma GCC unroll 4
   for (int i = 0; i < 4; ++i) {
     w[i] = std::max(s[12 + i], 0.0);

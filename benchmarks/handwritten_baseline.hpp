@@ -6,7 +6,7 @@
 // hypot, the step's attitude sines and cosines taken once for the controller and RK4's first
 // stage, the stages' stepped from them, ψd's only when it changes, cos φd as √(1 − sin² φd), no
 // integrals for the loops Table 3.3 gives none): no templates, no Eigen, no metrics machinery.
-// It is the yardstick for what the library's abstractions cost (issue 15), and an independent
+// It is the yardstick for what the library's abstractions cost, and an independent
 // second implementation of that one mission: tests/handwritten_yardstick_test.cpp holds its
 // figures to `run_mission`'s.
 #pragma once

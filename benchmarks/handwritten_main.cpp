@@ -1,4 +1,4 @@
-// The hand-written loop as a whole process (issue 15): flies the aerodrome mission once and
+// The hand-written loop as a whole process: flies the aerodrome mission once and
 // prints its figures as JSON, so that `quadtune-sim`'s whole run (start, mission, report) can be
 // timed against the same work done by a plain program. With --gains-as-data it flies the loop
 // whose 18 gains are data and whose six loops all integrate (handwritten_baseline.hpp).

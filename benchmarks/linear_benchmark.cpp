@@ -1,4 +1,4 @@
-// Linear analysis of one gain set (issue 5): trim, Jet linearization of the closed loop, the six
+// Linear analysis of one gain set: trim, Jet linearization of the closed loop, the six
 // loops broken in turn with every margin, and the multi-loop disk margin. Printed, never
 // asserted; the target is under 1 ms so that margin constraints cost little in the tuner.
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Tuning throughput and back-end convergence (issue 4), printed, never asserted.
+// Tuning throughput and back-end convergence, printed, never asserted.
 //
 //   1. Evaluations per second of J on 1 and 2 threads: one case (aerodrome, nominal), a batch of
 //      candidates, a robust objective over 1 + 7 and 1 + 63 plants, and the default product's

@@ -1,4 +1,4 @@
-# The Python package `quadtune` (issue 14): pybind11 over the library (no subprocess calls).
+# The Python package `quadtune`: pybind11 over the library (no subprocess calls).
 # Built into <build>/python/quadtune (importable with PYTHONPATH=<build>/python) and installed to
 # <prefix>/lib/python3/dist-packages/quadtune.
 # The Debian interpreter, whose numpy, pytest and pybind11 scripts/install-deps installs (a

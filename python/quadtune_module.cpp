@@ -1,4 +1,4 @@
-// quadtune._quadtune: the library behind the Python package `quadtune` (issue 14). Configs cross
+// quadtune._quadtune: the library behind the Python package `quadtune`. Configs cross
 // as JSON text (the Python side dumps its dict), reports come back as JSON text, so the configs,
 // the reports and the errors are exactly the command-line tools': the same code prepares and
 // runs the mission (tools/common). InputError becomes ValueError (file "config" and the JSON

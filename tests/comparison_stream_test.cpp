@@ -1,4 +1,4 @@
-// The batch comparison as a stream (issue 13): percentiles from a bounded sketch, plants drawn
+// The batch comparison as a stream: percentiles from a bounded sketch, plants drawn
 // block by block, cells that do not depend on how the batch was cut.
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,4 @@
-// The ensemble kernels (issue 15): a portable build flies groups of plants in the widest lane
+// The ensemble kernels: a portable build flies groups of plants in the widest lane
 // kernel its processor runs (4 lanes with AVX2, 8 with AVX-512: lib/isa_objects/), so every
 // kernel available here must give each plant what its own scalar mission gives. The oracle is
 // run_mission, the path quadtune-sim takes, plant by plant; the kernels round every operation as

@@ -1,4 +1,4 @@
-// Ensembles in SIMD lanes (issue 15): every lane of an ensemble flight equals the scalar flight
+// Ensembles in SIMD lanes: every lane of an ensemble flight equals the scalar flight
 // of its plant. The oracle is the scalar kernel itself (sim/flight.hpp), flown plant by plant;
 // the lanes do the same IEEE operations, so the issue's 1e-9 relative bound has a wide margin.
 #include <algorithm>

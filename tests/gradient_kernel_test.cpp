@@ -1,4 +1,4 @@
-// The gradient kernels (issue 15; quadtune/tune/gradient_kernels.hpp): each kernel this
+// The gradient kernels (quadtune/tune/gradient_kernels.hpp): each kernel this
 // processor runs flies the tuner's gradient flight of every quadrotor law to the same bits as
 // the portable one — the value, the gradient of J, the constraint quantities and their
 // gradients, the residuals and their Jacobian. Oracle: the portable kernel, the build's own

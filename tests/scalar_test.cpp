@@ -1,7 +1,7 @@
 // The one-sided and in-place forms of select (scalar.hpp: zero_where, assign_where,
 // positive_part, sqrt_of_positive) against select itself, their definition, for a double, a Jet
 // and an ensemble's lanes: the same real parts and derivative parts bit for bit, NaN and the
-// signed zeros included. The Jet forms build only the side taken (issue 15); what they give must
+// signed zeros included. The Jet forms build only the side taken; what they give must
 // not change.
 #include <array>
 #include <bit>

@@ -43,7 +43,7 @@ TEST_CASE("quadtune-tune by default gives gains no worse than Table 3.3 on every
   for (const auto& rel : j["best"]["robust"]["scenario_relative"])
     worst = std::max(worst, rel.get<double>());
   CHECK(j1 == Approx(worst).epsilon(1e-12));
-  // SPEC §4.1 / issue 2: Table 3.3 on aerodrome has ITAE 6150 m s².
+  // SPEC §4.1: Table 3.3 on aerodrome has ITAE 6150 m s².
   CHECK(j["initial"]["gains"]["U3.kd"] == 4.0);
   CHECK(j["initial"]["metrics"]["aerodrome"]["metrics"]["position"]["itae"].get<double>() ==
         Approx(6150.0).epsilon(2e-3));
@@ -113,7 +113,7 @@ TEST_CASE("quadtune-tune's default pipeline on a small budget gives a whole, tru
   REQUIRE(j["scenarios"].size() == 3);
   CHECK(j["initial"]["cost"] == 1.0);  // normalised by the start
   CHECK(j["best"]["cost"].get<double>() <= 1.0 + 1e-12);
-  // SPEC §4.1 / issue 2: Table 3.3 on aerodrome has ITAE 6150 m s².
+  // SPEC §4.1: Table 3.3 on aerodrome has ITAE 6150 m s².
   CHECK(j["initial"]["metrics"]["aerodrome"]["metrics"]["position"]["itae"].get<double>() ==
         Approx(6150.0).epsilon(2e-3));
   CHECK(j["evaluations"].get<int>() <= 12);

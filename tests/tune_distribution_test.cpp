@@ -1,4 +1,4 @@
-// The tuning's flights spread over processes (issue 13) give the one-process results bit for
+// The tuning's flights spread over processes give the one-process results bit for
 // bit. Two "ranks" here are two threads joined by an in-process FlightExchange, so the packing,
 // the assignment of flights and the margin analyses by plant are checked in every build, the
 // sanitizer build included; tests/../scripts/test-mpi checks the same over real MPI ranks.

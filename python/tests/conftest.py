@@ -1,4 +1,4 @@
-# The pytest suite of the Python package (issue 14). ctest runs it with PYTHONPATH at the build
+# The pytest suite of the Python package. ctest runs it with PYTHONPATH at the build
 # tree's python/ and QUADTUNE_BIN at the tools, so Python results can be compared with the CLI's.
 import os
 import pathlib

@@ -1,4 +1,4 @@
-# The README's Python example runs as written (issue 14): the first ```python block of the
+# The README's Python example runs as written: the first ```python block of the
 # "## Python" section, executed in a scratch directory with matplotlib's Agg backend.
 import os
 import pathlib

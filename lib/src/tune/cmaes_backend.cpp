@@ -224,7 +224,7 @@ OptimizerResult run_cmaes(TuningProblem& p, const OptimizerOptions& o, Evaluatio
                                           : "converged");
   }
   if (!o.local_algorithm.empty() && !rec.should_stop()) {
-    std::vector<double> x = rec.result(Termination::kConverged, "").best_x;
+    std::vector<double> x = rec.best_x();
     bool converged = false;
     message += "; polish " + o.local_algorithm + ": " +
                nlopt_local_search(o.local_algorithm, p, o, rec, x, rec.remaining_evaluations(),

@@ -30,8 +30,9 @@ class EvaluationRecorder {
   int evaluations() const { return evaluations_; }
   int remaining_evaluations() const { return options_.max_evaluations - evaluations_; }
   double elapsed_s() const;
-  // The best point so far (by the same rule as result()).
+  // The best point so far and its J (by the same rule as result(), without copying the history).
   const std::vector<double>& best_x() const { return best_x_; }
+  double best_cost() const { return best_cost_; }
 
   // The result so far, with termination t and message.
   OptimizerResult result(Termination t, std::string message) const;

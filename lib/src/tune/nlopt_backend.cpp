@@ -179,7 +179,7 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
   std::string message = run_one(o.algorithm, p, o, rec, x,
                                 global ? global_budget : budget(global_budget), &converged);
   if (global && !rec.should_stop() && !local.empty()) {
-    x = rec.result(Termination::kConverged, "").best_x;
+    x = rec.best_x();
     message += "; polish " + local + ": " +
                run_one(local, p, o, rec, x, budget(rec.remaining_evaluations()), &converged);
   }
@@ -199,8 +199,8 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
       budget_spent = true;
       break;
     }
-    const OptimizerResult so_far = rec.result(Termination::kConverged, "");
-    x = so_far.best_x;
+    x = rec.best_x();
+    const double cost_before = rec.best_cost();
     // A derivative-free search restarts kLockstepSearches at once, their points evaluated
     // together: from the best point and (or, once that gains nothing, only) from points
     // perturbed around it, while the budget gives each what a local model needs.
@@ -209,9 +209,7 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
     if (together > 1 && !nlopt_uses_gradient(local)) {
       std::vector<std::vector<double>> starts;
       for (int k = 0; k < together; ++k)
-        starts.push_back(k == 0 && gained
-                             ? so_far.best_x
-                             : perturbed(so_far.best_x, lo, hi, o.perturbation, random));
+        starts.push_back(k == 0 && gained ? x : perturbed(x, lo, hi, o.perturbation, random));
       kicked += gained ? together - 1 : together;
       ++restarts;
       // A search that ends while a model's worth of budget remains is followed in its slot by
@@ -231,8 +229,7 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
       const std::string again = nlopt_lockstep_search(
           local, p, o, rec, starts, budget(rec.remaining_evaluations() / together), refill);
       converged = true;
-      const double after = rec.result(Termination::kConverged, "").best_cost;
-      gained = after < so_far.best_cost - o.relative_tolerance * std::abs(so_far.best_cost);
+      gained = rec.best_cost() < cost_before - o.relative_tolerance * std::abs(cost_before);
       if (restarts <= 2) message += "; restart " + std::to_string(restarts) + ": " + again;
       continue;
     }
@@ -244,8 +241,7 @@ OptimizerResult run_nlopt(TuningProblem& p, const OptimizerOptions& o, Evaluatio
     const std::string again =
         run_one(local, p, o, rec, x, budget(rec.remaining_evaluations()), &converged);
     if (rounds) converged = true;
-    const double after = rec.result(Termination::kConverged, "").best_cost;
-    gained = after < so_far.best_cost - o.relative_tolerance * std::abs(so_far.best_cost);
+    gained = rec.best_cost() < cost_before - o.relative_tolerance * std::abs(cost_before);
     if (restarts <= 2 || !converged)
       message += "; restart " + std::to_string(restarts) + ": " + again;
   }
